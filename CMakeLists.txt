@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.18)
+project(vpr VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VPR_NATIVE_ARCH "Optimise for the CPU of the build machine (-march=native); turn off for portable binaries" ON)
+option(VPR_WERROR "Treat warnings in project code as errors" OFF)
+option(VPR_BUILD_TESTS "Build the tests" ON)
+option(VPR_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings for project targets only (third-party headers come in as SYSTEM includes).
+add_library(vpr_warnings INTERFACE)
+target_compile_options(vpr_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+if(VPR_WERROR)
+  target_compile_options(vpr_warnings INTERFACE -Werror)
+endif()
+if(VPR_NATIVE_ARCH)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(idl)
+add_subdirectory(extractor)
+add_subdirectory(matcher)
+
+if(VPR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VPR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,35 @@
+# The Region-VLAD algorithm as a library, with no DDS in it (docs/architecture.md).
+add_library(vpr_common
+  cnn/feature_network.cc
+  cnn/model_spec.cc
+  eval/evaluation.cc
+  eval/ground_truth.cc
+  eval/pr_curve.cc
+  eval/report.cc
+  io/byte_io.cc
+  io/descriptor_file.cc
+  io/image_folder.cc
+  io/vocabulary_file.cc
+  pipeline/place_encoder.cc
+  pipeline/traverse_encoder.cc
+  regions/region_detector.cc
+  util/flags.cc
+  util/progress.cc
+  vlad/kmeans.cc
+  vlad/nearest_word.cc
+  vlad/vlad_descriptor.cc
+  vlad/vlad_encoder.cc
+  vlad/vocabulary.cc
+)
+target_include_directories(vpr_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(vpr_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(vpr_common
+  PUBLIC ${OpenCV_LIBS} Threads::Threads
+  PRIVATE Eigen3::Eigen ZLIB::ZLIB vpr_warnings)
+target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_SOURCE_DIR}/deploy/models")
+
+# GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
+# are inlined here; the warning is in the compiler's headers, not in this code.
+set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+
+add_subdirectory(cli)

@@ -1,0 +1,45 @@
+#include <cstdio>
+
+#include "cli/cli_support.h"
+#include "cli/commands.h"
+#include "io/descriptor_file.h"
+#include "io/image_folder.h"
+
+namespace vpr::cli {
+
+int RunEncode(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("usage: vpr encode --vocab FILE --images DIR --out FILE [flags]\n"
+                "  Computes the Region-VLAD descriptor of every image in DIR (file-name order).\n"
+                "  --images DIR        image folder\n"
+                "  --out FILE          descriptor file to write (read by vpr eval)\n%s",
+                kEncoderFlagsHelp);
+    return 0;
+  }
+  flags.AllowOnly({"help", "vocab", "model", "norm", "power", "threads", "images", "out"});
+  const LoadedVocabulary lv = LoadVocabularyAndModel(flags);
+  const VladOptions vlad = VladOptionsFromFlags(flags);
+  const std::vector<std::string> images = ListImages(flags.Required("images"));
+  const std::string out = flags.Required("out");
+  const VocabularyInfo& info = lv.vocabulary.info();
+  const PlaceEncoder encoder(lv.vocabulary, {info.top_n, info.step}, vlad);
+  int zeros = 0;
+  DescriptorSet set;
+  set.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, "encode"), &zeros);
+  set.vocabulary_id = lv.vocabulary.id();
+  set.normalization = ToString(vlad.normalization);
+  set.V = lv.vocabulary.V();
+  set.K = lv.vocabulary.K();
+  size_t words = 0;
+  for (const auto& p : images) set.names.push_back(BaseName(p));
+  for (const auto& d : set.descriptors) words += d.words.size();
+  WriteDescriptorSet(out, set);
+  std::printf("wrote %s: %zu descriptors, vocabulary %s, %.1f non-empty words of %d on average\n", out.c_str(),
+              set.descriptors.size(), set.vocabulary_id.c_str(), static_cast<double>(words) / set.descriptors.size(),
+              set.V);
+  if (zeros > 0) std::printf("warning: %d images gave an all-zero descriptor (no regions)\n", zeros);
+  return 0;
+}
+
+}  // namespace vpr::cli

@@ -1,0 +1,17 @@
+// The subcommands of the `vpr` command line; each returns the process exit code.
+#pragma once
+
+namespace vpr::cli {
+
+struct Command {
+  const char* name;     // e.g. "vocab" (its own sub-verbs parse inside)
+  const char* summary;  // one line for `vpr --help`
+  int (*run)(int argc, char** argv);  // argv[0] is the command name
+};
+
+int RunModels(int argc, char** argv);
+int RunVocab(int argc, char** argv);
+int RunEncode(int argc, char** argv);
+int RunEval(int argc, char** argv);
+
+}  // namespace vpr::cli

@@ -1,0 +1,142 @@
+#include "io/byte_io.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <cstdio>
+#include <fstream>
+
+#include "util/check.h"
+
+namespace vpr {
+
+uint32_t Crc32(const void* data, size_t size, uint32_t previous) {
+  uLong crc = previous;
+  const auto* p = static_cast<const Bytef*>(data);
+  while (size > 0) {  // zlib takes uInt lengths
+    const uInt chunk = static_cast<uInt>(std::min<size_t>(size, 1u << 30));
+    crc = crc32(crc, p, chunk);
+    p += chunk;
+    size -= chunk;
+  }
+  return static_cast<uint32_t>(crc);
+}
+
+void ByteWriter::U32(uint32_t v) {
+  for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+void ByteWriter::U64(uint64_t v) {
+  for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+void ByteWriter::F32(float v) {
+  uint32_t u;
+  std::memcpy(&u, &v, 4);
+  U32(u);
+}
+void ByteWriter::F64(double v) {
+  uint64_t u;
+  std::memcpy(&u, &v, 8);
+  U64(u);
+}
+void ByteWriter::String(const std::string& s) {
+  U32(static_cast<uint32_t>(s.size()));
+  Bytes(s.data(), s.size());
+}
+void ByteWriter::Floats(const float* v, size_t n) {
+  for (size_t i = 0; i < n; ++i) F32(v[i]);
+}
+void ByteWriter::Bytes(const void* data, size_t n) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  bytes_.insert(bytes_.end(), p, p + n);
+}
+
+void ByteReader::Need(size_t n) const {
+  VPR_CHECK(remaining() >= n, what_, ": truncated (needed ", n, " more bytes, ", remaining(), " left)");
+}
+uint32_t ByteReader::U32() {
+  Need(4);
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(p_[i]) << (8 * i);
+  p_ += 4;
+  return v;
+}
+uint64_t ByteReader::U64() {
+  Need(8);
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(p_[i]) << (8 * i);
+  p_ += 8;
+  return v;
+}
+float ByteReader::F32() {
+  const uint32_t u = U32();
+  float v;
+  std::memcpy(&v, &u, 4);
+  return v;
+}
+double ByteReader::F64() {
+  const uint64_t u = U64();
+  double v;
+  std::memcpy(&v, &u, 8);
+  return v;
+}
+std::string ByteReader::String(size_t max_length) {
+  const uint32_t n = U32();
+  VPR_CHECK(n <= max_length, what_, ": string of ", n, " bytes exceeds the limit of ", max_length, " (corrupt file?)");
+  Need(n);
+  std::string s(reinterpret_cast<const char*>(p_), n);
+  p_ += n;
+  return s;
+}
+void ByteReader::Floats(float* out, size_t n) {
+  VPR_CHECK(n <= remaining() / 4, what_, ": truncated (needed ", n, " floats, ", remaining(), " bytes left)");
+  for (size_t i = 0; i < n; ++i) out[i] = F32();
+}
+void ByteReader::Bytes(void* out, size_t n) {
+  Need(n);
+  std::memcpy(out, p_, n);
+  p_ += n;
+}
+
+std::vector<uint8_t> ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  VPR_CHECK(in.good(), "cannot open '", path, "' for reading: ", std::strerror(errno));
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  VPR_CHECK(!in.bad(), "error while reading '", path, "'");
+  return bytes;
+}
+
+void WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  VPR_CHECK(fd >= 0, "cannot create '", tmp, "': ", std::strerror(errno));
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int e = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      Fail("cannot write '", tmp, "': ", std::strerror(e));
+    }
+    done += static_cast<size_t>(w);
+  }
+  const bool synced = ::fsync(fd) == 0;
+  const int e = errno;
+  ::close(fd);
+  if (!synced) {
+    ::unlink(tmp.c_str());
+    Fail("cannot flush '", tmp, "' to disk: ", std::strerror(e));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e2 = errno;
+    ::unlink(tmp.c_str());
+    Fail("cannot rename '", tmp, "' to '", path, "': ", std::strerror(e2));
+  }
+}
+
+}  // namespace vpr

@@ -1,0 +1,25 @@
+// A file of named VLAD descriptors made with one vocabulary (format in docs/formats.md): what
+// `vpr encode` writes and `vpr eval` can read back instead of re-running the network.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vlad/vlad_descriptor.h"
+
+namespace vpr {
+
+struct DescriptorSet {
+  std::string vocabulary_id;   // Vocabulary::id() of the vocabulary that made them
+  std::string normalization;   // "global" or "intra"
+  int V = 0;
+  int K = 0;
+  std::vector<std::string> names;           // e.g. the image file names
+  std::vector<VladDescriptor> descriptors;  // same length as names
+};
+
+void WriteDescriptorSet(const std::string& path, const DescriptorSet& set);
+// Validates every descriptor; throws naming the file for a truncated, corrupt or inconsistent file.
+DescriptorSet ReadDescriptorSet(const std::string& path);
+
+}  // namespace vpr

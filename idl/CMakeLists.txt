@@ -1,0 +1,1 @@
+# Placeholder until the service issue lands (wire types and the DDS services).
