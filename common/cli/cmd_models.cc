@@ -2,19 +2,48 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "cnn/feature_network.h"
 #include "cnn/model_spec.h"
 #include "util/flags.h"
 
 namespace vpr::cli {
 
+namespace {
+
+// Every layer of the model with its output shape at the spec's input size: for choosing a blob.
+int PrintLayers(const std::string& model) {
+  const ModelSpec spec = FindModelSpec(model);
+  FeatureNetwork net(spec);
+  const std::vector<cv::dnn::MatShape> input = {{1, 3, spec.input_height, spec.input_width}};
+  std::vector<int> ids;
+  std::vector<std::vector<cv::dnn::MatShape>> in_shapes, out_shapes;
+  net.net().getLayersShapes(input, ids, in_shapes, out_shapes);
+  const std::vector<std::string> names = net.net().getLayerNames();
+  std::printf("%s at %dx%d (OpenCV layer names; a spec's blob maps to a layer by layer_prefix / layer.<blob>)\n",
+              spec.name.c_str(), spec.input_width, spec.input_height);
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const int id = ids[i];
+    if (id <= 0 || id > static_cast<int>(names.size()) || out_shapes[i].empty()) continue;
+    std::string shape;
+    for (size_t d = 0; d < out_shapes[i][0].size(); ++d) shape += (d ? "x" : "") + std::to_string(out_shapes[i][0][d]);
+    std::printf("  %-60s %s\n", names[id - 1].c_str(), shape.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
 int RunModels(int argc, char** argv) {
   const Flags flags(argc, argv, 1, {"help"});
   if (flags.Has("help")) {
-    std::printf("usage: vpr models\n  Lists the model specs in %s (VPR_MODEL_SPECS) and whether their files exist.\n",
+    std::printf("usage: vpr models [--layers NAME]\n"
+                "  Lists the model specs in %s (VPR_MODEL_SPECS) and whether their files exist.\n"
+                "  --layers NAME  loads the model and prints every layer with its output shape\n",
                 ModelSpecDir().c_str());
     return 0;
   }
-  flags.AllowOnly({"help"});
+  flags.AllowOnly({"help", "layers"});
+  if (flags.Has("layers")) return PrintLayers(flags.Required("layers"));
   for (const ModelSpec& s : ListModelSpecs()) {
     const bool present = std::filesystem::exists(s.WeightsPath()) &&
                          (s.config.empty() || std::filesystem::exists(s.ConfigPath()));

@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <cstring>
+#include <unistd.h>
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
@@ -58,11 +59,14 @@ int Train(int argc, char** argv) {
   const RegionalFeatureSet features =
       CollectRegionalFeatures(spec, blob, images, regions, TraverseOptionsFromFlags(flags, "regional features"));
   std::fprintf(stderr, "vocab train: %d regional features of K=%d; k-means...\n", features.n, features.K);
-  const KMeansResult result = KMeans(features.data.data(), features.n, features.K, km, [](int it, int changed) {
-    std::fprintf(stderr, "\rk-means iteration %d: %d assignments changed   ", it, changed);
+  const bool tty = isatty(fileno(stderr));
+  const KMeansResult result = KMeans(features.data.data(), features.n, features.K, km, [tty](int it, int changed) {
+    // In place on a terminal; every 10th iteration in a log.
+    if (tty) std::fprintf(stderr, "\rk-means iteration %d: %d assignments changed   ", it, changed);
+    else if (it % 10 == 0 || changed == 0) std::fprintf(stderr, "k-means iteration %d: %d assignments changed\n", it, changed);
     std::fflush(stderr);
   });
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   Vocabulary vocabulary({spec.name, blob, regions.top_n, regions.step}, km.clusters, features.K, result.centroids);
   WriteVocabulary(out, vocabulary);
   std::printf("wrote %s: id %s, V=%d, K=%d, %s; %d iterations%s, inertia %.6g\n", out.c_str(), vocabulary.id().c_str(),

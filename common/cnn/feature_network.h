@@ -21,6 +21,8 @@ class FeatureNetwork {
 
   const ModelSpec& spec() const { return spec_; }
   const std::string& blob() const { return blob_; }
+  // The underlying OpenCV network (inspection: layer names and shapes).
+  cv::dnn::Net& net() { return net_; }
 
   // Stage 1: a BGR (or grey) 8-bit image to the network's input blob (resize, mean, scale, order).
   cv::Mat Preprocess(const cv::Mat& image) const;

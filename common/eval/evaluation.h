@@ -28,6 +28,11 @@ struct EvaluationResult {
 EvaluationResult Evaluate(const std::vector<VladDescriptor>& queries, const std::vector<VladDescriptor>& references,
                           const GroundTruth& ground_truth, int top_k = 10);
 
+// The metrics from rankings made elsewhere (e.g. a matcher's answers): each query's `top` and
+// `top_scores`, best first, as far as they go. A correct reference beyond the given list counts as
+// not found. Fills best_correct / first_correct_rank (within the list), the curve, AUC and Recall@k.
+EvaluationResult EvaluateRankings(std::vector<QueryResult> rankings, const GroundTruth& ground_truth);
+
 // The same from a precomputed score matrix (queries x references, row-major): lets tests and other
 // scorers share the ranking and metrics.
 EvaluationResult EvaluateScores(const std::vector<double>& scores, int num_queries, int num_references,

@@ -1,0 +1,98 @@
+// The reference database: the places a matcher knows, searched by VLAD dot product (FAISS `Index`
+// style: one small interface, implementations behind it, I/O separate in db/database_file.h).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vlad/vlad_descriptor.h"
+
+namespace vpr {
+
+using ReferenceId = uint64_t;
+
+// What is known of a reference besides its descriptor.
+// Longest source and metadata a database accepts (so every snapshot it writes can be read back).
+constexpr size_t kMaxSourceLength = 4096;
+constexpr size_t kMaxMetadataLength = 1 << 20;
+
+struct ReferenceInfo {
+  ReferenceId id = 0;     // assigned by the database on Add (from 1; 0 names no reference), never reused
+  std::string source;     // robot / camera that enrolled it
+  int64_t frame = 0;      // frame sequence within the source
+  int64_t stamp_ns = 0;   // capture time, ns since the epoch
+  std::string metadata;   // free form, carried through (e.g. a pose)
+};
+
+struct Match {
+  ReferenceId id = 0;
+  float score = 0.f;
+};
+
+// Per-query parameters (FAISS SearchParameters / IDSelector style).
+struct SearchParams {
+  int k = 10;                                // matches returned, best first (ties: lower id first)
+  std::vector<std::string> include_sources;  // if non-empty, only these sources
+  std::vector<std::string> exclude_sources;  // never these sources
+  void Check() const;
+};
+
+// Thread-safety: every implementation allows concurrent Search calls with each other and with
+// Add/Remove (readers-writer lock inside).
+class ReferenceDatabase {
+ public:
+  virtual ~ReferenceDatabase() = default;
+
+  // Vocabulary every descriptor must come from, and its shape.
+  virtual const std::string& vocabulary_id() const = 0;
+  virtual int V() const = 0;
+  virtual int K() const = 0;
+
+  // Validates the descriptor (shape, sorted in-range words, finite values) and throws vpr::Error
+  // naming the problem, leaving the database unchanged; otherwise stores it and returns its new id
+  // (info.id is ignored).
+  virtual ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) = 0;
+  // Top-k by score; throws (database unchanged) on a descriptor of another shape or invalid content.
+  virtual std::vector<Match> Search(const VladDescriptor& query, const SearchParams& params) const = 0;
+  // false when no such id.
+  virtual bool Remove(ReferenceId id) = 0;
+  // Number removed.
+  virtual size_t RemoveSource(const std::string& source) = 0;
+
+  virtual size_t size() const = 0;
+  // Info of a reference; false when absent.
+  virtual bool GetInfo(ReferenceId id, ReferenceInfo* info) const = 0;
+  // Descriptor of a reference (for snapshots and tests); false when absent.
+  virtual bool GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const = 0;
+  // All ids in ascending order.
+  virtual std::vector<ReferenceId> Ids() const = 0;
+  // The id the next Add will assign (persisted so ids are never reused after a restart).
+  virtual ReferenceId next_id() const = 0;
+  // Restores an entry with a given id (loading a snapshot or replaying a journal); throws on a
+  // duplicate id or id 0. Advances next_id past it.
+  virtual void Restore(const ReferenceInfo& info, const VladDescriptor& descriptor) = 0;
+  // Raises next_id to at least `id`, never lowers it (a snapshot whose newest references were
+  // removed still must not hand their ids out again).
+  virtual void RaiseNextId(ReferenceId id) = 0;
+
+  using Visitor = std::function<void(const ReferenceInfo& info, const VladDescriptor& descriptor)>;
+  // Calls `visit` for every reference in ascending id order under one read lock, so the sequence is
+  // one point-in-time view (snapshots); returns next_id at that same point. `visit` must not call
+  // back into the database.
+  virtual ReferenceId VisitAll(const Visitor& visit) const = 0;
+};
+
+struct DatabaseOptions {
+  std::string vocabulary_id;  // required
+  int V = 0;                  // required
+  int K = 0;                  // required
+  int threads = 0;            // threads one search may use; 0 = all cores
+  void Check() const;
+};
+
+std::unique_ptr<ReferenceDatabase> CreateDatabase(const DatabaseOptions& options);
+
+}  // namespace vpr

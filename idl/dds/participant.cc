@@ -1,0 +1,111 @@
+#include "dds/participant.h"
+
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
+#include <set>
+
+#include "util/check.h"
+
+#ifndef VPR_SOURCE_DDS_DIR
+#define VPR_SOURCE_DDS_DIR "deploy/dds"
+#endif
+
+namespace vpr::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+void DdsOptions::Check() const {
+  VPR_CHECK(domain >= 0 && domain <= 232, "DDS domain id must be in [0, 232], got ", domain);
+  VPR_CHECK(!profile.empty(), "DDS participant profile name is empty");
+}
+
+std::string ProfilesFile(const DdsOptions& options) {
+  if (!options.profiles_file.empty()) return options.profiles_file;
+  const char* env = std::getenv("VPR_DDS_PROFILES");
+  if (env && *env) return env;
+  return std::string(VPR_SOURCE_DDS_DIR) + "/loopback.xml";
+}
+
+namespace {
+// Fast DDS applies XML profiles only once they are loaded (shared/notes: the default profile is not
+// picked up from FASTRTPS_DEFAULT_PROFILES_FILE until load_profiles()); load each file once.
+void LoadProfilesOnce(const std::string& file) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.count(file)) return;
+  VPR_CHECK(std::filesystem::is_regular_file(file), "DDS profiles file '", file,
+            "' not found (set VPR_DDS_PROFILES or --dds-profiles)");
+  const ReturnCode_t rc = fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file);
+  VPR_CHECK(rc == ReturnCode_t::RETCODE_OK, "Fast DDS could not load profiles file '", file, "' (invalid XML?)");
+  loaded.insert(file);
+}
+}  // namespace
+
+Participant::Participant(const DdsOptions& options, const std::string& name) : name_(name) {
+  options.Check();
+  const std::string file = ProfilesFile(options);
+  LoadProfilesOnce(file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  VPR_CHECK(factory->get_participant_qos_from_profile(options.profile, qos) == ReturnCode_t::RETCODE_OK,
+            "DDS participant profile '", options.profile, "' not found in '", file, "'");
+  VPR_CHECK(!qos.transport().use_builtin_transports && !qos.transport().user_transports.empty(),
+            "DDS profile '", options.profile, "' in '", file,
+            "' enables Fast DDS's built-in transports; vpr profiles must list their transports explicitly");
+  qos.name(name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  VPR_CHECK(participant_ != nullptr, "cannot create DDS participant '", name, "' on domain ", options.domain,
+            " with profile '", options.profile, "'");
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    Fail("cannot create the DDS publisher/subscriber of participant '", name, "'");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TypeSupport type) {
+  const auto it = topics_.find(topic_name);
+  if (it != topics_.end()) return it->second;
+  const std::string type_name = type.get_type_name();
+  VPR_CHECK(participant_->register_type(type) == ReturnCode_t::RETCODE_OK || participant_->find_type(type_name),
+            "participant '", name_, "': cannot register DDS type '", type_name, "'");
+  fdds::Topic* topic = participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  VPR_CHECK(topic != nullptr, "participant '", name_, "': cannot create topic '", topic_name, "' of type '",
+            type_name, "'");
+  topics_[topic_name] = topic;
+  return topic;
+}
+
+fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                            fdds::DataWriterListener* listener) {
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
+  VPR_CHECK(w != nullptr, "participant '", name_, "': cannot create a writer on '", topic->get_name(),
+            "' (inconsistent QoS?)");
+  return w;
+}
+
+fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
+                                            fdds::DataReaderListener* listener) {
+  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
+  VPR_CHECK(r != nullptr, "participant '", name_, "': cannot create a reader on '", topic->get_name(),
+            "' (inconsistent QoS?)");
+  return r;
+}
+
+bool Participant::UsesProfileTransportsOnly() const {
+  fdds::DomainParticipantQos qos = participant_->get_qos();
+  return !qos.transport().use_builtin_transports && !qos.transport().user_transports.empty();
+}
+
+}  // namespace vpr::dds

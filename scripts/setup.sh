@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian bookworm packages vpr needs (only when one is missing) and builds it.
+# Usage: scripts/setup.sh [BUILD_DIR]     (default: build/; BUILD_TYPE, CMAKE_ARGS from the environment)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build}
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libopencv-dev libeigen3-dev zlib1g-dev
+  libfastrtps-dev fastddsgen fastdds-tools
+  libsuitesparse-dev libgraphblas-dev
+  libgtest-dev cyclonedds-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+werror=OFF; [ "${CI:-}" = "true" ] && werror=ON
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" -DVPR_WERROR=$werror ${CMAKE_ARGS:-}
+cmake --build "$build" -j "$(nproc)"
