@@ -2,10 +2,18 @@
 add_library(vpr_common
   cnn/feature_network.cc
   cnn/model_spec.cc
+  db/database_file.cc
+  db/inverted_word_store.cc
+  db/inverted_word_store_search.cc
+  db/reference_database.cc
+  db/source_table.cc
+  db/top_k.cc
+  db/word_block.cc
   eval/evaluation.cc
   eval/ground_truth.cc
   eval/pr_curve.cc
   eval/report.cc
+  io/answers_csv.cc
   io/byte_io.cc
   io/descriptor_file.cc
   io/image_folder.cc

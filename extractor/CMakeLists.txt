@@ -1,1 +1,24 @@
-# Placeholder until the service issue lands (wire types and the DDS services).
+# vpr-extractor: images in (folders, video, cameras, ROS 2 image topics), descriptors out on DDS
+# (docs/dds.md, "Extractor"). The service is a library so tests and the benchmark link its parts.
+add_library(vpr_extractor STATIC
+  answer_table.cc
+  dds_image_source.cc
+  descriptor_publisher.cc
+  extraction_pipeline.cc
+  extractor_options.cc
+  extractor_service.cc
+  frame.cc
+  image_folder_source.cc
+  image_from_wire.cc
+  log.cc
+  source_stats.cc
+  video_source.cc
+)
+# Included as "extractor/<file>.h".
+target_include_directories(vpr_extractor PUBLIC ${PROJECT_SOURCE_DIR})
+# vpr_matcher_client: queries whose answers are wanted (--answers-csv) go through it.
+target_link_libraries(vpr_extractor PUBLIC vpr_idl vpr_common vpr_matcher_client PRIVATE vpr_warnings)
+
+add_executable(vpr-extractor main.cc)
+target_link_libraries(vpr-extractor PRIVATE vpr_extractor vpr_warnings)
+install(TARGETS vpr-extractor RUNTIME DESTINATION bin)

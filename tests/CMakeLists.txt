@@ -1,1 +1,33 @@
+# Unit and integration tests, one executable per test file, mirroring the source tree
+# (tests/common/vlad/kmeans_test.cc tests common/vlad/kmeans.cc). Test names carry the module as a
+# prefix ("common.KMeans.RecoversSeparatedClusters"), so `ctest -R common` selects the core library.
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(VPR_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Shared data and models (datasets/, models/); tests that need them skip when absent")
+
+# vpr_add_gtest(NAME src... [LIBS lib...]): NAME's first '_'-separated word is the module
+# (common_kmeans_test -> "common."), which prefixes every test name.
+function(vpr_add_gtest NAME)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  string(REGEX MATCH "^[^_]+" module "${NAME}")
+  add_executable(${NAME} ${ARG_UNPARSED_ARGUMENTS})
+  target_include_directories(${NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${NAME} PRIVATE GTest::gtest_main vpr_common vpr_warnings ${ARG_LIBS})
+  # PRE_TEST: listing the tests happens under ctest, not as a build step, so a build never runs code.
+  # gtest_discover_tests flattens PROPERTIES into one list, so a two-entry ENVIRONMENT loses its second
+  # entry (CMake issue 17812): the second variable goes through ENVIRONMENT_MODIFICATION (CMake >= 3.22;
+  # older CTest ignores it, and the library's built-in default is the same folder).
+  gtest_discover_tests(${NAME}
+    TEST_PREFIX "${module}."
+    PROPERTIES
+      ENVIRONMENT "VPR_SHARED_DIR=${VPR_SHARED_DIR}"
+      ENVIRONMENT_MODIFICATION "VPR_MODEL_SPECS=set:${PROJECT_SOURCE_DIR}/deploy/models"
+    DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT 30)
+endfunction()
+
+add_subdirectory(common)
+add_subdirectory(extractor)
+add_subdirectory(matcher)

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -5,6 +6,7 @@
 #include "cli/commands.h"
 #include "eval/evaluation.h"
 #include "eval/report.h"
+#include "io/answers_csv.h"
 #include "io/descriptor_file.h"
 #include "io/image_folder.h"
 #include "util/check.h"
@@ -41,6 +43,66 @@ DescriptorSet LoadTraverse(const std::string& path, const Flags& flags, const st
   return set;
 }
 
+// Writes the PR curve files and the summary of `result` into out_dir; returns the summary text.
+std::string WriteReport(const std::string& out_dir, const EvaluationResult& result, const std::string& header,
+                        bool with_recall_at_5) {
+  std::filesystem::create_directories(out_dir);
+  const std::string dir = out_dir + "/";
+  WritePrCurveCsv(dir + "pr_curve.csv", result.curve);
+  char title[128];
+  std::snprintf(title, sizeof title, "Region-VLAD  AUC-PR %.4f  R@1 %.3f", result.auc, result.recall_at_1);
+  WritePrCurvePng(dir + "pr_curve.png", result.curve, title);
+  char metrics[256];
+  if (with_recall_at_5) {
+    std::snprintf(metrics, sizeof metrics, "AUC-PR %.4f\nRecall@1 %.4f\nRecall@5 %.4f\nRecall@10 %.4f\n", result.auc,
+                  result.recall_at_1, result.recall_at_5, result.recall_at_10);
+  } else {
+    std::snprintf(metrics, sizeof metrics, "AUC-PR %.4f\nRecall@1 %.4f\n", result.auc, result.recall_at_1);
+  }
+  const std::string summary = header + "\n" + metrics;
+  FILE* f = std::fopen((dir + "summary.txt").c_str(), "w");
+  VPR_CHECK(f != nullptr, "cannot write '", dir, "summary.txt'");
+  std::fputs(summary.c_str(), f);
+  std::fclose(f);
+  return summary;
+}
+
+// --answers: the best match of each query as a running matcher answered it (vpr-extractor
+// --answers-csv). The query index is its frame number, the reference index the matched frame.
+int EvalAnswers(const Flags& flags) {
+  const std::string path = flags.Required("answers");
+  std::vector<AnswerRecord> rows = ReadAnswersCsv(path);
+  VPR_CHECK(!rows.empty(), "answers file '", path, "' holds no query");
+  std::sort(rows.begin(), rows.end(), [](const AnswerRecord& a, const AnswerRecord& b) { return a.frame < b.frame; });
+  std::vector<QueryResult> rankings(rows.size());
+  int64_t max_ref = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const AnswerRecord& r = rows[i];
+    VPR_CHECK(r.frame == static_cast<int64_t>(i), "answers file '", path, "': query frames must be 0..", rows.size() - 1,
+              " once each (found frame ", r.frame, " at position ", i, ")");
+    VPR_CHECK(r.has_match, "answers file '", path, "': query frame ", r.frame, " has no match (",
+              r.error.empty() ? "no answer" : r.error, ")");
+    rankings[i].top = {static_cast<int>(r.reference_frame)};
+    rankings[i].top_scores = {r.score};
+    max_ref = std::max(max_ref, r.reference_frame);
+  }
+  const int nq = static_cast<int>(rows.size()), nr = static_cast<int>(max_ref + 1);
+  const GroundTruth gt = flags.Has("tolerance") ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))
+                                                : GroundTruth::FromFile(flags.String("ground-truth", ""), nq, nr);
+  const EvaluationResult result = EvaluateRankings(std::move(rankings), gt);
+  if (!flags.Has("quiet")) {
+    for (int q = 0; q < nq; ++q)
+      std::printf("query %3d -> reference frame %3d score %.4f %s\n", q, result.queries[q].top[0],
+                  result.queries[q].top_scores[0], result.queries[q].best_correct ? "correct" : "wrong");
+  }
+  std::printf("%s", WriteReport(flags.Required("out"), result,
+                                "queries " + std::to_string(nq) + " answered by the matcher (" + path +
+                                    "), ground truth " + gt.description(),
+                                false)
+                        .c_str());
+  return 0;
+}
+
 }  // namespace
 
 int RunEval(int argc, char** argv) {
@@ -54,13 +116,16 @@ int RunEval(int argc, char** argv) {
                 "  --ground-truth FILE lines 'QUERY REF [REF ...]' (0-based indices)\n"
                 "  --out DIR           writes matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n"
                 "  --top-k K           references kept per query (default 10)\n"
+                "  --answers FILE      instead of --queries/--references: score the answers a running matcher\n"
+                "                      gave (vpr-extractor --answers-csv); query i = frame i\n"
                 "  --quiet             no per-query lines\n%s",
                 kEncoderFlagsHelp);
     return 0;
   }
   flags.AllowOnly({"help", "quiet", "vocab", "model", "norm", "power", "threads", "queries", "references",
-                   "tolerance", "ground-truth", "out", "top-k"});
+                   "tolerance", "ground-truth", "out", "top-k", "answers"});
   VPR_CHECK(flags.Has("tolerance") != flags.Has("ground-truth"), "give exactly one of --tolerance and --ground-truth");
+  if (flags.Has("answers")) return EvalAnswers(flags);
   const std::string out_dir = flags.Required("out");
   const DescriptorSet queries = LoadTraverse(flags.Required("queries"), flags, "queries");
   const DescriptorSet refs = LoadTraverse(flags.Required("references"), flags, "references");
@@ -74,13 +139,7 @@ int RunEval(int argc, char** argv) {
   const EvaluationResult result = Evaluate(queries.descriptors, refs.descriptors, gt, flags.Int("top-k", 10));
 
   std::filesystem::create_directories(out_dir);
-  const std::string dir = out_dir + "/";
-  WriteMatchesCsv(dir + "matches.csv", result, queries.names, refs.names);
-  WritePrCurveCsv(dir + "pr_curve.csv", result.curve);
-  char title[128];
-  std::snprintf(title, sizeof title, "Region-VLAD  AUC-PR %.4f  R@1 %.3f", result.auc, result.recall_at_1);
-  WritePrCurvePng(dir + "pr_curve.png", result.curve, title);
-
+  WriteMatchesCsv(out_dir + "/matches.csv", result, queries.names, refs.names);
   if (!flags.Has("quiet")) {
     for (int q = 0; q < nq; ++q) {
       const QueryResult& r = result.queries[q];
@@ -88,18 +147,11 @@ int RunEval(int argc, char** argv) {
                   refs.names[r.top[0]].c_str(), r.top_scores[0], r.best_correct ? "correct" : "wrong");
     }
   }
-  char summary[512];
-  std::snprintf(summary, sizeof summary,
-                "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s\n"
-                "AUC-PR %.4f\nRecall@1 %.4f\nRecall@5 %.4f\nRecall@10 %.4f\n",
-                nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str(),
-                result.auc, result.recall_at_1, result.recall_at_5, result.recall_at_10);
-  std::printf("%s", summary);
-  FILE* f = std::fopen((dir + "summary.txt").c_str(), "w");
-  VPR_CHECK(f != nullptr, "cannot write '", dir, "summary.txt'");
-  std::fputs(summary, f);
-  std::fclose(f);
-  std::printf("wrote %smatches.csv, pr_curve.csv, pr_curve.png, summary.txt\n", dir.c_str());
+  char header[256];
+  std::snprintf(header, sizeof header, "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s",
+                nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str());
+  std::printf("%s", WriteReport(out_dir, result, header, true).c_str());
+  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n", out_dir.c_str());
   return 0;
 }
 

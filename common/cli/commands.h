@@ -13,5 +13,10 @@ int RunModels(int argc, char** argv);
 int RunVocab(int argc, char** argv);
 int RunEncode(int argc, char** argv);
 int RunEval(int argc, char** argv);
+// DDS commands, talking to a running vpr-matcher (defined in matcher/client/cli_commands.cc).
+int RunEnrol(int argc, char** argv);
+int RunQuery(int argc, char** argv);
+int RunStatus(int argc, char** argv);
+int RunSave(int argc, char** argv);
 
 }  // namespace vpr::cli

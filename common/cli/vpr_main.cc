@@ -15,6 +15,10 @@ const vpr::cli::Command kCommands[] = {
     {"vocab", "train a vocabulary (vocab train) or describe one (vocab info)", vpr::cli::RunVocab},
     {"encode", "compute the descriptors of an image folder into a descriptor file", vpr::cli::RunEncode},
     {"eval", "match a query traverse against a reference traverse; AUC-PR, Recall@k, plots", vpr::cli::RunEval},
+    {"enrol", "enrol images or descriptors as references of a running vpr-matcher", vpr::cli::RunEnrol},
+    {"query", "ask a running vpr-matcher for the best references of images or descriptors", vpr::cli::RunQuery},
+    {"status", "print the latest status of a running vpr-matcher", vpr::cli::RunStatus},
+    {"save", "ask a running vpr-matcher to write its database file", vpr::cli::RunSave},
 };
 
 void PrintUsage() {

@@ -1,6 +1,7 @@
 #include "cnn/model_spec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -59,7 +60,7 @@ double ParseNumber(const std::string& v, const std::string& where) {
   try {
     size_t used = 0;
     const double x = std::stod(v, &used);
-    VPR_CHECK(used == v.size(), where, ": '", v, "' is not a number");
+    VPR_CHECK(used == v.size() && std::isfinite(x), where, ": '", v, "' is not a finite number");
     return x;
   } catch (const std::logic_error&) {
     Fail(where, ": '", v, "' is not a number");
@@ -119,9 +120,12 @@ ModelSpec ParseModelSpec(const std::string& text, const std::string& source) {
     } else if (key == "input_size") {
       const auto w = Words(value);
       VPR_CHECK(w.size() == 2, where, ": input_size needs 'WIDTH HEIGHT'");
-      spec.input_width = static_cast<int>(ParseNumber(w[0], where));
-      spec.input_height = static_cast<int>(ParseNumber(w[1], where));
-      VPR_CHECK(spec.input_width > 0 && spec.input_height > 0, where, ": input size must be positive");
+      const double width = ParseNumber(w[0], where), height = ParseNumber(w[1], where);
+      VPR_CHECK(width >= 1 && height >= 1 && width <= 16384 && height <= 16384 && width == std::floor(width) &&
+                    height == std::floor(height),
+                where, ": input size must be two whole numbers in [1, 16384], got '", value, "'");
+      spec.input_width = static_cast<int>(width);
+      spec.input_height = static_cast<int>(height);
     } else if (key == "resize") {
       VPR_CHECK(value == "plain" || value == "center_crop", where, ": resize must be 'plain' or 'center_crop'");
       spec.resize = value == "plain" ? ResizeMode::kPlain : ResizeMode::kCenterCrop;
@@ -134,7 +138,7 @@ ModelSpec ParseModelSpec(const std::string& text, const std::string& source) {
       for (int i = 0; i < 3; ++i) spec.mean[i] = ParseNumber(w[i], where);
     } else if (key == "scale") {
       spec.scale = ParseNumber(value, where);
-      VPR_CHECK(spec.scale > 0, where, ": scale must be positive");
+      VPR_CHECK(std::isfinite(spec.scale) && spec.scale > 0, where, ": scale must be a positive finite number");
     } else if (key == "channels") {
       VPR_CHECK(value == "bgr" || value == "rgb", where, ": channels must be 'bgr' or 'rgb'");
       spec.swap_rb = value == "rgb";

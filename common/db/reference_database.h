@@ -14,11 +14,11 @@ namespace vpr {
 
 using ReferenceId = uint64_t;
 
-// What is known of a reference besides its descriptor.
 // Longest source and metadata a database accepts (so every snapshot it writes can be read back).
 constexpr size_t kMaxSourceLength = 4096;
 constexpr size_t kMaxMetadataLength = 1 << 20;
 
+// What is known of a reference besides its descriptor.
 struct ReferenceInfo {
   ReferenceId id = 0;     // assigned by the database on Add (from 1; 0 names no reference), never reused
   std::string source;     // robot / camera that enrolled it

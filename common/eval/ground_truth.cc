@@ -1,6 +1,7 @@
 #include "eval/ground_truth.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -20,6 +21,7 @@ GroundTruth GroundTruth::FromTolerance(int queries, int references, int toleranc
 }
 
 GroundTruth GroundTruth::FromFile(const std::string& path, int queries, int references) {
+  VPR_CHECK(std::filesystem::is_regular_file(path), "ground truth file '", path, "' does not exist or is not a file");
   std::ifstream in(path);
   VPR_CHECK(in.good(), "ground truth file '", path, "' cannot be opened");
   GroundTruth gt;

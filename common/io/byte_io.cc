@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "util/check.h"
@@ -102,6 +103,7 @@ void ByteReader::Bytes(void* out, size_t n) {
 }
 
 std::vector<uint8_t> ReadFileBytes(const std::string& path) {
+  VPR_CHECK(!std::filesystem::is_directory(path), "'", path, "' is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   VPR_CHECK(in.good(), "cannot open '", path, "' for reading: ", std::strerror(errno));
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -84,7 +84,11 @@ std::vector<Region> FindAllRegions(const FeatureMaps& maps, float step) {
     for (int p = 0; p < HW; ++p) {
       VPR_CHECK(std::isfinite(a[p]), "regions: non-finite activation in map ", k, " at pixel ", p);
       // Division, not multiplication by 1/q, so that a level boundary is not moved by 1/q's rounding.
-      level[p] = static_cast<int>(std::trunc(a[p] / step));
+      const float x = std::trunc(a[p] / step);
+      // Levels must fit an int; beyond that q is far too small for these activations.
+      VPR_CHECK(std::fabs(x) < 2147483520.f, "regions: activation ", a[p], " / q=", step,
+                " exceeds the level range; use a larger quantisation step");
+      level[p] = static_cast<int>(x);
     }
     FindRegionsInMap(a, level.data(), k, maps.H, maps.W, stamp, k, stack, regions);
   }

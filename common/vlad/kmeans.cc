@@ -92,6 +92,8 @@ KMeansResult KMeans(const float* points, int n, int K, const KMeansOptions& opti
   VPR_CHECK(K > 0, "k-means: feature dimension K must be positive");
   VPR_CHECK(n >= V, "k-means: ", n, " regional features cannot make ", V,
             " words; use more training images or a smaller V");
+  for (size_t i = 0; i < static_cast<size_t>(n) * K; ++i)
+    VPR_CHECK(std::isfinite(points[i]), "k-means: training feature ", i / K, " holds a non-finite value");
   std::mt19937_64 rng(options.seed);
   KMeansResult result;
   result.centroids = SeedPlusPlus(points, n, K, V, rng);

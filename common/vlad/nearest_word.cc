@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "util/check.h"
+
 namespace vpr {
 
 namespace {
@@ -61,6 +63,8 @@ std::vector<int32_t> NearestWords(const float* centroids, const std::vector<doub
         best_u = u;
       }
     }
+    // No candidate means the row (or its distance) is not finite: never return an invalid word.
+    VPR_CHECK(best_u >= 0, "nearest word: feature row ", i, " holds a non-finite value");
     words[i] = best_u;
     if (distances) (*distances)[i] = best_exact;
   }

@@ -36,6 +36,8 @@ VladDescriptor EncodeVlad(const Vocabulary& vocabulary, const float* features, i
   options.Check();
   VPR_CHECK(n >= 0, "VLAD: negative feature count");
   const int V = vocabulary.V(), K = vocabulary.K();
+  for (size_t i = 0; i < static_cast<size_t>(n) * K; ++i)
+    VPR_CHECK(std::isfinite(features[i]), "VLAD: regional feature ", i / K, " holds a non-finite value");
   const std::vector<int32_t> assigned = vocabulary.Assign(features, n);
 
   // Residual sums in double, dense over words (V*K doubles is small); then compact.

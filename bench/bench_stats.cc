@@ -1,0 +1,41 @@
+#include "bench_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "util/check.h"
+
+namespace vpr::bench {
+
+namespace {
+constexpr int kLabelWidth = 46;
+}  // namespace
+
+Stats Summarize(std::vector<double> samples) {
+  VPR_CHECK(!samples.empty(), "bench: no timing samples to summarise");
+  std::sort(samples.begin(), samples.end());
+  const size_t n = samples.size();
+  Stats s;
+  s.count = n;
+  s.median = n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
+  const size_t rank = static_cast<size_t>(std::ceil(0.9 * static_cast<double>(n)));
+  s.p90 = samples[std::max<size_t>(rank, 1) - 1];
+  s.mean = std::accumulate(samples.begin(), samples.end(), 0.0) / static_cast<double>(n);
+  s.min = samples.front();
+  return s;
+}
+
+void PrintStatsHeader(const std::string& unit) {
+  std::printf("  %-*s %10s %10s %10s %10s\n", kLabelWidth, ("stage (" + unit + ")").c_str(), "median", "p90", "mean",
+              "min");
+}
+
+void PrintStatsRow(const std::string& label, const Stats& stats, double scale, int decimals, const std::string& note) {
+  std::printf("  %-*s %10.*f %10.*f %10.*f %10.*f%s%s\n", kLabelWidth, label.c_str(), decimals, stats.median * scale,
+              decimals, stats.p90 * scale, decimals, stats.mean * scale, decimals, stats.min * scale,
+              note.empty() ? "" : "  ", note.c_str());
+}
+
+}  // namespace vpr::bench

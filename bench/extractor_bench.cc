@@ -1,0 +1,193 @@
+// vpr_bench_extractor: images/s of vpr-extractor's pipeline (folder input -> worker pool -> descriptors
+// published over loopback DDS and received by a subscriber in this process) against the bare
+// in-process pipeline vpr::EncodeImages on the same images, threads and vocabulary. Target: the
+// service reaches >= 0.9x the bare pipeline on 2 cores.
+#include <unistd.h>
+
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+
+#include "Descriptor.h"
+#include "DescriptorPubSubTypes.h"
+#include "bench_setup.h"
+#include "bench_stats.h"
+#include "dds/participant.h"
+#include "dds/qos.h"
+#include "dds/topics.h"
+#include "extractor/extractor_service.h"
+#include "io/image_folder.h"
+#include "io/vocabulary_file.h"
+#include "pipeline/traverse_encoder.h"
+#include "util/flags.h"
+
+namespace vpr::bench {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+const char* kHelp =
+    "usage: vpr_bench_extractor [flags]\n"
+    "  images/s of the extractor service against vpr::EncodeImages, same images, threads, vocabulary.\n"
+    "  --images DIR        traverse (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)\n"
+    "  --frames N          first N images only (default 200)\n"
+    "  --workers T         threads of both (default 2)\n"
+    "  --repeats R         runs of each, alternating; the best is reported (default 2)\n"
+    "  --vocab FILE        vocabulary (default: train one on --train-images)\n"
+    "  --train-images DIR  vocabulary training images (default .../day_right)\n"
+    "  --words V           vocabulary size when training (default 128)\n"
+    "  --domain D          DDS domain (default: from the process id)\n";
+
+// Counts the descriptors arriving on rt/vpr/descriptors, noting when the first and last came.
+class ArrivalCounter : public fdds::DataReaderListener {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit ArrivalCounter(int domain) : participant_(dds::DdsOptions{domain, "", "loopback"}, "bench-sink") {
+    fdds::Topic* t =
+        participant_.GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()));
+    reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(), this);
+  }
+  ~ArrivalCounter() override { reader_->set_listener(nullptr); }
+  void Reset() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    count_ = 0;
+  }
+  void on_data_available(fdds::DataReader* reader) override {
+    vpr::msg::Descriptor d;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&d, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (count_++ == 0) first_ = Clock::now();
+      last_ = Clock::now();
+    }
+  }
+  size_t count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+  double FirstToLastMs() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::chrono::duration<double, std::milli>(last_ - first_).count();
+  }
+
+ private:
+  dds::Participant participant_;
+  fdds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  size_t count_ = 0;
+  Clock::time_point first_, last_;
+};
+
+struct ServiceTiming {
+  double construct_ms = 0, run_ms = 0, first_to_last_ms = 0;
+  size_t received = 0;
+};
+
+ServiceTiming RunService(const std::string& vocab_file, const std::string& images, int workers, int domain,
+                         ArrivalCounter& sink) {
+  extractor::ExtractorOptions o;
+  o.vocab = vocab_file;
+  extractor::InputOptions in;
+  in.location = images;
+  o.inputs = {in};
+  o.dds.domain = domain;
+  o.workers = workers;
+  o.stats_interval_ms = 0;
+  o.exit_when_done = true;
+  sink.Reset();
+  ServiceTiming t;
+  Stopwatch clock;
+  extractor::ExtractorService service(o);
+  t.construct_ms = clock.ElapsedMs();
+  clock.Restart();
+  VPR_CHECK(service.run() == 0, "the extractor run did not finish cleanly");
+  t.run_ms = clock.ElapsedMs();
+  t.received = sink.count();
+  t.first_to_last_ms = sink.FirstToLastMs();
+  return t;
+}
+
+int Run(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("%s", kHelp);
+    return 0;
+  }
+  flags.AllowOnly({"help", "images", "frames", "workers", "repeats", "vocab", "train-images", "words", "domain"});
+  const ModelSpec spec = FindModelSpec("squeezenet1.1_places365");
+  const std::string dir = flags.String("images", GardensPointDir("day_left"));
+  VocabularySource source;
+  source.file = flags.String("vocab", "");
+  source.train_images = flags.String("train-images", GardensPointDir("day_right"));
+  source.words = flags.Int("words", source.words);
+  std::vector<std::string> dirs{dir};
+  if (source.file.empty()) dirs.push_back(source.train_images);
+  const std::string missing = MissingSharedData(spec, dirs);
+  if (!missing.empty()) {
+    std::printf("vpr_bench_extractor: skipped: %s (shared data absent; set VPR_SHARED_DIR)\n", missing.c_str());
+    return 0;
+  }
+  const int frames = flags.Int("frames", 200), workers = flags.Int("workers", 2), repeats = flags.Int("repeats", 2);
+  const int domain = flags.Int("domain", static_cast<int>(getpid() % 200) + 20);
+
+  const RegionOptions regions{200, 1.f};
+  std::string how;
+  Vocabulary vocabulary = PrepareVocabulary(spec, spec.default_blob, regions, source, &how);
+  // The service reads its vocabulary from a file; the images are the first `frames` of the folder.
+  const std::string tmp = (std::filesystem::temp_directory_path() / ("vpr_bench_extractor_" + std::to_string(getpid())))
+                              .string();
+  std::filesystem::create_directories(tmp + "/images");
+  const std::string vocab_file = tmp + "/bench.vocab";
+  WriteVocabulary(vocab_file, vocabulary);
+  std::vector<std::string> images = ListImages(dir);
+  if (static_cast<int>(images.size()) > frames) images.resize(frames);
+  for (const auto& p : images)
+    std::filesystem::create_symlink(p, tmp + "/images/" + std::filesystem::path(p).filename().string());
+
+  const PlaceEncoder encoder(vocabulary, regions, VladOptions{});
+  TraverseOptions traverse;
+  traverse.threads = workers;
+  traverse.show_progress = false;
+  ArrivalCounter sink(domain);
+  double best_bare = 1e300;
+  ServiceTiming best;
+  best.construct_ms = best.run_ms = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    Stopwatch clock;
+    EncodeImages(spec, spec.default_blob, images, encoder, traverse);
+    best_bare = std::min(best_bare, clock.ElapsedMs());
+    const ServiceTiming t = RunService(vocab_file, tmp + "/images", workers, domain, sink);
+    VPR_CHECK(t.received == images.size(), "the subscriber received ", t.received, " of ", images.size(),
+              " descriptors");
+    if (t.construct_ms + t.run_ms < best.construct_ms + best.run_ms) best = t;
+  }
+  std::filesystem::remove_all(tmp);
+
+  const double n = static_cast<double>(images.size());
+  const double bare = n / (best_bare / 1000), service = n / ((best.construct_ms + best.run_ms) / 1000);
+  std::printf("\nvpr_bench_extractor: %zu images of %s, %d workers, vocabulary %s, best of %d\n", images.size(),
+              dir.c_str(), workers, how.c_str(), repeats);
+  std::printf("  %-52s %8.1f ms  %6.2f images/s\n", "EncodeImages (bare pipeline, networks loaded inside)", best_bare,
+              bare);
+  std::printf("  %-52s %8.1f ms  %6.2f images/s  %.3fx\n", "extractor service (construct + run, DDS to a subscriber)",
+              best.construct_ms + best.run_ms, service, service / bare);
+  std::printf("  %-52s %8.1f ms\n", "  of which construct (vocabulary, networks, DDS)", best.construct_ms);
+  std::printf("  %-52s %8.1f ms  %6.2f images/s\n", "  first to last descriptor at the subscriber",
+              best.first_to_last_ms, (n - 1) / (best.first_to_last_ms / 1000));
+  std::printf("target: service >= 0.9x bare: %s\n", service >= 0.9 * bare ? "met" : "NOT met");
+  return 0;
+}
+
+}  // namespace
+}  // namespace vpr::bench
+
+int main(int argc, char** argv) {
+  try {
+    return vpr::bench::Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vpr_bench_extractor: error: %s\n", e.what());
+    return 1;
+  }
+}

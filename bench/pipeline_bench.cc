@@ -1,0 +1,200 @@
+// vpr_bench_pipeline: per-stage cost of the core pipeline (decode, preprocess, forward, regions,
+// regional features, VLAD, Score) on a Gardens Point traverse, and the traverse throughput of
+// EncodeImages on all cores against one. The targets it reports: regions + VLAD <= 2 ms per image, and
+// (forward + regions + features + VLAD) / forward <= 1.3.
+#include <opencv2/core/utility.hpp>
+
+#include <cstdio>
+#include <thread>
+
+#include "bench_setup.h"
+#include "bench_stats.h"
+#include "io/image_folder.h"
+#include "pipeline_stages.h"
+#include "score_prototype.h"
+#include "util/check.h"
+#include "util/flags.h"
+
+namespace vpr::bench {
+namespace {
+
+const char* kHelp =
+    "usage: vpr_bench_pipeline [flags]\n"
+    "  Per-stage timings (median, p90, mean, min in ms per image) of the Region-VLAD pipeline.\n"
+    "  --images DIR        traverse to time (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)\n"
+    "  --frames N          first N images only (default 200)\n"
+    "  --repeats R         passes over the images for the stage timings (default 1)\n"
+    "  --vocab FILE        vocabulary to use (default: train one, see --train-images)\n"
+    "  --train-images DIR  vocabulary training images (default .../day_right)\n"
+    "  --words V           vocabulary size when training (default 128)\n"
+    "  --iterations I      k-means iterations at most when training (default 100)\n"
+    "  --model NAME        model spec (default squeezenet1.1_places365)\n"
+    "  --blob NAME         feature blob (default: the spec's, fire6/concat)\n"
+    "  --regions N         regions per image (default 200)\n"
+    "  --pairs P           descriptor pairs timed for Score (default 20000)\n"
+    "  --no-throughput     skip the EncodeImages throughput runs\n";
+
+// The "Parallel framework:" entry of OpenCV's build information (pthreads, TBB, OpenMP...).
+std::string OpenCvParallelFramework() {
+  const std::string info = cv::getBuildInformation();
+  const std::string key = "Parallel framework:";
+  const size_t at = info.find(key);
+  if (at == std::string::npos) return "unknown";
+  const size_t begin = info.find_first_not_of(' ', at + key.size());
+  return info.substr(begin, info.find('\n', begin) - begin);
+}
+
+// Per-stage table and the summary lines of the targets; `forward_mt` is forward with OpenCV's threads.
+void PrintStages(const StageSamples& s, const Stats& forward_mt, int opencv_threads,
+                 const std::vector<VladDescriptor>& d, const IndexPairs& pairs, int V, int top_n) {
+  const ScoreTiming score = MeasureScore(d, pairs, Score);
+  const ScoreTiming score_prototype = MeasureScore(d, pairs, ScorePrototype);
+  const auto [shared_words, score_diff] = ScoreAgreement(d, pairs);
+  double words = 0.0;
+  for (const auto& x : d) words += static_cast<double>(x.words.size()) / static_cast<double>(d.size());
+
+  std::printf("\nPer-stage cost, ms per image, SINGLE-THREADED (cv::setNumThreads(1)), %zu samples each:\n",
+              s.decode.size());
+  PrintStatsHeader("ms");
+  const Stats decode = Summarize(s.decode), pre = Summarize(s.preprocess), fwd = Summarize(s.forward);
+  const Stats reg = Summarize(s.regions), feat = Summarize(s.features), vlad = Summarize(s.vlad);
+  const Stats together = Summarize(s.together), find_all = Summarize(s.find_all);
+  const Stats find_all_prototype = Summarize(s.find_all_prototype);
+  PrintStatsRow("1 decode (cv::imread)", decode);
+  PrintStatsRow("2 resize + blob (FeatureNetwork::Preprocess)", pre);
+  PrintStatsRow("3 forward (FeatureNetwork::Forward)", fwd);
+  PrintStatsRow("4 regions (DetectRegions)", reg);
+  PrintStatsRow("  4a of which FindAllRegions", find_all);
+  PrintStatsRow("  4b of which SelectTopRegions", Summarize(s.select_top));
+  PrintStatsRow("  4a' FindAllRegions, bench prototype", find_all_prototype, 1.0, 3,
+                s.prototype_mismatches ? "DIFFERENT OUTPUT on " + std::to_string(s.prototype_mismatches) + " images"
+                                       : "(same regions as 4a)");
+  PrintStatsRow("5 regional features (RegionalFeatures)", feat);
+  PrintStatsRow("6 VLAD (EncodeVlad)", vlad);
+  PrintStatsRow("  6a of which Vocabulary::Assign", Summarize(s.assign));
+  PrintStatsRow("7 regions+features+VLAD (PlaceEncoder::Encode)", together);
+  char note[160];
+  std::snprintf(note, sizeof note, "(%zu pairs, %.1f shared words; untimed loop %.2f us/pair)", pairs.size(),
+                shared_words, score.batched_us);
+  PrintStatsRow("8 Score, one descriptor pair, in MICROseconds", Summarize(score.samples), 1e3, 2, note);
+  std::snprintf(note, sizeof note, "(untimed loop %.2f us/pair; max |difference| %.2g)", score_prototype.batched_us,
+                score_diff);
+  PrintStatsRow("  8' Score, bench prototype, in MICROseconds", Summarize(score_prototype.samples), 1e3, 2, note);
+  PrintStatsRow("3' forward, OpenCV DEFAULT threads (" + std::to_string(opencv_threads) + ")", forward_mt);
+  std::printf("  regions: %.0f found per image on average, %d kept; descriptors: %.1f of %d words non-empty%s\n",
+              s.regions_found / static_cast<double>(s.find_all.size()), top_n, words, V,
+              s.mismatches ? "; WARNING: Encode() or FindAllRegions+SelectTopRegions differed from the stages" : "");
+
+  std::printf("\nSummary (medians, single-threaded):\n");
+  std::printf("  regions + VLAD = %.3f ms per image (target <= 2 ms): %s  [stage 7; stages 4+5+6 = %.3f ms]\n",
+              together.median, together.median <= 2.0 ? "MET" : "NOT MET", reg.median + feat.median + vlad.median);
+  const double ratio = (fwd.median + together.median) / fwd.median;
+  std::printf("  whole per-image cost / bare forward pass = %.3f (target <= 1.3x): %s  "
+              "[(forward + regions + features + VLAD) / forward]\n",
+              ratio, ratio <= 1.3 ? "MET" : "NOT MET");
+  const double front = decode.median + pre.median + fwd.median;
+  std::printf("  with image loading: (decode + preprocess + forward + regions + VLAD) / (decode + preprocess + "
+              "forward) = %.3f\n",
+              (front + together.median) / front);
+  std::printf("  with OpenCV's default threads in forward: (forward' + regions + VLAD) / forward' = %.3f\n",
+              (forward_mt.median + together.median) / forward_mt.median);
+  const double projected = together.median - (find_all.median - find_all_prototype.median);
+  std::printf("  projected with the FindAllRegions prototype (stage 7 - 4a + 4a'): regions + VLAD = %.3f ms, "
+              "(forward + regions + VLAD) / forward = %.3f\n",
+              projected, (fwd.median + projected) / fwd.median);
+}
+
+void PrintThroughput(const ModelSpec& spec, const std::string& blob, const std::vector<std::string>& images,
+                     const PlaceEncoder& encoder, int opencv_threads) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  std::printf("\nTraverse throughput, EncodeImages over %zu images (decode..VLAD, network loading included):\n",
+              images.size());
+  const double all_default = EncodeThroughput(spec, blob, images, encoder, 0, opencv_threads);
+  const double all_single = EncodeThroughput(spec, blob, images, encoder, 0, 1);
+  const double one_default = EncodeThroughput(spec, blob, images, encoder, 1, opencv_threads);
+  const double one_single = EncodeThroughput(spec, blob, images, encoder, 1, 1);
+  cv::setNumThreads(opencv_threads);
+  std::printf("  %d workers (all cores), OpenCV default threads (as the library runs): %7.1f images/s\n", cores,
+              all_default);
+  std::printf("  %d workers (all cores), cv::setNumThreads(1):                        %7.1f images/s\n", cores,
+              all_single);
+  std::printf("  1 worker, OpenCV default threads:                                  %7.1f images/s\n", one_default);
+  std::printf("  1 worker, cv::setNumThreads(1) (fully single-threaded):            %7.1f images/s\n", one_single);
+  std::printf("  speed-up, all cores (library default) / fully single-threaded = %.2fx\n", all_default / one_single);
+}
+
+int Run(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help", "no-throughput"});
+  if (flags.Has("help")) {
+    std::printf("%s", kHelp);
+    return 0;
+  }
+  flags.AllowOnly({"help", "images", "frames", "repeats", "vocab", "train-images", "words", "iterations", "model",
+                   "blob", "regions", "pairs", "no-throughput"});
+  const std::string images_dir = flags.String("images", GardensPointDir("day_left"));
+  const int frames = flags.Int("frames", 200);
+  const int repeats = flags.Int("repeats", 1);
+  const int pairs = flags.Int("pairs", 20000);
+  VPR_CHECK(frames >= 1 && repeats >= 1 && pairs >= 1, "--frames, --repeats and --pairs must be positive");
+  VocabularySource source;
+  source.file = flags.String("vocab", "");
+  source.train_images = flags.String("train-images", GardensPointDir("day_right"));
+  source.words = flags.Int("words", source.words);
+  source.iterations = flags.Int("iterations", source.iterations);
+  RegionOptions regions;
+  regions.top_n = flags.Int("regions", regions.top_n);
+  regions.Check();
+  const ModelSpec spec = FindModelSpec(flags.String("model", "squeezenet1.1_places365"));
+  const std::string blob = flags.String("blob", spec.default_blob);
+
+  std::vector<std::string> dirs = {images_dir};
+  if (source.file.empty()) dirs.push_back(source.train_images);
+  const std::string missing = MissingSharedData(spec, dirs);
+  if (!missing.empty()) {
+    std::printf("vpr_bench_pipeline: skipped: %s (shared data absent; set VPR_SHARED_DIR, now '%s')\n",
+                missing.c_str(), SharedDir().c_str());
+    return 0;
+  }
+  std::vector<std::string> images = ListImages(images_dir);
+  if (static_cast<int>(images.size()) > frames) images.resize(frames);
+  VPR_CHECK(images.size() >= 2, "bench: ", images_dir, " holds one image; Score needs two");
+
+  const int opencv_threads = cv::getNumThreads();
+  std::string how;
+  const Vocabulary vocabulary = PrepareVocabulary(spec, blob, regions, source, &how);  // on all cores
+  const PlaceEncoder encoder(vocabulary, regions, VladOptions{});
+  FeatureNetwork net(spec, blob);
+  const cv::Mat first = ReadImage(images[0]);
+  const FeatureMaps probe = net.Compute(first);
+  std::printf("vpr_bench_pipeline: model %s, blob %s (%dx%dx%d at %dx%d), N=%d, V=%d, K=%d, VLAD %s\n",
+              spec.name.c_str(), blob.c_str(), probe.K, probe.H, probe.W, spec.input_width, spec.input_height,
+              regions.top_n, vocabulary.V(), vocabulary.K(), ToString(VladOptions{}.normalization).c_str());
+  std::printf("images: %s, %zu frames (%dx%d) x %d repeats\n", images_dir.c_str(), images.size(), first.cols,
+              first.rows, repeats);
+  std::printf("vocabulary: %s\n", how.c_str());
+  std::printf("OpenCV %s, parallel framework '%s', default threads %d, %u cores\n", CV_VERSION,
+              OpenCvParallelFramework().c_str(), opencv_threads, std::thread::hardware_concurrency());
+  std::fflush(stdout);
+
+  cv::setNumThreads(1);
+  const StageSamples s = MeasureStages(net, encoder, images, repeats);
+  const IndexPairs score_pairs = ScorePairs(s.descriptors.size(), static_cast<size_t>(pairs));
+  cv::setNumThreads(opencv_threads);
+  const Stats forward_mt = Summarize(MeasureForward(net, images));
+  cv::setNumThreads(1);
+  PrintStages(s, forward_mt, opencv_threads, s.descriptors, score_pairs, vocabulary.V(), regions.top_n);
+  if (!flags.Has("no-throughput")) PrintThroughput(spec, blob, images, encoder, opencv_threads);
+  return 0;
+}
+
+}  // namespace
+}  // namespace vpr::bench
+
+int main(int argc, char** argv) {
+  try {
+    return vpr::bench::Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vpr_bench_pipeline: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,131 @@
+#include "pipeline_stages.h"
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bench_stats.h"
+#include "pipeline/traverse_encoder.h"
+#include "regions_prototype.h"
+#include "score_prototype.h"
+#include "util/check.h"
+
+namespace vpr::bench {
+
+namespace {
+bool SameDescriptor(const VladDescriptor& a, const VladDescriptor& b) {
+  return a.words == b.words && a.values == b.values;
+}
+}  // namespace
+
+StageSamples MeasureStages(FeatureNetwork& net, const PlaceEncoder& encoder, const std::vector<std::string>& images,
+                           int repeats) {
+  StageSamples s;
+  net.Forward(net.Preprocess(ReadImage(images[0])));  // warm-up: OpenCV allocates its buffers on the first pass
+  for (int r = 0; r < repeats; ++r) {
+    for (const auto& path : images) {
+      Stopwatch clock;
+      const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+      s.decode.push_back(clock.ElapsedMs());
+      VPR_CHECK(!image.empty(), "bench: could not decode ", path);
+      clock.Restart();
+      const cv::Mat input = net.Preprocess(image);
+      s.preprocess.push_back(clock.ElapsedMs());
+      clock.Restart();
+      const FeatureMaps maps = net.Forward(input);
+      s.forward.push_back(clock.ElapsedMs());
+      clock.Restart();
+      const std::vector<Region> regions = DetectRegions(maps, encoder.region_options());
+      s.regions.push_back(clock.ElapsedMs());
+      clock.Restart();
+      const std::vector<float> features = RegionalFeatures(maps, regions);
+      s.features.push_back(clock.ElapsedMs());
+      clock.Restart();
+      VladDescriptor staged = EncodeVlad(encoder.vocabulary(), features.data(), static_cast<int>(regions.size()),
+                                         encoder.vlad_options());
+      s.vlad.push_back(clock.ElapsedMs());
+      clock.Restart();
+      VladDescriptor whole = encoder.Encode(maps);
+      s.together.push_back(clock.ElapsedMs());
+      s.mismatches += !SameDescriptor(staged, whole);
+      clock.Restart();
+      std::vector<Region> all = FindAllRegions(maps, encoder.region_options().step);
+      s.find_all.push_back(clock.ElapsedMs());
+      s.regions_found += static_cast<double>(all.size());
+      clock.Restart();
+      const std::vector<Region> all_prototype = FindAllRegionsPrototype(maps, encoder.region_options().step);
+      s.find_all_prototype.push_back(clock.ElapsedMs());
+      s.prototype_mismatches += !SameRegions(all, all_prototype);
+      clock.Restart();
+      const std::vector<Region> top = SelectTopRegions(std::move(all), encoder.region_options().top_n);
+      s.select_top.push_back(clock.ElapsedMs());
+      clock.Restart();
+      const std::vector<int32_t> assigned =
+          encoder.vocabulary().Assign(features.data(), static_cast<int>(regions.size()));
+      s.assign.push_back(clock.ElapsedMs());
+      s.mismatches += !SameRegions(top, regions) || assigned.size() != regions.size();
+      if (r == 0) s.descriptors.push_back(std::move(whole));
+    }
+  }
+  return s;
+}
+
+std::vector<double> MeasureForward(FeatureNetwork& net, const std::vector<std::string>& images) {
+  std::vector<double> out;
+  net.Forward(net.Preprocess(ReadImage(images[0])));
+  for (const auto& path : images) {
+    const cv::Mat input = net.Preprocess(ReadImage(path));
+    const Stopwatch clock;
+    net.Forward(input);
+    out.push_back(clock.ElapsedMs());
+  }
+  return out;
+}
+
+IndexPairs ScorePairs(size_t count, size_t max_pairs) {
+  IndexPairs pairs;
+  for (size_t i = 0; i < count && pairs.size() < max_pairs; ++i)
+    for (size_t j = i + 1; j < count && pairs.size() < max_pairs; ++j) pairs.emplace_back(i, j);
+  VPR_CHECK(!pairs.empty(), "bench: Score needs at least two descriptors (use --frames 2 or more)");
+  return pairs;
+}
+
+ScoreTiming MeasureScore(const std::vector<VladDescriptor>& d, const IndexPairs& pairs, ScoreFunction score) {
+  volatile float sink = 0.f;
+  ScoreTiming t;
+  t.samples.reserve(pairs.size());
+  for (const auto& [i, j] : pairs) {
+    const Stopwatch clock;
+    const float v = score(d[i], d[j]);
+    t.samples.push_back(clock.ElapsedMs());
+    sink = sink + v;
+  }
+  const Stopwatch batch;
+  for (const auto& [i, j] : pairs) sink = sink + score(d[i], d[j]);
+  t.batched_us = batch.ElapsedMs() * 1e3 / static_cast<double>(pairs.size());
+  return t;
+}
+
+std::pair<double, double> ScoreAgreement(const std::vector<VladDescriptor>& d, const IndexPairs& pairs) {
+  double shared = 0.0, max_diff = 0.0;
+  for (const auto& [i, j] : pairs) {
+    for (WordId w : d[i].words) shared += std::binary_search(d[j].words.begin(), d[j].words.end(), w);
+    max_diff = std::max(max_diff, static_cast<double>(std::fabs(Score(d[i], d[j]) - ScorePrototype(d[i], d[j]))));
+  }
+  return {shared / static_cast<double>(pairs.size()), max_diff};
+}
+
+double EncodeThroughput(const ModelSpec& spec, const std::string& blob, const std::vector<std::string>& images,
+                        const PlaceEncoder& encoder, int workers, int opencv_threads) {
+  cv::setNumThreads(opencv_threads);
+  TraverseOptions options;
+  options.threads = workers;
+  options.show_progress = false;
+  const Stopwatch clock;
+  const auto descriptors = EncodeImages(spec, blob, images, encoder, options);
+  return static_cast<double>(descriptors.size()) / (clock.ElapsedMs() / 1e3);
+}
+
+}  // namespace vpr::bench

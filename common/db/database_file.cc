@@ -1,0 +1,131 @@
+#include "db/database_file.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "io/byte_io.h"
+#include "util/check.h"
+
+namespace vpr {
+
+namespace {
+
+constexpr char kMagic[8] = {'V', 'P', 'R', 'R', 'E', 'F', 'D', 'B'};
+constexpr uint32_t kVersion = 1;
+constexpr size_t kMaxVocabularyId = 4096;
+// magic, version, file size: readable before the checksum is, so a wrong file or version is named
+// as such instead of as corruption.
+constexpr size_t kPreambleBytes = sizeof kMagic + 4 + 8;
+constexpr size_t kFileSizeOffset = sizeof kMagic + 4;
+// Smallest record: id, source length, frame, stamp, metadata length, word count.
+constexpr size_t kMinRecordBytes = 8 + 4 + 8 + 8 + 4 + 4;
+
+void PatchU64(std::vector<uint8_t>& bytes, size_t offset, uint64_t v) {
+  for (int i = 0; i < 8; ++i) bytes[offset + i] = static_cast<uint8_t>(v >> (8 * i));
+}
+
+}  // namespace
+
+void WriteDatabase(const std::string& path, const ReferenceDatabase& database) {
+  ByteWriter w;
+  w.Bytes(kMagic, sizeof kMagic);
+  w.U32(kVersion);
+  w.U64(0);  // file size, patched below
+  w.String(database.vocabulary_id());
+  w.U32(static_cast<uint32_t>(database.V()));
+  w.U32(static_cast<uint32_t>(database.K()));
+  const size_t next_id_offset = w.bytes().size();
+  w.U64(0);  // next_id and count come from the same view as the records, patched below
+  w.U64(0);
+  uint64_t count = 0;
+  const ReferenceId next_id = database.VisitAll([&](const ReferenceInfo& info, const VladDescriptor& d) {
+    w.U64(info.id);
+    w.String(info.source);
+    w.U64(static_cast<uint64_t>(info.frame));
+    w.U64(static_cast<uint64_t>(info.stamp_ns));
+    w.String(info.metadata);
+    w.U32(static_cast<uint32_t>(d.words.size()));
+    for (WordId u : d.words) w.I32(u);
+    w.Floats(d.values.data(), d.values.size());
+    ++count;
+  });
+  PatchU64(w.bytes(), next_id_offset, next_id);
+  PatchU64(w.bytes(), next_id_offset + 8, count);
+  PatchU64(w.bytes(), kFileSizeOffset, w.bytes().size() + 4);
+  w.U32(Crc32(w.bytes().data(), w.bytes().size()));
+  WriteFileAtomically(path, w.bytes());
+}
+
+std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
+                                                int threads) {
+  const std::vector<uint8_t> bytes = ReadFileBytes(path);
+  const std::string what = "reference database snapshot '" + path + "'";
+  VPR_CHECK(!bytes.empty(), what, ": empty file");
+  VPR_CHECK(std::memcmp(bytes.data(), kMagic, std::min(bytes.size(), sizeof kMagic)) == 0, what,
+            ": not a vpr reference database snapshot (bad magic)");
+  VPR_CHECK(bytes.size() >= kPreambleBytes, what, ": truncated (", bytes.size(), " bytes, the header alone is ",
+            kPreambleBytes, ")");
+  ByteReader preamble(bytes.data() + sizeof kMagic, kPreambleBytes - sizeof kMagic, what);
+  const uint32_t version = preamble.U32();
+  VPR_CHECK(version == kVersion, what, ": format version ", version, " is not supported (this build reads version ",
+            kVersion, ")");
+  const uint64_t declared = preamble.U64();
+  VPR_CHECK(bytes.size() >= declared, what, ": truncated: ", bytes.size(), " bytes of the ", declared,
+            " its header declares (interrupted copy?)");
+  VPR_CHECK(bytes.size() == declared, what, ": ", bytes.size(), " bytes but its header declares ", declared,
+            " (trailing data or a corrupt header)");
+  VPR_CHECK(declared >= kPreambleBytes + 4, what, ": corrupt header (declares ", declared, " bytes)");
+  const uint32_t stored_crc = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
+  VPR_CHECK(Crc32(bytes.data(), bytes.size() - 4) == stored_crc, what, ": checksum mismatch; the file is corrupt");
+
+  ByteReader r(bytes.data() + kPreambleBytes, bytes.size() - kPreambleBytes - 4, what);
+  DatabaseOptions options;
+  options.vocabulary_id = r.String(kMaxVocabularyId);
+  VPR_CHECK(expected_vocabulary_id.empty() || options.vocabulary_id == expected_vocabulary_id, what,
+            ": made with vocabulary '", options.vocabulary_id, "', but the vocabulary in use is '",
+            expected_vocabulary_id, "'; rebuild the database with this vocabulary or load the matching one");
+  options.V = static_cast<int>(r.U32());
+  options.K = static_cast<int>(r.U32());
+  options.threads = threads;
+  VPR_CHECK(options.V > 0 && options.K > 0 && options.V <= (1 << 16) && options.K <= (1 << 16), what,
+            ": implausible shape V=", options.V, " K=", options.K, " (corrupt file?)");
+  const uint64_t next_id = r.U64();
+  const uint64_t count = r.U64();
+  VPR_CHECK(count <= r.remaining() / kMinRecordBytes, what, ": count ", count, " exceeds what ", r.remaining(),
+            " bytes can hold (corrupt file?)");
+
+  std::unique_ptr<ReferenceDatabase> database = CreateDatabase(options);
+  for (uint64_t i = 0; i < count; ++i) {
+    ReferenceInfo info;
+    info.id = r.U64();
+    info.source = r.String(kMaxSourceLength);
+    info.frame = static_cast<int64_t>(r.U64());
+    info.stamp_ns = static_cast<int64_t>(r.U64());
+    info.metadata = r.String(kMaxMetadataLength);
+    VladDescriptor d;
+    d.V = options.V;
+    d.K = options.K;
+    const uint32_t n_words = r.U32();
+    VPR_CHECK(n_words <= static_cast<uint32_t>(options.V), what, ": reference ", info.id, " claims ", n_words,
+              " words of V=", options.V);
+    d.words.resize(n_words);
+    for (WordId& u : d.words) u = r.I32();
+    const size_t n_values = static_cast<size_t>(n_words) * options.K;
+    VPR_CHECK(n_values <= r.remaining() / 4, what, ": truncated in reference ", info.id, " (", n_values,
+              " values, ", r.remaining(), " bytes left)");
+    d.values.resize(n_values);
+    r.Floats(d.values.data(), n_values);
+    try {
+      database->Restore(info, d);
+    } catch (const Error& e) {
+      Fail(what, ": record ", i, " (reference ", info.id, "): ", e.what());
+    }
+  }
+  VPR_CHECK(r.remaining() == 0, what, ": ", r.remaining(), " unexpected bytes after the last reference");
+  VPR_CHECK(next_id >= database->next_id(), what, ": next_id ", next_id, " is not above every stored id (",
+            database->next_id() - 1, ") (corrupt file?)");
+  database->RaiseNextId(next_id);
+  return database;
+}
+
+}  // namespace vpr

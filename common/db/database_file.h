@@ -1,0 +1,24 @@
+// Snapshot file of a reference database (format in docs/formats.md, "Reference database
+// snapshot"): what a matcher writes to survive a restart and reads back at start-up.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "db/reference_database.h"
+
+namespace vpr {
+
+// Writes every reference and next_id as one point-in-time view (ReferenceDatabase::VisitAll), to
+// `path`.tmp then renamed over `path`, so a crash never leaves half a snapshot. Concurrent searches
+// go on meanwhile; adds and removals wait while the references are copied out.
+void WriteDatabase(const std::string& path, const ReferenceDatabase& database);
+
+// Reads a snapshot into a new database (CreateDatabase) searching with `threads` (0 = all cores).
+// Throws vpr::Error naming the file when it is missing, truncated, corrupt (checksum), of another
+// format version, holds invalid descriptors, or was made with a vocabulary other than
+// `expected_vocabulary_id` (both ids named; empty accepts any).
+std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
+                                                int threads);
+
+}  // namespace vpr

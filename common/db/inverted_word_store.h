@@ -1,0 +1,88 @@
+// The reference database as an inverted file over visual words: for each word, one contiguous
+// block of the residual rows of the references holding it (db/word_block.h). A Region-VLAD
+// descriptor fills ~22 of 128 words, so a query touches ~22/128 of the rows a dense V x K store
+// would, and its score against every reference is still the exact dense V x K dot product the paper
+// ranks places by: words absent from either side contribute zero.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "db/reference_database.h"
+#include "db/source_table.h"
+#include "db/word_block.h"
+#include "db/writer_priority_mutex.h"
+
+namespace vpr {
+
+// Search: each query word u scores every row of block u (one pass, split over threads when the
+// work is large), the row scores are summed per reference in ascending word order, and the top k
+// eligible references are selected. Removal marks the slot dead (a tombstone: its rows are still
+// scanned but never returned) and compacts all blocks once a quarter of the slots are dead, keeping
+// row order, so a compacted store holds exactly the layout of a fresh one built from the survivors.
+//
+// Thread-safety: all methods may be called concurrently; searches and reads share a readers-writer
+// lock, Add/Restore/Remove take it exclusively (validation runs before locking) and, once waiting,
+// go ahead of searches that arrive after them (db/writer_priority_mutex.h).
+class InvertedWordStore final : public ReferenceDatabase {
+ public:
+  explicit InvertedWordStore(const DatabaseOptions& options);
+
+  const std::string& vocabulary_id() const override { return options_.vocabulary_id; }
+  int V() const override { return options_.V; }
+  int K() const override { return options_.K; }
+
+  ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) override;
+  std::vector<Match> Search(const VladDescriptor& query, const SearchParams& params) const override;
+  bool Remove(ReferenceId id) override;
+  size_t RemoveSource(const std::string& source) override;
+
+  size_t size() const override;
+  bool GetInfo(ReferenceId id, ReferenceInfo* info) const override;
+  bool GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const override;
+  std::vector<ReferenceId> Ids() const override;
+  ReferenceId next_id() const override;
+  void Restore(const ReferenceInfo& info, const VladDescriptor& descriptor) override;
+  void RaiseNextId(ReferenceId id) override;
+  ReferenceId VisitAll(const Visitor& visit) const override;
+
+  // Bytes held for descriptors and bookkeeping (allocated capacity, strings included).
+  size_t memory_bytes() const;
+  // Removed references whose rows still wait for compaction.
+  size_t dead_slots() const;
+
+ private:
+  struct Slot {
+    ReferenceInfo info;
+    std::vector<WordId> words;
+  };
+
+  // Throws naming `what` ("add", "query", ...) unless the descriptor fits this store.
+  void CheckDescriptor(const VladDescriptor& descriptor, const char* what) const;
+  static void CheckInfo(const ReferenceInfo& info);
+  // Stores a validated entry under its info.id (exclusive lock held): all-or-nothing.
+  void Insert(ReferenceInfo info, const VladDescriptor& descriptor);
+  void MarkDead(SlotIndex slot);
+  void CompactIfNeeded();
+  VladDescriptor DescriptorOf(SlotIndex slot) const;
+  // Dense dot product of the query with every slot (dead ones too), indexed by slot.
+  std::vector<float> ScoreAllSlots(const VladDescriptor& query) const;
+
+  const DatabaseOptions options_;
+  const int threads_;  // resolved: >= 1
+
+  mutable WriterPriorityMutex mutex_;
+  std::vector<WordBlock> blocks_;            // V blocks, indexed by word
+  std::vector<Slot> slots_;                  // insertion order; renumbered by compaction
+  std::vector<SourceIndex> slot_source_;     // per slot; kDeadSource for a tombstone (hot in search)
+  std::unordered_map<ReferenceId, SlotIndex> slot_of_id_;  // live references only
+  SourceTable sources_;
+  size_t dead_ = 0;
+  ReferenceId next_id_ = 1;
+
+  static constexpr SourceIndex kDeadSource = -1;
+};
+
+}  // namespace vpr

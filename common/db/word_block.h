@@ -1,0 +1,54 @@
+// One visual word's slice of the reference database: the K-float residual rows of every reference
+// that holds the word, stored contiguously so a query word is scored by one pass over one block.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace vpr {
+
+// Dense index of a reference inside a store (its position in insertion order, renumbered by
+// compaction); distinct from the ReferenceId users see.
+using SlotIndex = uint32_t;
+constexpr SlotIndex kDeadSlot = UINT32_MAX;
+
+// Layout: row r is values[r*K, (r+1)*K), owned by slot_of_row[r]; rows in strictly ascending slot
+// order (appends come in slot order and compaction keeps it), which makes FindRow a binary search.
+// Thread-safety: none of its own; the owning store's lock makes const calls concurrent-safe.
+class WordBlock {
+ public:
+  explicit WordBlock(int K) : K_(K) {}
+
+  size_t rows() const { return slot_of_row_.size(); }
+  SlotIndex slot(size_t row) const { return slot_of_row_[row]; }
+  const float* row(size_t r) const { return values_.data() + r * static_cast<size_t>(K_); }
+
+  // Makes room for one more row, growing geometrically; the only step of an append that can throw,
+  // so a store can reserve every block before changing any.
+  void ReserveOneMore();
+  // Appends a row; requires ReserveOneMore() first and `slot` above every slot already here.
+  void Append(SlotIndex slot, const float* values);
+  // Row of `slot`, or rows() when the slot has no row here.
+  size_t FindRow(SlotIndex slot) const;
+
+  // out[i] = <row(begin + i), query> for rows [begin, end), each in a fixed summation order that
+  // depends only on the two vectors (not on the row's position or address), so equal descriptors
+  // always score bit-identically and results do not change with threads or compaction.
+  void Dot(const float* query, size_t begin, size_t end, float* out) const;
+
+  // Drops the rows of slots mapped to kDeadSlot and renumbers the rest (`new_slot[old]`), keeping
+  // the order; frees memory when the block shrank to less than half its capacity.
+  void Compact(const std::vector<SlotIndex>& new_slot);
+
+  size_t memory_bytes() const {
+    return values_.capacity() * sizeof(float) + slot_of_row_.capacity() * sizeof(SlotIndex);
+  }
+
+ private:
+  int K_;
+  std::vector<float> values_;
+  std::vector<SlotIndex> slot_of_row_;
+};
+
+}  // namespace vpr

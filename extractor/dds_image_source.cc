@@ -1,0 +1,140 @@
+#include "extractor/dds_image_source.h"
+
+#include <algorithm>
+#include <exception>
+
+#include "CompressedImagePubSubTypes.h"
+#include "ImagePubSubTypes.h"
+#include "dds/qos.h"
+#include "dds/topics.h"
+#include "extractor/log.h"
+
+namespace vpr::extractor {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+int64_t StampNs(const std_msgs::msg::Header& header) {
+  return static_cast<int64_t>(header.stamp().sec()) * 1000000000 + header.stamp().nanosec();
+}
+
+// The part both listeners share: matching and loss reports. Never lets an exception escape into
+// the middleware's thread.
+class ListenerBase : public fdds::DataReaderListener {
+ public:
+  ListenerBase(std::string camera, std::string topic, std::atomic<int>& matched, SourceCounters& counters)
+      : camera_(std::move(camera)), topic_(std::move(topic)), matched_(matched), counters_(counters) {}
+
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    matched_ = status.current_count;
+    Log("dds camera '", camera_, "': ", status.current_count_change > 0 ? "matched a publisher" : "publisher left",
+        " on ", topic_, " (", status.current_count, " matched)");
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
+    counters_.lost += static_cast<uint64_t>(std::max(0, status.total_count_change));
+  }
+  void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
+    Log("dds camera '", camera_, "': a publisher on ", topic_, " has incompatible QoS (policy id ",
+        s.last_policy_id, "); its images are not received");
+  }
+
+ protected:
+  const std::string camera_, topic_;
+  std::atomic<int>& matched_;
+  SourceCounters& counters_;
+};
+
+}  // namespace
+
+class DdsImageSource::RawListener : public ListenerBase {
+ public:
+  RawListener(DdsImageSource& owner, const std::string& topic)
+      : ListenerBase(owner.camera_, topic, owner.matched_raw_, owner.stats_.at(owner.source_)), owner_(owner) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    try {
+      fdds::SampleInfo info;
+      for (;;) {
+        sensor_msgs::msg::Image image;
+        if (reader->take_next_sample(&image, &info) != ReturnCode_t::RETCODE_OK) break;
+        if (!info.valid_data) continue;
+        const int64_t stamp = StampNs(image.header());
+        Frame f;
+        f.payload = std::move(image);
+        owner_.Deliver(std::move(f), stamp);
+      }
+    } catch (const std::exception& e) {
+      Log("dds camera '", camera_, "': error reading ", topic_, ": ", e.what());
+    }
+  }
+
+ private:
+  DdsImageSource& owner_;
+};
+
+class DdsImageSource::CompressedListener : public ListenerBase {
+ public:
+  CompressedListener(DdsImageSource& owner, const std::string& topic)
+      : ListenerBase(owner.camera_, topic, owner.matched_compressed_, owner.stats_.at(owner.source_)),
+        owner_(owner) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    try {
+      fdds::SampleInfo info;
+      for (;;) {
+        sensor_msgs::msg::CompressedImage image;
+        if (reader->take_next_sample(&image, &info) != ReturnCode_t::RETCODE_OK) break;
+        if (!info.valid_data) continue;
+        const int64_t stamp = StampNs(image.header());
+        Frame f;
+        f.payload = std::move(image);
+        owner_.Deliver(std::move(f), stamp);
+      }
+    } catch (const std::exception& e) {
+      Log("dds camera '", camera_, "': error reading ", topic_, ": ", e.what());
+    }
+  }
+
+ private:
+  DdsImageSource& owner_;
+};
+
+DdsImageSource::DdsImageSource(dds::Participant& participant, const std::string& camera, int source,
+                               FrameQueue& queue, SourceStats& stats)
+    : participant_(participant), camera_(camera), source_(source), queue_(queue), stats_(stats) {}
+
+DdsImageSource::~DdsImageSource() { Stop(); }
+
+void DdsImageSource::Start() {
+  if (raw_reader_ != nullptr) return;
+  const std::string raw_topic = dds::ImageTopic(camera_), compressed_topic = dds::CompressedImageTopic(camera_);
+  raw_listener_ = std::make_unique<RawListener>(*this, raw_topic);
+  compressed_listener_ = std::make_unique<CompressedListener>(*this, compressed_topic);
+  fdds::Topic* raw = participant_.GetTopic(raw_topic, fdds::TypeSupport(new sensor_msgs::msg::ImagePubSubType()));
+  fdds::Topic* compressed = participant_.GetTopic(
+      compressed_topic, fdds::TypeSupport(new sensor_msgs::msg::CompressedImagePubSubType()));
+  raw_reader_ = participant_.CreateReader(raw, dds::ImageReaderQos(), raw_listener_.get());
+  compressed_reader_ = participant_.CreateReader(compressed, dds::ImageReaderQos(), compressed_listener_.get());
+  Log("dds camera '", camera_, "': subscribed to ", raw_topic, " and ", compressed_topic);
+}
+
+void DdsImageSource::Stop() {
+  // Listener first, so no new callback starts; the middleware removes the reader under its lock.
+  for (auto** reader : {&raw_reader_, &compressed_reader_}) {
+    if (*reader == nullptr) continue;
+    (*reader)->set_listener(nullptr);
+    const_cast<fdds::Subscriber*>((*reader)->get_subscriber())->delete_datareader(*reader);  // const getter
+    *reader = nullptr;
+  }
+}
+
+void DdsImageSource::Deliver(Frame&& frame, int64_t stamp_ns) {
+  SourceCounters& c = stats_.at(source_);
+  frame.source = source_;
+  frame.frame = NextFrame();
+  frame.stamp_ns = stamp_ns;
+  c.received++;
+  if (!queue_.TryPush(std::move(frame))) c.dropped++;
+}
+
+}  // namespace vpr::extractor

@@ -1,0 +1,74 @@
+#include "extractor/extraction_pipeline.h"
+
+#include <exception>
+
+#include "extractor/log.h"
+
+namespace vpr::extractor {
+
+int ResolveWorkers(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+ExtractionPipeline::ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder,
+                                       int workers, FrameQueue& queue, SourceStats& stats,
+                                       std::vector<std::string> source_names, Sink sink)
+    : encoder_(encoder), queue_(queue), stats_(stats), names_(std::move(source_names)), sink_(std::move(sink)) {
+  const int n = ResolveWorkers(workers);
+  networks_.reserve(n);
+  for (int i = 0; i < n; ++i) networks_.emplace_back(spec, blob);
+}
+
+ExtractionPipeline::~ExtractionPipeline() {
+  queue_.Close();
+  Join();
+}
+
+void ExtractionPipeline::Start() {
+  if (!threads_.empty()) return;
+  for (auto& net : networks_) threads_.emplace_back([this, &net] { Work(net); });
+}
+
+void ExtractionPipeline::Join() {
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+}
+
+void ExtractionPipeline::Work(FeatureNetwork& network) {
+  while (std::optional<Frame> frame = queue_.Pop()) Process(network, *frame);
+}
+
+void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
+  SourceCounters& c = stats_.at(frame.source);
+  const Expected<cv::Mat> image = DecodeFrame(frame);
+  if (!image) {
+    c.failed++;
+    Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: ", image.error());
+    return;
+  }
+  VladDescriptor descriptor;
+  try {
+    descriptor = encoder_.Encode(network.Compute(image.value()));
+  } catch (const std::exception& e) {  // vpr::Error or cv::Exception from the network
+    c.failed++;
+    Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: encoding failed: ", e.what());
+    return;
+  }
+  c.encoded++;
+  std::string error;
+  bool published = false;
+  try {
+    published = sink_(frame, descriptor, &error);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (published) {
+    c.published++;
+  } else {
+    c.failed++;
+    Log("source ", names_[frame.source], " frame ", frame.frame, ": not published: ", error);
+  }
+}
+
+}  // namespace vpr::extractor

@@ -1,0 +1,53 @@
+// The extractor's worker pool: decode -> forward pass -> regions and VLAD, one frame per worker at a
+// time, so that while one worker runs the network another does regions/VLAD of the previous frame
+// and a single stream keeps every core busy. Each worker owns its FeatureNetwork (not thread-safe);
+// the PlaceEncoder is shared (immutable). Workers finish frames in any order: descriptors of one
+// source may leave out of order (each carries its frame number).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cnn/feature_network.h"
+#include "cnn/model_spec.h"
+#include "extractor/frame_source.h"
+#include "pipeline/place_encoder.h"
+
+namespace vpr::extractor {
+
+class ExtractionPipeline {
+ public:
+  // Called on a worker thread for each encoded frame; returns false (with `error` set) when the
+  // descriptor could not be published. Must be thread-safe.
+  using Sink = std::function<bool(const Frame& frame, const VladDescriptor& descriptor, std::string* error)>;
+
+  // Loads `workers` copies of the network now, on this thread, so a bad model fails before any
+  // frame is read. workers = 0: one per core.
+  ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder, int workers,
+                     FrameQueue& queue, SourceStats& stats, std::vector<std::string> source_names, Sink sink);
+  ~ExtractionPipeline();
+
+  void Start();
+  // Returns once the queue is closed and drained and every worker has finished its last frame.
+  void Join();
+  int workers() const { return static_cast<int>(networks_.size()); }
+
+ private:
+  void Work(FeatureNetwork& network);
+  void Process(FeatureNetwork& network, const Frame& frame);
+
+  std::vector<FeatureNetwork> networks_;
+  const PlaceEncoder& encoder_;
+  FrameQueue& queue_;
+  SourceStats& stats_;
+  std::vector<std::string> names_;
+  Sink sink_;
+  std::vector<std::thread> threads_;
+};
+
+// Number of workers `requested` gives (0 = hardware concurrency, at least 1).
+int ResolveWorkers(int requested);
+
+}  // namespace vpr::extractor

@@ -1,0 +1,126 @@
+#include "extractor/extractor_options.h"
+
+#include <filesystem>
+#include <map>
+
+#include "util/check.h"
+
+namespace vpr::extractor {
+
+std::string ToString(InputKind kind) {
+  switch (kind) {
+    case InputKind::kImageFolder: return "folder";
+    case InputKind::kVideoFile: return "video";
+    case InputKind::kCameraDevice: return "camera device";
+    case InputKind::kDdsCamera: return "dds camera";
+  }
+  return "?";
+}
+
+std::string ToString(Role role) { return role == Role::kQuery ? "query" : "reference"; }
+
+Role ParseRole(const std::string& name) {
+  if (name == "reference") return Role::kReference;
+  if (name == "query") return Role::kQuery;
+  Fail("--role must be 'reference' or 'query', got '", name, "'");
+}
+
+std::string InputOptions::DefaultSourceId() const {
+  switch (kind) {
+    case InputKind::kImageFolder: {
+      std::filesystem::path p(location);
+      if (p.filename().empty()) p = p.parent_path();  // "dir/" -> "dir"
+      return p.filename().string();
+    }
+    case InputKind::kVideoFile: return std::filesystem::path(location).stem().string();
+    case InputKind::kCameraDevice: return "camera" + location;
+    case InputKind::kDdsCamera: return location;
+  }
+  return location;
+}
+
+std::string InputOptions::Label() const { return SourceId() + " (" + ToString(kind) + ", " + ToString(role) + ")"; }
+
+bool ExtractorOptions::HasQueries() const {
+  for (const auto& in : inputs)
+    if (in.role == Role::kQuery) return true;
+  return false;
+}
+
+bool ExtractorOptions::HasLiveInputs() const {
+  for (const auto& in : inputs)
+    if (in.live()) return true;
+  return false;
+}
+
+void ExtractorOptions::Check() const {
+  VPR_CHECK(!vocab.empty(), "--vocab FILE is required (train one with `vpr vocab train`)");
+  VPR_CHECK(!inputs.empty(), "no input: give --images DIR, --video FILE, --camera-device N or --dds-camera NAME");
+  vlad.Check();
+  dds.Check();
+  VPR_CHECK(workers >= 0, "--workers must be >= 0 (0 = number of cores), got ", workers);
+  VPR_CHECK(queue >= 1, "--queue must be >= 1, got ", queue);
+  VPR_CHECK(top_k >= 0, "--top-k must be >= 0 (0 = matcher default), got ", top_k);
+  VPR_CHECK(wait_matcher_ms >= 0, "--wait-matcher-ms must be >= 0, got ", wait_matcher_ms);
+  VPR_CHECK(finish_timeout_ms >= 0, "--finish-timeout-ms must be >= 0, got ", finish_timeout_ms);
+  VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);
+  std::map<std::string, std::string> seen;
+  for (const auto& in : inputs) {
+    VPR_CHECK(!in.location.empty(), "--", ToString(in.kind), " input with an empty argument");
+    const std::string id = in.SourceId();
+    VPR_CHECK(!id.empty(), "input '", in.location, "' has an empty source id; give --source ID after it");
+    VPR_CHECK(!seen.count(id), "inputs '", seen[id], "' and '", in.location, "' both have source id '", id,
+              "'; give one of them --source ID");
+    seen[id] = in.location;
+    if (in.kind == InputKind::kCameraDevice) {
+      VPR_CHECK(in.location.find_first_not_of("0123456789") == std::string::npos,
+                "--camera-device takes a device number (0 for /dev/video0), got '", in.location, "'");
+    }
+  }
+  VPR_CHECK(!exit_when_done || !HasLiveInputs(),
+            "--exit-when-done needs every input to be --images or --video (a live camera never ends)");
+  VPR_CHECK(answers_csv.empty() || HasQueries(), "--answers-csv needs at least one input with --role query");
+}
+
+std::vector<InputOptions> ParseInputFlags(int argc, char** argv, int first, const std::set<std::string>& boolean) {
+  static const std::map<std::string, InputKind> kInputFlags = {{"images", InputKind::kImageFolder},
+                                                               {"video", InputKind::kVideoFile},
+                                                               {"camera-device", InputKind::kCameraDevice},
+                                                               {"dds-camera", InputKind::kDdsCamera}};
+  std::vector<InputOptions> inputs;
+  std::map<size_t, std::set<std::string>> given;  // input index -> modifiers already given
+  for (int i = first; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0 || arg == "--") continue;
+    const auto eq = arg.find('=');
+    const std::string name = arg.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
+    if (boolean.count(name) && eq == std::string::npos) continue;
+    std::string value;
+    if (eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+    } else {
+      VPR_CHECK(i + 1 < argc, "flag --", name, " needs a value");
+      value = argv[++i];
+    }
+    const auto kind = kInputFlags.find(name);
+    if (kind != kInputFlags.end()) {
+      InputOptions in;
+      in.kind = kind->second;
+      in.location = value;
+      inputs.push_back(in);
+    } else if (name == "source" || name == "role") {
+      VPR_CHECK(!inputs.empty(), "--", name, " ", value,
+                " comes before any input; put it after the --images/--video/--camera-device/--dds-camera it tags");
+      VPR_CHECK(given[inputs.size() - 1].insert(name).second, "--", name, " given twice for input '",
+                inputs.back().location, "'");
+      if (name == "source") {
+        inputs.back().source = value;
+      } else {
+        inputs.back().role = ParseRole(value);
+      }
+    }
+  }
+  return inputs;
+}
+
+}  // namespace vpr::extractor

@@ -1,0 +1,69 @@
+// Everything vpr-extractor is told on its command line, with the defaults in one place.
+#pragma once
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "dds/participant.h"
+#include "vlad/vlad_encoder.h"
+
+namespace vpr::extractor {
+
+enum class InputKind {
+  kImageFolder,   // --images DIR: every image file, in file-name order
+  kVideoFile,     // --video FILE: every frame, through cv::VideoCapture
+  kCameraDevice,  // --camera-device N: a local camera through cv::VideoCapture (live)
+  kDdsCamera,     // --dds-camera NAME: ROS 2 images on rt/NAME/image_raw[/compressed] (live)
+};
+
+enum class Role { kReference, kQuery };
+
+struct InputOptions {
+  InputKind kind = InputKind::kImageFolder;
+  std::string location;  // folder, video file, device number, or camera name
+  std::string source;    // source id on the wire; empty = DefaultSourceId()
+  Role role = Role::kReference;
+
+  // Live inputs cannot wait for the pipeline, so their frames may be dropped (and are counted).
+  bool live() const { return kind == InputKind::kCameraDevice || kind == InputKind::kDdsCamera; }
+  // Folder name, video file stem, "camera<N>", or the DDS camera name.
+  std::string DefaultSourceId() const;
+  std::string SourceId() const { return source.empty() ? DefaultSourceId() : source; }
+  // "day_left (folder, reference)", for logs and the summary.
+  std::string Label() const;
+};
+
+std::string ToString(InputKind kind);
+std::string ToString(Role role);
+Role ParseRole(const std::string& name);  // "reference" | "query"; throws otherwise
+
+struct ExtractorOptions {
+  std::string vocab;          // vocabulary file (required); the model, blob, N and q come from it
+  std::string model;          // model spec name or path; empty = the model the vocabulary records
+  VladOptions vlad;           // --norm global|intra, --power
+  std::vector<InputOptions> inputs;
+  dds::DdsOptions dds;        // --domain, --dds-profiles, --dds-profile
+  int workers = 0;            // pipeline workers, one network each; 0 = number of cores
+  int queue = 16;             // frames waiting between the inputs and the workers, at most
+  int top_k = 0;              // queries: matches asked for; 0 = the matcher's default
+  std::vector<std::string> include_sources;  // queries: match only these reference sources (empty = all)
+  std::vector<std::string> exclude_sources;  // queries: never match these sources
+  std::string answers_csv;    // wait for the answers to this run's queries and write them here
+  int wait_matcher_ms = 10000;  // before folder/video input: wait this long for a subscriber; fail if none
+  int finish_timeout_ms = 30000;  // at the end: wait this long for acknowledgements and answers
+  int stats_interval_ms = 10000;  // period of the counters log line; 0 = only the final summary
+  bool exit_when_done = false;    // exit once every folder/video frame is acknowledged (and answered)
+
+  // Throws vpr::Error naming the flag that is wrong.
+  void Check() const;
+  bool HasQueries() const;
+  bool HasLiveInputs() const;
+};
+
+// The input flags, in command-line order: each --images/--video/--camera-device/--dds-camera starts
+// an input; --source ID and --role R apply to the input named just before them. `boolean` names the
+// flags that take no value (so their neighbours are not mistaken for values).
+std::vector<InputOptions> ParseInputFlags(int argc, char** argv, int first, const std::set<std::string>& boolean);
+
+}  // namespace vpr::extractor

@@ -1,0 +1,28 @@
+// Wire adapter for camera input: a ROS 2 sensor_msgs Image or CompressedImage to the 8-bit BGR
+// cv::Mat the network takes. Malformed samples are normal on a live topic, so they come back as
+// an error value (counted and logged by the caller), never as an exception.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "CompressedImage.h"
+#include "Image.h"
+#include "extractor/expected.h"
+
+namespace vpr::extractor {
+
+// Raw encodings accepted (ROS 2 names): bgr8, rgb8, mono8, bgra8, rgba8, and mono16 (scaled to 8
+// bits by 255/65535, honouring is_bigendian). Rejected with the reason: zero width or height, an
+// unknown encoding, step < width * bytes per pixel, data shorter than step * height. Rows may be
+// padded (step > width * bytes per pixel); the padding is skipped. The result owns its pixels.
+Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image);
+
+// JPEG, PNG or anything else cv::imdecode reads (the format string is only used in messages).
+// Rejected: empty data, data that does not decode.
+Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::CompressedImage& image);
+
+// Bytes per pixel of a raw encoding; 0 when the encoding is not supported.
+int BytesPerPixel(const std::string& encoding);
+
+}  // namespace vpr::extractor

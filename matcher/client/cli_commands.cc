@@ -1,0 +1,237 @@
+// `vpr enrol | query | status | save`: the DDS subcommands of the vpr command line, talking to a
+// running vpr-matcher through MatcherClient (common/cli declares them; this file is compiled into
+// the vpr binary by matcher/CMakeLists.txt, so common/ stays free of DDS).
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/cli_support.h"
+#include "cli/commands.h"
+#include "io/descriptor_file.h"
+#include "io/image_folder.h"
+#include "matcher_client.h"
+#include "util/check.h"
+
+namespace vpr::cli {
+
+namespace {
+
+const char* kDdsFlagsHelp =
+    "  --domain N          DDS domain id of the matcher (default 0)\n"
+    "  --dds-profiles FILE Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)\n"
+    "  --dds-profile NAME  participant profile (default loopback)\n"
+    "  --timeout-ms MS     how long to wait for the matcher, per request (default 5000)\n";
+const std::set<std::string> kDdsFlags = {"help", "domain", "dds-profiles", "dds-profile", "timeout-ms"};
+
+std::set<std::string> With(std::set<std::string> a, const std::set<std::string>& b) {
+  a.insert(b.begin(), b.end());
+  return a;
+}
+
+client::Millis TimeoutFromFlags(const Flags& flags) {
+  const int ms = flags.Int("timeout-ms", 5000);
+  VPR_CHECK(ms > 0, "--timeout-ms must be positive, got ", ms);
+  return client::Millis(ms);
+}
+
+// A connected client: throws the no-matcher error when none is discovered within the timeout.
+std::unique_ptr<client::MatcherClient> Connect(const Flags& flags, const std::string& vocabulary_id) {
+  client::ClientOptions o;
+  o.dds.domain = flags.Int("domain", o.dds.domain);
+  o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
+  o.dds.profile = flags.String("dds-profile", o.dds.profile);
+  o.vocabulary_id = vocabulary_id;
+  o.name = "vpr-cli";
+  auto c = std::make_unique<client::MatcherClient>(o);
+  const client::Millis timeout = TimeoutFromFlags(flags);
+  if (!c->WaitForMatcher(timeout)) throw Error(client::NoMatcherMessage(o.dds, timeout));
+  return c;
+}
+
+// Descriptors to send, from a descriptor file (vpr encode) or encoded here from images.
+struct Inputs {
+  std::string vocabulary_id;
+  std::vector<std::string> names;
+  std::vector<VladDescriptor> descriptors;
+  std::string origin;  // folder or file name: the default source
+};
+
+Inputs LoadInputs(const Flags& flags, bool allow_single_image) {
+  Inputs in;
+  const int given = flags.Has("descriptors") + flags.Has("images") + (allow_single_image && flags.Has("image"));
+  VPR_CHECK(given == 1, "give exactly one of --descriptors FILE, --images DIR", allow_single_image ? ", --image FILE" : "");
+  if (flags.Has("descriptors")) {
+    const std::string path = flags.Required("descriptors");
+    DescriptorSet set = ReadDescriptorSet(path);
+    in.vocabulary_id = set.vocabulary_id;
+    in.names = std::move(set.names);
+    in.descriptors = std::move(set.descriptors);
+    in.origin = std::filesystem::path(path).stem().string();
+    return in;
+  }
+  const LoadedVocabulary lv = LoadVocabularyAndModel(flags);
+  std::vector<std::string> images;
+  if (flags.Has("images")) {
+    images = ListImages(flags.Required("images"));
+    in.origin = std::filesystem::path(flags.Required("images")).lexically_normal().filename().string();
+    if (in.origin.empty()) in.origin = std::filesystem::path(flags.Required("images")).parent_path().filename().string();
+  } else {
+    images = {flags.Required("image")};
+    in.origin = "image";
+  }
+  const VocabularyInfo& info = lv.vocabulary.info();
+  const PlaceEncoder encoder(lv.vocabulary, {info.top_n, info.step}, VladOptionsFromFlags(flags));
+  in.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, "encode"));
+  in.vocabulary_id = lv.vocabulary.id();
+  for (const auto& p : images) in.names.push_back(BaseName(p));
+  return in;
+}
+
+const std::set<std::string> kInputFlags = {"descriptors", "images", "vocab", "model", "norm", "power", "threads"};
+
+}  // namespace
+
+int RunEnrol(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("usage: vpr enrol (--descriptors FILE | --images DIR --vocab FILE) [--source NAME] [flags]\n"
+                "  Enrols every descriptor as a reference of a running vpr-matcher (frame = position in the\n"
+                "  file or folder, metadata = image name).\n"
+                "  --descriptors FILE  descriptor file made by vpr encode\n"
+                "  --images DIR        image folder, encoded here with the encoder flags below\n"
+                "  --source NAME       source (robot/camera) of the references (default: folder or file name)\n%s%s",
+                kDdsFlagsHelp, kEncoderFlagsHelp);
+    return 0;
+  }
+  flags.AllowOnly(With(With(kDdsFlags, kInputFlags), {"source"}));
+  const Inputs in = LoadInputs(flags, false);
+  const std::string source = flags.String("source", in.origin);
+  const client::Millis timeout = TimeoutFromFlags(flags);
+  auto c = Connect(flags, in.vocabulary_id);
+  // Streamed: up to kWindow requests in flight, answers collected in order.
+  constexpr size_t kWindow = 64;
+  std::vector<uint64_t> sequence(in.descriptors.size());
+  vpr::msg::Answer last;
+  ReferenceId first_id = 0;
+  const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count();
+  for (size_t i = 0, collected = 0; collected < in.descriptors.size();) {
+    if (i < in.descriptors.size() && i - collected < kWindow) {
+      const client::ReferenceFields f{source, static_cast<int64_t>(i), now_ns, in.names[i]};
+      sequence[i] = c->SendEnrol(in.descriptors[i], f, timeout);
+      ++i;
+      continue;
+    }
+    last = c->WaitAnswer(sequence[collected], timeout);
+    try {
+      client::CheckAnswer(last, vpr::msg::ANSWER_ENROLLED);
+    } catch (const Error& e) {
+      Fail(in.names[collected], ": ", e.what());
+    }
+    if (collected == 0) first_id = last.reference_id();
+    ++collected;
+  }
+  std::printf("enrolled %zu references as source '%s' into matcher '%s' (ids %llu..%llu); database size %llu\n",
+              in.descriptors.size(), source.c_str(), last.matcher_id().c_str(),
+              static_cast<unsigned long long>(first_id), static_cast<unsigned long long>(last.reference_id()),
+              static_cast<unsigned long long>(last.database_size()));
+  return 0;
+}
+
+int RunQuery(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("usage: vpr query (--descriptors FILE | --images DIR | --image FILE) [--vocab FILE] [flags]\n"
+                "  Asks a running vpr-matcher for the best references of each query and prints them.\n"
+                "  --k K               matches printed per query (default 1)\n"
+                "  --include-source S  only references of source S (repeatable)\n"
+                "  --exclude-source S  never references of source S (repeatable)\n%s%s",
+                kDdsFlagsHelp, kEncoderFlagsHelp);
+    return 0;
+  }
+  flags.AllowOnly(With(With(kDdsFlags, kInputFlags), {"image", "k", "include-source", "exclude-source"}));
+  const Inputs in = LoadInputs(flags, true);
+  client::QueryOptions o;
+  o.k = flags.Int("k", 1);
+  VPR_CHECK(o.k >= 1, "--k must be at least 1, got ", o.k);
+  o.include_sources = flags.All("include-source");
+  o.exclude_sources = flags.All("exclude-source");
+  const client::Millis timeout = TimeoutFromFlags(flags);
+  auto c = Connect(flags, in.vocabulary_id);
+  int known = 0;
+  double total_round_trip_ms = 0;
+  for (size_t i = 0; i < in.descriptors.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    client::QueryAnswer a;
+    try {
+      a = c->Query(in.descriptors[i], o, timeout);
+    } catch (const Error& e) {
+      Fail(in.names[i], ": ", e.what());
+    }
+    const double round_trip_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    total_round_trip_ms += round_trip_ms;
+    known += a.known_place;
+    if (a.matches.empty()) {
+      std::printf("%s: no reference (database size %llu) -> new place\n", in.names[i].c_str(),
+                  static_cast<unsigned long long>(a.database_size));
+      continue;
+    }
+    for (size_t r = 0; r < a.matches.size(); ++r) {
+      const client::MatchInfo& m = a.matches[r];
+      const std::string lead = r == 0 ? in.names[i] + ": best" : "    #" + std::to_string(r + 1);
+      std::printf("%s reference %llu (source '%s' frame %lld, %s) score %.4f", lead.c_str(),
+                  static_cast<unsigned long long>(m.reference_id), m.source.c_str(), static_cast<long long>(m.frame),
+                  m.metadata.c_str(), m.score);
+      if (r == 0)
+        std::printf(" -> %s [match %.2f ms, round trip %.2f ms]", a.known_place ? "known place" : "new place",
+                    a.match_ms, round_trip_ms);
+      std::printf("\n");
+    }
+  }
+  std::printf("%zu queries: %d known places, %zu new; mean round trip %.2f ms\n", in.descriptors.size(), known,
+              in.descriptors.size() - known, in.descriptors.empty() ? 0.0 : total_round_trip_ms / in.descriptors.size());
+  return 0;
+}
+
+int RunStatus(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("usage: vpr status [flags]\n  Prints the latest status a vpr-matcher published.\n%s", kDdsFlagsHelp);
+    return 0;
+  }
+  flags.AllowOnly(kDdsFlags);
+  client::ClientOptions o;
+  o.dds.domain = flags.Int("domain", o.dds.domain);
+  o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
+  o.dds.profile = flags.String("dds-profile", o.dds.profile);
+  o.name = "vpr-cli";
+  client::MatcherClient c(o);
+  const vpr::msg::MatcherStatus s = c.LatestStatus(TimeoutFromFlags(flags));
+  std::printf("matcher: %s\nuptime_ms: %llu\nvocabulary: %s (V=%u, K=%u)\ndatabase_size: %llu\nqueries: %llu\n"
+              "enrolments: %llu\nrejected: %llu\nlatency_ms: p50 %.3f, p90 %.3f, p99 %.3f (receipt to answer)\n",
+              s.matcher_id().c_str(), static_cast<unsigned long long>(s.uptime_ms()), s.vocabulary_id().c_str(),
+              s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
+              static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
+              static_cast<unsigned long long>(s.rejected()), s.latency_p50_ms(), s.latency_p90_ms(),
+              s.latency_p99_ms());
+  return 0;
+}
+
+int RunSave(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("usage: vpr save [flags]\n  Asks a running vpr-matcher to write its database file now.\n%s",
+                kDdsFlagsHelp);
+    return 0;
+  }
+  flags.AllowOnly(kDdsFlags);
+  const client::Millis timeout = TimeoutFromFlags(flags);
+  auto c = Connect(flags, "");
+  const vpr::msg::Answer a = c->WaitAnswer(c->SendCommand("save", "", timeout), timeout);
+  client::CheckAnswer(a, vpr::msg::ANSWER_DONE);
+  std::printf("matcher '%s' saved its database (%llu references)\n", a.matcher_id().c_str(),
+              static_cast<unsigned long long>(a.database_size()));
+  return 0;
+}
+
+}  // namespace vpr::cli

@@ -1,0 +1,30 @@
+// Settings of one vpr-matcher process; main.cc binds the command line to these fields, so the
+// defaults live here only.
+#pragma once
+
+#include <string>
+
+#include "dds/participant.h"
+
+namespace vpr::matcher {
+
+struct MatcherOptions {
+  std::string vocabulary_path;      // --vocab: vocabulary file (required); fixes the vocabulary id, V and K
+  std::string database_path;        // --database: snapshot loaded at start if present, saved on "save" and exit; empty = memory only
+  dds::DdsOptions dds;              // --domain, --dds-profiles, --dds-profile (default "loopback")
+  std::string matcher_id = "vpr-matcher";  // --id: names this matcher in answers and status
+  int top_k = 10;                   // --top-k: matches per query when the query asks for 0
+  // --threshold: a query is a known place when its best score reaches this. Scores are dot products of
+  // the (globally L2-normalised) descriptors, i.e. cosine similarities in [-1, 1]; 0.1 is a permissive
+  // default: tune it on a labelled traverse (vpr eval's precision-recall curve).
+  float new_place_threshold = 0.1f;
+  int status_period_ms = 1000;      // --status-period-ms: MatcherStatus publication period
+  int threads = 2;                  // --threads: query worker threads (enrolments are serialised apart)
+  int search_threads = 1;           // --search-threads: threads one search may use (0 = all cores)
+  int latency_window = 1000;        // --latency-window: requests the status percentiles are taken over
+
+  // Throws vpr::Error naming the first bad field as its flag.
+  void Check() const;
+};
+
+}  // namespace vpr::matcher

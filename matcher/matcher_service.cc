@@ -1,0 +1,239 @@
+#include "matcher_service.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "AnswerPubSubTypes.h"
+#include "CommandPubSubTypes.h"
+#include "DescriptorPubSubTypes.h"
+#include "MatcherStatusPubSubTypes.h"
+#include "client/decode_guard.h"
+#include "db/database_file.h"
+#include "dds/qos.h"
+#include "dds/topics.h"
+#include "io/vocabulary_file.h"
+#include "status_wire.h"
+#include "util/check.h"
+
+namespace vpr::matcher {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+// Queries waiting for a worker; beyond this the dispatcher stops taking samples (see WorkQueue).
+constexpr size_t kQueryQueueCapacity = 256;
+
+std::unique_ptr<ReferenceDatabase> OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v,
+                                                std::string* origin) {
+  if (!o.database_path.empty() && std::filesystem::exists(o.database_path)) {
+    // ReadDatabase refuses (naming both ids) a snapshot of another vocabulary, and any damage.
+    std::unique_ptr<ReferenceDatabase> db = ReadDatabase(o.database_path, v.id, o.search_threads);
+    VPR_CHECK(db->V() == v.V && db->K() == v.K, "database '", o.database_path, "' has shape V=", db->V(), " K=",
+              db->K(), " but vocabulary '", o.vocabulary_path, "' has V=", v.V, " K=", v.K);
+    *origin = std::to_string(db->size()) + " references loaded from " + o.database_path;
+    return db;
+  }
+  if (!o.database_path.empty()) {
+    // Fail now rather than at the first save, hours later.
+    const std::filesystem::path parent = std::filesystem::absolute(o.database_path).parent_path();
+    VPR_CHECK(std::filesystem::is_directory(parent), "--database '", o.database_path, "': folder '", parent.string(),
+              "' does not exist");
+    *origin = "new database (will be saved to " + o.database_path + ")";
+  } else {
+    *origin = "new in-memory database (no --database: nothing is saved)";
+  }
+  DatabaseOptions d;
+  d.vocabulary_id = v.id;
+  d.V = v.V;
+  d.K = v.K;
+  d.threads = o.search_threads;
+  return CreateDatabase(d);
+}
+
+}  // namespace
+
+MatcherService::MatcherService(const MatcherOptions& options)
+    : options_(options), started_(Clock::now()), latency_(static_cast<size_t>(options.latency_window)),
+      queries_(kQueryQueueCapacity) {
+  options_.Check();
+  {
+    const Vocabulary vocabulary = ReadVocabulary(options_.vocabulary_path);
+    vocabulary_ = {vocabulary.id(), vocabulary.V(), vocabulary.K()};
+  }
+  std::string origin;
+  database_ = OpenDatabase(options_, vocabulary_, &origin);
+  writer_ = std::make_unique<DatabaseWriter>(*database_, options_.database_path);
+  HandlerOptions h;
+  h.matcher_id = options_.matcher_id;
+  h.default_top_k = options_.top_k;
+  h.new_place_threshold = options_.new_place_threshold;
+  handler_ = std::make_unique<RequestHandler>(vocabulary_, *database_, *writer_, h);
+
+  participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
+  // What the matcher reads is decoded through a guard that marks half-decoded samples (decode_guard.h).
+  using GuardedDescriptor = client::DecodeGuardedType<vpr::msg::DescriptorPubSubType, vpr::msg::Descriptor>;
+  using GuardedCommand = client::DecodeGuardedType<vpr::msg::CommandPubSubType, vpr::msg::Command>;
+  fdds::Topic* descriptors = participant_->GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new GuardedDescriptor()));
+  fdds::Topic* commands = participant_->GetTopic(dds::kCommandTopic, fdds::TypeSupport(new GuardedCommand()));
+  fdds::Topic* answers = participant_->GetTopic(dds::kAnswerTopic, fdds::TypeSupport(new vpr::msg::AnswerPubSubType()));
+  fdds::Topic* status =
+      participant_->GetTopic(dds::kStatusTopic, fdds::TypeSupport(new vpr::msg::MatcherStatusPubSubType()));
+  // Writers first: a client that matches the readers can be answered at once.
+  answer_writer_ = participant_->CreateWriter(answers, dds::ReliableWriterQos());
+  status_writer_ = participant_->CreateWriter(status, dds::StatusWriterQos());
+  descriptor_reader_ = participant_->CreateReader(descriptors, dds::ReliableReaderQos(), &signal_);
+  command_reader_ = participant_->CreateReader(commands, dds::ReliableReaderQos(), &signal_);
+
+  Log("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
+      std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
+      " profile '" + options_.dds.profile + "'");
+}
+
+MatcherService::~MatcherService() {
+  // run() normally joined them; a service destroyed without run() returning still stops cleanly.
+  {
+    std::lock_guard<std::mutex> lock(run_mutex_);
+    stopping_ = true;
+  }
+  signal_.Wake();
+  queries_.Close();
+  run_cv_.notify_all();
+  for (std::thread& t : threads_)
+    if (t.joinable()) t.join();
+}
+
+void MatcherService::Log(const std::string& line) const {
+  std::fprintf(stderr, "vpr-matcher %s: %s\n", options_.matcher_id.c_str(), line.c_str());
+}
+
+void MatcherService::stop() {
+  {
+    std::lock_guard<std::mutex> lock(run_mutex_);
+    stop_requested_ = true;
+  }
+  run_cv_.notify_all();
+}
+
+void MatcherService::run(const std::atomic<bool>* interrupted) {
+  // Logged first: whoever sees this matcher's status or answers finds the line already written.
+  Log("ready");
+  threads_.emplace_back(&MatcherService::DispatchLoop, this);
+  for (int i = 0; i < options_.threads; ++i) threads_.emplace_back(&MatcherService::QueryLoop, this);
+  threads_.emplace_back(&MatcherService::StatusLoop, this);
+  {
+    std::unique_lock<std::mutex> lock(run_mutex_);
+    while (!stop_requested_ && !(interrupted && interrupted->load()))
+      run_cv_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+  Log("stopping");
+  // Dispatcher first (no new work), then the workers finish what is queued, then the status.
+  {
+    std::lock_guard<std::mutex> lock(run_mutex_);  // so the status thread cannot miss the wake-up
+    stopping_ = true;
+  }
+  signal_.Wake();
+  threads_.front().join();
+  queries_.Close();
+  run_cv_.notify_all();
+  for (size_t i = 1; i < threads_.size(); ++i) threads_[i].join();
+  threads_.clear();
+  if (!options_.database_path.empty()) {
+    writer_->Save();
+    Log("saved " + std::to_string(database_->size()) + " references to " + options_.database_path);
+  }
+}
+
+void MatcherService::DispatchLoop() {
+  try {
+    while (!stopping_) {
+      signal_.Wait();
+      if (stopping_) break;
+      DrainCommands();
+      DrainDescriptors();
+    }
+  } catch (const std::exception& e) {
+    Log(std::string("dispatcher failed, stopping: ") + e.what());
+    stop();
+  }
+}
+
+void MatcherService::DrainCommands() {
+  vpr::msg::Command command;
+  fdds::SampleInfo info;
+  while (!stopping_ && command_reader_->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    const Clock::time_point received = Clock::now();
+    vpr::msg::Answer answer = handler_->HandleCommand(command, received);
+    WriteAnswer(answer, received, false);
+  }
+}
+
+void MatcherService::DrainDescriptors() {
+  fdds::SampleInfo info;
+  while (!stopping_) {
+    QueuedQuery q;
+    if (descriptor_reader_->take_next_sample(&q.request, &info) != ReturnCode_t::RETCODE_OK) break;
+    if (!info.valid_data) continue;
+    q.received = Clock::now();
+    if (q.request.role() == vpr::msg::ROLE_QUERY) {
+      if (!queries_.Push(std::move(q))) break;
+      continue;
+    }
+    // Enrolments (and unknown roles, which the handler refuses) in arrival order, here.
+    vpr::msg::Answer answer = handler_->HandleDescriptor(q.request, q.received);
+    WriteAnswer(answer, q.received, true);
+  }
+}
+
+void MatcherService::QueryLoop() {
+  try {
+    QueuedQuery q;
+    while (queries_.Pop(&q)) {
+      vpr::msg::Answer answer = handler_->HandleDescriptor(q.request, q.received);
+      WriteAnswer(answer, q.received, true);
+    }
+  } catch (const std::exception& e) {
+    Log(std::string("query worker failed, stopping: ") + e.what());
+    stop();
+  }
+}
+
+void MatcherService::WriteAnswer(vpr::msg::Answer& answer, Clock::time_point received, bool record_latency) {
+  if (!answer_writer_->write(&answer)) {
+    Log("could not write the answer to client '" + answer.client_id() + "' (sequence " +
+        std::to_string(answer.sequence_number()) + "): the answer writer refused it");
+    return;
+  }
+  if (record_latency) latency_.Record(MillisecondsSince(received));
+}
+
+void MatcherService::StatusLoop() {
+  try {
+    std::unique_lock<std::mutex> lock(run_mutex_);
+    while (!stopping_) {
+      lock.unlock();
+      PublishStatus();
+      lock.lock();
+      run_cv_.wait_for(lock, std::chrono::milliseconds(options_.status_period_ms), [&] { return stopping_.load(); });
+    }
+  } catch (const std::exception& e) {
+    Log(std::string("status publisher failed: ") + e.what());
+  }
+}
+
+void MatcherService::PublishStatus() {
+  StatusSnapshot s;
+  s.matcher_id = options_.matcher_id;
+  s.uptime_ms = static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started_).count());
+  s.vocabulary = vocabulary_;
+  s.database_size = database_->size();
+  s.counters = handler_->counters();
+  s.latency = latency_.Percentiles();
+  vpr::msg::MatcherStatus message = ToWire(s);
+  if (!status_writer_->write(&message)) Log("could not write the status sample");
+}
+
+}  // namespace vpr::matcher

@@ -1,0 +1,117 @@
+#include "request_handler.h"
+
+#include <cstdio>
+
+#include "answer_wire.h"
+#include "client/decode_guard.h"
+#include "util/check.h"
+
+namespace vpr::matcher {
+
+float MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<float, std::milli>(Clock::now() - start).count();
+}
+
+RequestHandler::RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase& database, DatabaseWriter& writer,
+                               HandlerOptions options)
+    : vocabulary_(std::move(vocabulary)), database_(database), writer_(writer), options_(std::move(options)) {
+  VPR_CHECK(options_.default_top_k >= 1 && static_cast<uint32_t>(options_.default_top_k) <= kMaxTopK,
+            "default top-k must be in [1, ", kMaxTopK, "], got ", options_.default_top_k);
+  if (!options_.log) {
+    options_.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+}
+
+vpr::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
+  return AnswerTo(client_id, sequence_number, options_.matcher_id, database_.size(), options_.new_place_threshold);
+}
+
+vpr::msg::Answer RequestHandler::Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason) {
+  ++rejected_;
+  options_.log("vpr-matcher " + options_.matcher_id + ": rejected " + who + ": " + reason);
+  SetError(answer, reason);
+  return answer;
+}
+
+vpr::msg::Answer RequestHandler::HandleDescriptor(vpr::msg::Descriptor& request, Clock::time_point received) {
+  vpr::msg::Answer answer = Begin(request.client_id(), request.sequence_number());
+  const RequestStatus status = ValidateDescriptor(request, vocabulary_);
+  if (!status.ok()) {
+    answer = Refuse(std::move(answer), DescribeRequest(request), status.reason);
+  } else {
+    try {
+      if (request.role() == vpr::msg::ROLE_REFERENCE) {
+        Enrol(request, answer);
+      } else {
+        Query(request, answer);
+      }
+    } catch (const Error& e) {
+      // The database's own checks: validation above should have caught everything, so say so.
+      answer = Refuse(std::move(answer), DescribeRequest(request), std::string("database refused it: ") + e.what());
+    }
+  }
+  answer.match_ms(MillisecondsSince(received));
+  return answer;
+}
+
+void RequestHandler::Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answer) {
+  Mutation m;
+  m.kind = Mutation::Kind::kAdd;
+  m.info.source = request.source();
+  m.info.frame = request.frame();
+  m.info.stamp_ns = StampNs(request);
+  m.info.metadata = request.metadata();
+  m.descriptor = TakeDescriptor(request);
+  const ReferenceId id = writer_.Apply(std::move(m));
+  ++enrolments_;
+  SetEnrolled(answer, id);
+  answer.database_size(database_.size());
+}
+
+void RequestHandler::Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answer) {
+  SearchParams params;
+  params.k = request.top_k() == 0 ? options_.default_top_k : static_cast<int>(request.top_k());
+  params.include_sources = request.include_sources();
+  params.exclude_sources = request.exclude_sources();
+  const VladDescriptor query = TakeDescriptor(request);
+  const std::vector<Match> matches = database_.Search(query, params);
+  SetMatches(answer, matches, database_);
+  ++queries_;
+}
+
+vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request, Clock::time_point received) {
+  vpr::msg::Answer answer = Begin(request.client_id(), request.sequence_number());
+  const std::string who = "command '" + request.command() + "' from client '" + request.client_id() +
+                          "' (sequence " + std::to_string(request.sequence_number()) + ")";
+  if (request.command() == "ping") {
+    SetDone(answer);
+  } else if (request.command() == "save") {
+    try {
+      writer_.Save();
+      SetDone(answer);
+      options_.log("vpr-matcher " + options_.matcher_id + ": saved " + std::to_string(database_.size()) +
+                   " references to " + writer_.snapshot_path());
+    } catch (const Error& e) {
+      // Not the request's fault, so not counted as rejected; the operator gets the reason.
+      options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
+      SetError(answer, e.what());
+    }
+  } else if (request.command() == client::kUndecodableCommand) {
+    answer = Refuse(std::move(answer), "a command from client '" + request.client_id() + "'",
+                    "the sample could not be decoded (truncated, or written with another version of Command.idl)");
+  } else {
+    answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping)");
+  }
+  answer.match_ms(MillisecondsSince(received));
+  return answer;
+}
+
+RequestCounters RequestHandler::counters() const {
+  RequestCounters c;
+  c.queries = queries_.load();
+  c.enrolments = enrolments_.load();
+  c.rejected = rejected_.load();
+  return c;
+}
+
+}  // namespace vpr::matcher

@@ -1,0 +1,75 @@
+// What the matcher does with one request, independent of DDS: a Descriptor (enrol or query) or a
+// Command in, the Answer to send back out. The service (matcher_service.h) only moves samples between
+// DDS and this class.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "Answer.h"
+#include "Command.h"
+#include "Descriptor.h"
+#include "database_writer.h"
+#include "db/reference_database.h"
+#include "request_validation.h"
+
+namespace vpr::matcher {
+
+using Clock = std::chrono::steady_clock;
+
+struct HandlerOptions {
+  std::string matcher_id = "matcher";  // echoed in every answer
+  int default_top_k = 10;              // matches per query when the request's top_k is 0
+  float new_place_threshold = 0.1f;    // known_place = best score >= this
+  // Where refusals and failures are reported, one line each; default: stderr.
+  std::function<void(const std::string& line)> log;
+};
+
+// Counts since start-up, as published in MatcherStatus.
+struct RequestCounters {
+  uint64_t queries = 0;     // queries answered with matches
+  uint64_t enrolments = 0;  // references added
+  uint64_t rejected = 0;    // descriptors and commands refused (answered ANSWER_ERROR)
+};
+
+// Thread-safety: HandleDescriptor and HandleCommand may run on several threads at once; enrolments
+// are serialised by the DatabaseWriter, queries search concurrently.
+class RequestHandler {
+ public:
+  RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase& database, DatabaseWriter& writer,
+                 HandlerOptions options);
+
+  // Enrols (ROLE_REFERENCE) or searches (ROLE_QUERY). A refused request gives an ANSWER_ERROR with
+  // the reason, a log line naming source, frame and client, and one more `rejected`; the database is
+  // unchanged. Only std::bad_alloc escapes. `request`'s words and values are moved out.
+  vpr::msg::Answer HandleDescriptor(vpr::msg::Descriptor& request, Clock::time_point received);
+
+  // "save" (snapshot now) and "ping"; anything else is refused like a malformed descriptor.
+  vpr::msg::Answer HandleCommand(const vpr::msg::Command& request, Clock::time_point received);
+
+  RequestCounters counters() const;
+  const VocabularyIdentity& vocabulary() const { return vocabulary_; }
+  const HandlerOptions& options() const { return options_; }
+
+ private:
+  vpr::msg::Answer Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason);
+  void Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answer);
+  void Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answer);
+  vpr::msg::Answer Begin(const std::string& client_id, uint64_t sequence_number) const;
+
+  const VocabularyIdentity vocabulary_;
+  ReferenceDatabase& database_;
+  DatabaseWriter& writer_;
+  HandlerOptions options_;
+  std::atomic<uint64_t> queries_{0};
+  std::atomic<uint64_t> enrolments_{0};
+  std::atomic<uint64_t> rejected_{0};
+};
+
+// Milliseconds from `start` to now.
+float MillisecondsSince(Clock::time_point start);
+
+}  // namespace vpr::matcher

@@ -1,0 +1,33 @@
+# Tests of the core library vpr_common (common/), one file per source file.
+vpr_add_gtest(common_byte_io_test io/byte_io_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_vocabulary_file_test io/vocabulary_file_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_descriptor_file_test io/descriptor_file_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_image_folder_test io/image_folder_test.cc)
+
+vpr_add_gtest(common_region_detector_test regions/region_detector_test.cc)
+
+vpr_add_gtest(common_nearest_word_test vlad/nearest_word_test.cc)
+vpr_add_gtest(common_kmeans_test vlad/kmeans_test.cc)
+vpr_add_gtest(common_vocabulary_test vlad/vocabulary_test.cc)
+vpr_add_gtest(common_vlad_encoder_test vlad/vlad_encoder_test.cc)
+vpr_add_gtest(common_vlad_descriptor_test vlad/vlad_descriptor_test.cc)
+
+vpr_add_gtest(common_pr_curve_test eval/pr_curve_test.cc)
+vpr_add_gtest(common_ground_truth_test eval/ground_truth_test.cc)
+vpr_add_gtest(common_evaluation_test eval/evaluation_test.cc)
+vpr_add_gtest(common_report_test eval/report_test.cc)
+
+vpr_add_gtest(common_model_spec_test cnn/model_spec_test.cc)
+vpr_add_gtest(common_feature_network_test cnn/feature_network_test.cc)
+
+vpr_add_gtest(common_place_encoder_test pipeline/place_encoder_test.cc)
+vpr_add_gtest(common_traverse_encoder_test pipeline/traverse_encoder_test.cc)
+
+vpr_add_gtest(common_flags_test util/flags_test.cc)
+
+vpr_add_gtest(common_top_k_test db/top_k_test.cc)
+vpr_add_gtest(common_inverted_word_store_test db/inverted_word_store_test.cc)
+vpr_add_gtest(common_inverted_word_store_removal_test db/inverted_word_store_removal_test.cc)
+vpr_add_gtest(common_inverted_word_store_threads_test db/inverted_word_store_threads_test.cc)
+vpr_add_gtest(common_database_file_test db/database_file_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_writer_priority_mutex_test db/writer_priority_mutex_test.cc)

@@ -1,0 +1,212 @@
+// vpr-extractor as a separate process fed by a ROS 2 camera over loopback DDS (sensor_msgs/Image and
+// CompressedImage on rt/<camera>/image_raw[/compressed]): each good image gives the library's
+// offline descriptor of the same pixels, with the camera counter as frame and the header stamp;
+// malformed samples are counted and skipped and the next good one still gets through.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/image_folder.h"
+#include "testing/child_process.h"
+#include "testing/dds_endpoints.h"
+#include "testing/extractor_fixture.h"
+
+namespace vpr::extractor_testing {
+namespace {
+
+const Millis kTimeout(60000);
+
+std_msgs::msg::Header Header(int32_t sec, uint32_t nanosec) {
+  std_msgs::msg::Header h;
+  h.stamp().sec(sec);
+  h.stamp().nanosec(nanosec);
+  h.frame_id("test_camera_optical");
+  return h;
+}
+
+// A bgr8 sample of `bgr` with `padding` extra bytes per row.
+sensor_msgs::msg::Image RawImage(const cv::Mat& bgr, int32_t sec, uint32_t padding = 0) {
+  sensor_msgs::msg::Image m;
+  m.header(Header(sec, 250));
+  m.width(bgr.cols);
+  m.height(bgr.rows);
+  m.encoding("bgr8");
+  m.step(bgr.cols * 3 + padding);
+  std::vector<uint8_t> data(static_cast<size_t>(m.step()) * bgr.rows, 0xAB);
+  for (int r = 0; r < bgr.rows; ++r) std::memcpy(data.data() + r * m.step(), bgr.ptr(r), bgr.cols * 3);
+  m.data(std::move(data));
+  return m;
+}
+
+sensor_msgs::msg::CompressedImage CompressedImage(const std::vector<uint8_t>& bytes, const std::string& format,
+                                                  int32_t sec) {
+  sensor_msgs::msg::CompressedImage m;
+  m.header(Header(sec, 0));
+  m.format(format);
+  m.data(bytes);
+  return m;
+}
+
+class ExtractorDdsCamera : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string missing = MissingData();
+    if (!missing.empty()) GTEST_SKIP() << "needs the shared model and Gardens Point frames: " << missing;
+    vocab_ = &TrainedVocabulary::Get();
+    const std::vector<std::string> frames = ListImages(GardensPoint("day_left"));
+    for (int i : {10, 60, 110, 160}) {
+      cv::Mat small;
+      cv::resize(cv::imread(frames[i], cv::IMREAD_COLOR), small, cv::Size(480, 270), 0, 0, cv::INTER_AREA);
+      images_.push_back(small);
+    }
+  }
+  TrainedVocabulary* vocab_ = nullptr;
+  std::vector<cv::Mat> images_;
+};
+
+TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreCountedAndSkipped) {
+  const int domain = TestDomain();
+  DescriptorSink sink(domain);
+  CameraPublisher camera(domain, "test_cam");
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "test_cam", "--role", "query",
+                                             "--domain", std::to_string(domain), "--workers", "2",
+                                             "--stats-interval-ms", "0"});
+  // Discovery both ways: our writers see its readers, and its readers report our writers matched
+  // (a best-effort reader drops samples of a writer it has not matched yet).
+  ASSERT_TRUE(camera.WaitDiscovery(kTimeout)) << extractor.Output();
+  ASSERT_TRUE(sink.WaitDiscovery(kTimeout)) << extractor.Output();
+  ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/test_cam/image_raw ", kTimeout)) << extractor.Output();
+  ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/test_cam/image_raw/compressed", kTimeout))
+      << extractor.Output();
+
+  std::vector<uint8_t> png, jpeg;
+  ASSERT_TRUE(cv::imencode(".png", images_[1], png));
+  ASSERT_TRUE(cv::imencode(".jpg", images_[3], jpeg));
+  // Frame numbers count samples over both topics: 0 raw, 1 png, 2 bad step, 3 unknown encoding,
+  // 4 raw (padded rows), 5 corrupt jpeg, 6 jpeg. Waiting for each good one's descriptor before the
+  // next topic keeps that order.
+  auto raw0 = RawImage(images_[0], 100);
+  ASSERT_TRUE(camera.Publish(raw0));
+  ASSERT_TRUE(sink.BlockFor(1, kTimeout)) << extractor.Output();
+  auto png1 = CompressedImage(png, "png", 101);
+  ASSERT_TRUE(camera.Publish(png1));
+  ASSERT_TRUE(sink.BlockFor(2, kTimeout)) << extractor.Output();
+  auto bad_step = RawImage(images_[2], 102);
+  bad_step.step(bad_step.width() * 3 - 1);
+  ASSERT_TRUE(camera.Publish(bad_step));
+  auto unknown = RawImage(images_[2], 103);
+  unknown.encoding("yuv422_yuy2");
+  ASSERT_TRUE(camera.Publish(unknown));
+  auto padded4 = RawImage(images_[2], 104, 8);
+  ASSERT_TRUE(camera.Publish(padded4));
+  ASSERT_TRUE(sink.BlockFor(3, kTimeout)) << extractor.Output();
+  auto corrupt = CompressedImage({0xff, 0xd8, 0xff, 0x00, 0x01, 0x02}, "jpeg", 105);
+  ASSERT_TRUE(camera.Publish(corrupt));
+  auto jpeg6 = CompressedImage(jpeg, "jpeg", 106);
+  ASSERT_TRUE(camera.Publish(jpeg6));
+  ASSERT_TRUE(sink.BlockFor(4, kTimeout)) << extractor.Output();
+
+  EXPECT_EQ(extractor.Interrupt(), 0) << extractor.Output();
+  const std::vector<vpr::msg::Descriptor> got = sink.Received();
+  ASSERT_EQ(got.size(), 4u);
+  // Expected: the library on the very pixels the extractor got (PNG is lossless; the JPEG is decoded
+  // here by OpenCV as it is there).
+  const cv::Mat jpeg_decoded = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+  const std::vector<std::pair<int64_t, VladDescriptor>> expected = {{0, vocab_->Encode(images_[0])},
+                                                                    {1, vocab_->Encode(images_[1])},
+                                                                    {4, vocab_->Encode(images_[2])},
+                                                                    {6, vocab_->Encode(jpeg_decoded)}};
+  const int32_t stamps[] = {100, 101, 102, 103, 104, 105, 106};
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const vpr::msg::Descriptor& d = got[i];
+    EXPECT_EQ(d.source(), "test_cam");
+    EXPECT_EQ(d.frame(), expected[i].first);
+    EXPECT_EQ(d.role(), vpr::msg::ROLE_QUERY);
+    EXPECT_EQ(d.vocabulary_id(), vocab_->vocabulary.id());
+    EXPECT_EQ(d.stamp().sec(), stamps[expected[i].first]);
+    EXPECT_EQ(d.stamp().nanosec(), d.frame() == 0 || d.frame() == 4 ? 250u : 0u);
+    ExpectSameDescriptor(d, expected[i].second, "frame " + std::to_string(expected[i].first));
+  }
+  const std::string out = extractor.Output();
+  EXPECT_NE(out.find("source test_cam frame 2: skipped: step 1439 < width 480"), std::string::npos) << out;
+  EXPECT_NE(out.find("source test_cam frame 3: skipped: unsupported encoding 'yuv422_yuy2'"), std::string::npos) << out;
+  EXPECT_NE(out.find("source test_cam frame 5: skipped: cannot decode compressed image (format 'jpeg'"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("test_cam (dds camera, query): received 7, encoded 4, published 4, dropped 0, lost 0, failed 3"),
+            std::string::npos)
+      << out;
+}
+
+// The numbers of the summary line that starts with `label`: received, encoded, published, dropped,
+// lost, failed.
+std::vector<uint64_t> SummaryCounts(const std::string& output, const std::string& label) {
+  const size_t at = output.rfind(label + ": received ");
+  if (at == std::string::npos) return {};
+  unsigned long long c[6];
+  if (std::sscanf(output.c_str() + at + label.size(),
+                  ": received %llu, encoded %llu, published %llu, dropped %llu, lost %llu, failed %llu", &c[0], &c[1],
+                  &c[2], &c[3], &c[4], &c[5]) != 6)
+    return {};
+  return {c[0], c[1], c[2], c[3], c[4], c[5]};
+}
+
+TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
+  const int domain = TestDomain();
+  DescriptorSink sink(domain);
+  CameraPublisher camera(domain, "burst_cam");
+  // One worker and room for one waiting frame: a burst must overflow.
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "burst_cam", "--domain",
+                                             std::to_string(domain), "--workers", "1", "--queue", "1",
+                                             "--stats-interval-ms", "200"});
+  ASSERT_TRUE(camera.WaitDiscovery(kTimeout)) << extractor.Output();
+  ASSERT_TRUE(sink.WaitDiscovery(kTimeout)) << extractor.Output();
+  ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/burst_cam/image_raw ", kTimeout)) << extractor.Output();
+
+  constexpr int kBurst = 30;
+  std::vector<cv::Mat> small(3);
+  for (int i = 0; i < 3; ++i) cv::resize(images_[i], small[i], cv::Size(320, 180), 0, 0, cv::INTER_AREA);
+  for (int i = 0; i < kBurst; ++i) {
+    auto m = RawImage(small[i % 3], 1000 + i);
+    ASSERT_TRUE(camera.Publish(m));
+  }
+  // The periodic line reports every sample once it has arrived.
+  ASSERT_TRUE(extractor.WaitForOutput("burst_cam (dds camera, reference): received 30,", kTimeout))
+      << extractor.Output();
+  EXPECT_EQ(extractor.Interrupt(), 0) << extractor.Output();
+
+  const std::string out = extractor.Output();
+  const std::vector<uint64_t> c = SummaryCounts(out, "burst_cam (dds camera, reference)");
+  ASSERT_EQ(c.size(), 6u) << out;
+  const uint64_t received = c[0], encoded = c[1], published = c[2], dropped = c[3], lost = c[4], failed = c[5];
+  EXPECT_EQ(received, static_cast<uint64_t>(kBurst));
+  EXPECT_EQ(lost, 0u);
+  EXPECT_EQ(failed, 0u);
+  EXPECT_GT(dropped, 0u) << out;
+  EXPECT_EQ(encoded + dropped, received) << out;  // every frame is accounted for
+  EXPECT_EQ(published, encoded);
+  EXPECT_NE(out.find("dropped in the last"), std::string::npos) << out;
+
+  // What was not dropped arrived, each the offline encoding of the image its frame number names.
+  ASSERT_TRUE(sink.BlockFor(published, kTimeout));
+  const std::vector<vpr::msg::Descriptor> got = sink.Received();
+  EXPECT_EQ(got.size(), published);
+  std::vector<VladDescriptor> expected;
+  for (const cv::Mat& m : small) expected.push_back(vocab_->Encode(m));
+  std::set<int64_t> frames;
+  for (const auto& d : got) {
+    ASSERT_GE(d.frame(), 0);
+    ASSERT_LT(d.frame(), kBurst);
+    EXPECT_TRUE(frames.insert(d.frame()).second) << "frame " << d.frame() << " twice";
+    EXPECT_EQ(d.stamp().sec(), 1000 + d.frame());
+    ExpectSameDescriptor(d, expected[d.frame() % 3], "frame " + std::to_string(d.frame()));
+  }
+}
+
+}  // namespace
+}  // namespace vpr::extractor_testing

@@ -1,0 +1,236 @@
+// vpr-extractor as a separate process on folders of synthetic images: the descriptors a test
+// subscriber receives over loopback DDS must be the library's offline encoding of the same files,
+// with source, frame, role, vocabulary id and query parameters as asked; a corrupt file is counted
+// and skipped; --answers-csv writes the answers a (fake) matcher gave.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <opencv2/videoio.hpp>
+#include <set>
+#include <sstream>
+
+#include "testing/child_process.h"
+#include "testing/dds_endpoints.h"
+#include "testing/extractor_fixture.h"
+#include "testing/synthetic_images.h"
+#include "testing/test_support.h"
+
+namespace vpr::extractor_testing {
+namespace {
+
+const Millis kRunTimeout(120000);
+
+class ExtractorFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string missing = MissingData();
+    if (!missing.empty()) GTEST_SKIP() << "needs the shared model and Gardens Point frames: " << missing;
+    vocab_ = &TrainedVocabulary::Get();
+    refs_ = tmp_.File("refs");
+    queries_ = tmp_.File("queries");
+    std::filesystem::create_directories(refs_);
+    std::filesystem::create_directories(queries_);
+    ref_files_ = {WriteSyntheticImage(refs_ + "/a.png", 11), WriteSyntheticImage(refs_ + "/b.png", 12)};
+    // Frame order is file-name order: q0, q1, q2 (corrupt), q3.
+    query_files_ = {WriteSyntheticImage(queries_ + "/q0.png", 21), WriteSyntheticImage(queries_ + "/q1.jpg", 22),
+                    WriteSyntheticImage(queries_ + "/q3.png", 23)};
+    tmp_.Write("queries/q2.jpg", "\xff\xd8\xff\xe0 this is not really a JPEG");
+  }
+
+  std::vector<std::string> BaseArgs(int domain) const {
+    return {"--vocab", vocab_->path, "--domain", std::to_string(domain), "--workers", "2", "--stats-interval-ms", "0"};
+  }
+
+  vpr::testing::TempDir tmp_;
+  TrainedVocabulary* vocab_ = nullptr;
+  std::string refs_, queries_;
+  std::vector<std::string> ref_files_, query_files_;
+};
+
+TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
+  const int domain = TestDomain();
+  DescriptorSink sink(domain);
+  ASSERT_TRUE(sink.UsesProfileTransportsOnly());
+  std::vector<std::string> args = BaseArgs(domain);
+  for (std::string a : {"--images", refs_.c_str(), "--images", queries_.c_str(), "--role", "query", "--top-k", "3",
+                        "--include-source", "refs", "--exclude-source", "queries", "--exit-when-done"})
+    args.push_back(a);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  const std::optional<int> code = extractor.WaitExit(kRunTimeout);
+  ASSERT_TRUE(code.has_value()) << "extractor did not finish:\n" << extractor.Output();
+  ASSERT_EQ(*code, 0) << extractor.Output();
+  // It exits only once every descriptor was acknowledged, so all 5 are here.
+  ASSERT_TRUE(sink.BlockFor(5, Millis(10000))) << extractor.Output();
+  const std::vector<vpr::msg::Descriptor> got = sink.Received();
+  EXPECT_EQ(got.size(), 5u);
+
+  const std::vector<VladDescriptor> ref_expected = vocab_->EncodeFiles(ref_files_);
+  const std::vector<VladDescriptor> query_expected = vocab_->EncodeFiles(query_files_);
+  const std::map<int64_t, size_t> query_index = {{0, 0}, {1, 1}, {3, 2}};  // frame -> file (frame 2 is corrupt)
+  const std::vector<std::string> query_names = {"q0.png", "q1.jpg", "q3.png"};
+  std::set<std::pair<std::string, int64_t>> seen;
+  std::set<uint64_t> sequence_numbers;
+  for (const vpr::msg::Descriptor& d : got) {
+    const std::string what = d.source() + " frame " + std::to_string(d.frame());
+    EXPECT_TRUE(seen.insert({d.source(), d.frame()}).second) << "duplicate " << what;
+    EXPECT_TRUE(sequence_numbers.insert(d.sequence_number()).second) << "duplicate sequence number";
+    EXPECT_EQ(d.client_id(), got.front().client_id());
+    EXPECT_EQ(d.client_id().rfind("vpr-extractor-", 0), 0u) << d.client_id();
+    EXPECT_EQ(d.vocabulary_id(), vocab_->vocabulary.id());
+    if (d.source() == "refs") {
+      ASSERT_TRUE(d.frame() == 0 || d.frame() == 1) << what;
+      EXPECT_EQ(d.role(), vpr::msg::ROLE_REFERENCE);
+      EXPECT_EQ(d.metadata(), d.frame() == 0 ? "{\"file\":\"a.png\"}" : "{\"file\":\"b.png\"}");
+      EXPECT_EQ(d.top_k(), 0u);  // query parameters are for queries only
+      EXPECT_TRUE(d.include_sources().empty());
+      ExpectSameDescriptor(d, ref_expected[d.frame()], what);
+    } else {
+      ASSERT_EQ(d.source(), "queries");
+      ASSERT_TRUE(query_index.count(d.frame())) << what;
+      EXPECT_EQ(d.role(), vpr::msg::ROLE_QUERY);
+      EXPECT_EQ(d.metadata(), "{\"file\":\"" + query_names[query_index.at(d.frame())] + "\"}");
+      EXPECT_EQ(d.top_k(), 3u);
+      EXPECT_EQ(d.include_sources(), std::vector<std::string>{"refs"});
+      EXPECT_EQ(d.exclude_sources(), std::vector<std::string>{"queries"});
+      ExpectSameDescriptor(d, query_expected[query_index.at(d.frame())], what);
+    }
+  }
+  EXPECT_EQ(sequence_numbers, (std::set<uint64_t>{1, 2, 3, 4, 5}));
+
+  const std::string out = extractor.Output();
+  EXPECT_NE(out.find("source queries frame 2: skipped: cannot read or decode image file"), std::string::npos) << out;
+  EXPECT_NE(out.find("refs (folder, reference): received 2, encoded 2, published 2, dropped 0, lost 0, failed 0"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("queries (folder, query): received 4, encoded 3, published 3, dropped 0, lost 0, failed 1"),
+            std::string::npos)
+      << out;
+}
+
+// A fake matcher: enrolments are acknowledged; query frame f gets reference 1000+f of source "refs",
+// frame 10*f, score 0.5 + f/10, known_place for even f; frame 3 gets an error.
+vpr::msg::Answer FakeAnswer(const vpr::msg::Descriptor& d) {
+  vpr::msg::Answer a;
+  a.client_id(d.client_id());
+  a.sequence_number(d.sequence_number());
+  if (d.role() == vpr::msg::ROLE_REFERENCE) {
+    a.kind(vpr::msg::ANSWER_ENROLLED);
+    a.reference_id(7);
+  } else if (d.frame() == 3) {
+    a.kind(vpr::msg::ANSWER_ERROR);
+    a.error("database busy, try again");
+  } else {
+    a.kind(vpr::msg::ANSWER_MATCHES);
+    vpr::msg::Match best, second;
+    best.reference_id(1000 + d.frame());
+    best.source("refs");
+    best.frame(10 * d.frame());
+    best.score(0.5f + d.frame() / 10.f);
+    second.reference_id(1);
+    second.source("other");
+    second.score(0.01f);
+    a.matches({best, second});
+    a.known_place(d.frame() % 2 == 0);
+  }
+  return a;
+}
+
+TEST_F(ExtractorFolder, AnswersCsvHoldsTheBestMatchOfEveryQuery) {
+  const int domain = TestDomain();
+  DescriptorSink matcher(domain, FakeAnswer);
+  const std::string csv = tmp_.File("answers.csv");
+  std::vector<std::string> args = BaseArgs(domain);
+  for (std::string a : {"--images", refs_.c_str(), "--images", queries_.c_str(), "--role", "query", "--source", "qs",
+                        "--answers-csv", csv.c_str(), "--exit-when-done"})
+    args.push_back(a);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  const std::optional<int> code = extractor.WaitExit(kRunTimeout);
+  ASSERT_TRUE(code.has_value()) << extractor.Output();
+  ASSERT_EQ(*code, 0) << extractor.Output();
+  std::ifstream in(csv);
+  std::stringstream text;
+  text << in.rdbuf();
+  // Sorted by frame; the corrupt frame 2 was never sent, so it has no line.
+  EXPECT_EQ(text.str(),
+            "source,frame,reference_id,reference_source,reference_frame,score,known_place,error\n"
+            "qs,0,1000,refs,0,0.500000,1,\n"
+            "qs,1,1001,refs,10,0.600000,0,\n"
+            "qs,3,,,,,,\"database busy, try again\"\n")
+      << extractor.Output();
+}
+
+TEST_F(ExtractorFolder, FailsClearlyWhenNoMatcherAppears) {
+  std::vector<std::string> args = BaseArgs(TestDomain());
+  for (std::string a : {"--images", refs_.c_str(), "--wait-matcher-ms", "300", "--exit-when-done"}) args.push_back(a);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  const std::optional<int> code = extractor.WaitExit(kRunTimeout);
+  ASSERT_TRUE(code.has_value()) << extractor.Output();
+  EXPECT_EQ(*code, 1);
+  EXPECT_NE(extractor.Output().find("no matcher was discovered within 300 ms"), std::string::npos)
+      << extractor.Output();
+}
+
+TEST_F(ExtractorFolder, SigintWhileWaitingForAMatcherExitsCleanlyWithASummary) {
+  std::vector<std::string> args = BaseArgs(TestDomain());
+  for (std::string a : {"--images", refs_.c_str(), "--wait-matcher-ms", "600000", "--exit-when-done"})
+    args.push_back(a);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  ASSERT_TRUE(extractor.WaitForOutput("waiting up to 600000 ms for a matcher", kRunTimeout)) << extractor.Output();
+  EXPECT_EQ(extractor.Interrupt(Millis(20000)), 0) << extractor.Output();
+  EXPECT_NE(extractor.Output().find("refs (folder, reference): received 0, encoded 0, published 0"), std::string::npos)
+      << extractor.Output();
+}
+
+TEST_F(ExtractorFolder, VideoFileGivesEveryFrameWithItsIndexAndPosition) {
+  const std::string video = tmp_.File("clip.avi");
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(320, 240));
+    if (!writer.isOpened()) GTEST_SKIP() << "OpenCV cannot write MJPG video here";
+    for (uint64_t seed : {31, 32, 33}) writer.write(SyntheticImage(seed));
+  }
+  // Offline: the frames as OpenCV decodes them, encoded by the library.
+  std::vector<VladDescriptor> expected;
+  cv::VideoCapture capture(video);
+  ASSERT_TRUE(capture.isOpened());
+  for (cv::Mat frame; capture.read(frame);) expected.push_back(vocab_->Encode(frame));
+  ASSERT_EQ(expected.size(), 3u);
+
+  const int domain = TestDomain();
+  DescriptorSink sink(domain);
+  std::vector<std::string> args = BaseArgs(domain);
+  for (std::string a : {"--video", video.c_str(), "--exit-when-done"}) args.push_back(a);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  const std::optional<int> code = extractor.WaitExit(kRunTimeout);
+  ASSERT_TRUE(code.has_value()) << extractor.Output();
+  ASSERT_EQ(*code, 0) << extractor.Output();
+  ASSERT_TRUE(sink.BlockFor(3, Millis(10000))) << extractor.Output();
+  std::vector<vpr::msg::Descriptor> got = sink.Received();
+  ASSERT_EQ(got.size(), 3u);
+  std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.frame() < b.frame(); });
+  for (int64_t f = 0; f < 3; ++f) {
+    const vpr::msg::Descriptor& d = got[f];
+    EXPECT_EQ(d.source(), "clip");  // the file's stem
+    EXPECT_EQ(d.frame(), f);
+    EXPECT_EQ(d.role(), vpr::msg::ROLE_REFERENCE);
+    // 10 frames/s: frame f starts at f * 100 ms of the video.
+    EXPECT_EQ(d.stamp().sec(), 0);
+    EXPECT_EQ(d.stamp().nanosec(), static_cast<uint32_t>(f * 100000000));
+    ExpectSameDescriptor(d, expected[f], "video frame " + std::to_string(f));
+  }
+  EXPECT_NE(extractor.Output().find("clip (video, reference): received 3, encoded 3, published 3"), std::string::npos)
+      << extractor.Output();
+}
+
+TEST(ExtractorCommandLine, BadUsageExitsWithTwoNamingTheFlag) {
+  ChildProcess missing_vocab(VPR_EXTRACTOR_EXE, {"--images", "/nonexistent"});
+  EXPECT_EQ(missing_vocab.WaitExit(Millis(30000)), std::optional<int>(2));
+  EXPECT_NE(missing_vocab.Output().find("--vocab"), std::string::npos) << missing_vocab.Output();
+  ChildProcess typo(VPR_EXTRACTOR_EXE, {"--vocab", "v", "--images", "d", "--worker", "2"});
+  EXPECT_EQ(typo.WaitExit(Millis(30000)), std::optional<int>(2));
+  EXPECT_NE(typo.Output().find("unknown flag --worker"), std::string::npos) << typo.Output();
+}
+
+}  // namespace
+}  // namespace vpr::extractor_testing

@@ -1,0 +1,111 @@
+// The extractor's command line: inputs in order with their --source/--role, and the checks that
+// reject a wrong combination before anything is loaded.
+#include "extractor/extractor_options.h"
+
+#include <gtest/gtest.h>
+
+#include "testing/test_support.h"
+
+namespace vpr::extractor {
+namespace {
+
+std::vector<InputOptions> Parse(std::vector<std::string> args) {
+  args.insert(args.begin(), "vpr-extractor");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return ParseInputFlags(static_cast<int>(argv.size()), argv.data(), 1, {"help", "exit-when-done"});
+}
+
+TEST(ExtractorOptions, InputsKeepTheirOrderAndTags) {
+  const auto in = Parse({"--vocab", "v.vocab", "--images", "/data/day_left/", "--role", "query", "--exit-when-done",
+                         "--video=run.mp4", "--source", "drive", "--dds-camera", "front", "--camera-device", "0",
+                         "--role=query", "--source", "cam"});
+  ASSERT_EQ(in.size(), 4u);
+  EXPECT_EQ(in[0].kind, InputKind::kImageFolder);
+  EXPECT_EQ(in[0].SourceId(), "day_left");  // folder name, trailing slash ignored
+  EXPECT_EQ(in[0].role, Role::kQuery);
+  EXPECT_EQ(in[1].kind, InputKind::kVideoFile);
+  EXPECT_EQ(in[1].location, "run.mp4");
+  EXPECT_EQ(in[1].SourceId(), "drive");
+  EXPECT_EQ(in[1].role, Role::kReference);
+  EXPECT_EQ(in[2].kind, InputKind::kDdsCamera);
+  EXPECT_EQ(in[2].SourceId(), "front");
+  EXPECT_TRUE(in[2].live());
+  EXPECT_EQ(in[3].kind, InputKind::kCameraDevice);
+  EXPECT_EQ(in[3].SourceId(), "cam");
+  EXPECT_EQ(in[3].role, Role::kQuery);
+  EXPECT_EQ(in[3].Label(), "cam (camera device, query)");
+}
+
+TEST(ExtractorOptions, DefaultSourceIds) {
+  const auto in = Parse({"--video", "/v/walk.mkv", "--camera-device", "2"});
+  EXPECT_EQ(in[0].SourceId(), "walk");
+  EXPECT_EQ(in[1].SourceId(), "camera2");
+}
+
+TEST(ExtractorOptions, TagBeforeAnyInputOrTwiceIsRefused) {
+  EXPECT_VPR_ERROR(Parse({"--role", "query", "--images", "d"}), "--role query comes before any input");
+  EXPECT_VPR_ERROR(Parse({"--images", "d", "--source", "a", "--source", "b"}), "--source given twice");
+  EXPECT_VPR_ERROR(Parse({"--images", "d", "--role", "enrol"}), "'enrol'");
+  EXPECT_VPR_ERROR(Parse({"--images"}), "--images needs a value");
+}
+
+ExtractorOptions Valid() {
+  ExtractorOptions o;
+  o.vocab = "v.vocab";
+  o.inputs = Parse({"--images", "a", "--images", "b", "--role", "query"});
+  return o;
+}
+
+TEST(ExtractorOptions, CheckAcceptsAValidSet) { EXPECT_NO_THROW(Valid().Check()); }
+
+TEST(ExtractorOptions, CheckNamesTheWrongFlag) {
+  auto o = Valid();
+  o.vocab.clear();
+  EXPECT_VPR_ERROR(o.Check(), "--vocab");
+  o = Valid();
+  o.inputs.clear();
+  EXPECT_VPR_ERROR(o.Check(), "no input");
+  o = Valid();
+  o.queue = 0;
+  EXPECT_VPR_ERROR(o.Check(), "--queue");
+  o = Valid();
+  o.workers = -1;
+  EXPECT_VPR_ERROR(o.Check(), "--workers");
+  o = Valid();
+  o.dds.domain = 300;
+  EXPECT_VPR_ERROR(o.Check(), "domain");
+}
+
+TEST(ExtractorOptions, DuplicateSourceIdsAreRefused) {
+  auto o = Valid();
+  o.inputs = Parse({"--images", "/x/day", "--images", "/y/day"});
+  EXPECT_VPR_ERROR(o.Check(), "both have source id 'day'");
+  o.inputs[1].source = "day2";
+  EXPECT_NO_THROW(o.Check());
+}
+
+TEST(ExtractorOptions, ExitWhenDoneNeedsFiniteInputs) {
+  auto o = Valid();
+  o.exit_when_done = true;
+  EXPECT_NO_THROW(o.Check());
+  o.inputs = Parse({"--images", "a", "--dds-camera", "front"});
+  EXPECT_VPR_ERROR(o.Check(), "--exit-when-done");
+}
+
+TEST(ExtractorOptions, AnswersCsvNeedsQueries) {
+  auto o = Valid();
+  o.answers_csv = "answers.csv";
+  EXPECT_NO_THROW(o.Check());
+  o.inputs = Parse({"--images", "a"});
+  EXPECT_VPR_ERROR(o.Check(), "--answers-csv", "--role query");
+}
+
+TEST(ExtractorOptions, CameraDeviceMustBeANumber) {
+  auto o = Valid();
+  o.inputs = Parse({"--camera-device", "/dev/video0"});
+  EXPECT_VPR_ERROR(o.Check(), "device number");
+}
+
+}  // namespace
+}  // namespace vpr::extractor

@@ -1,0 +1,119 @@
+// `vpr enrol | query | status | save` run as processes against the real vpr-matcher, with descriptor
+// files (the route that needs no network model), and the error when no matcher answers.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "io/descriptor_file.h"
+#include "matcher_fixture.h"
+
+#ifndef VPR_CLI_EXE
+#error "VPR_CLI_EXE (the path of vpr) must be defined by the build"
+#endif
+
+namespace vpr::matcher_testing {
+namespace {
+
+class MatcherCliTest : public MatcherFixture {
+ protected:
+  // Runs `vpr args...`, returns its exit code; its output is in `output`.
+  int Vpr(const std::vector<std::string>& args, std::string* output) {
+    const std::string log = dir_.File("vpr_" + std::to_string(runs_++) + ".log");
+    ChildProcess p(VPR_CLI_EXE, args, log);
+    const std::optional<int> code = p.WaitExit(kTimeout * 2);
+    *output = p.Log();
+    EXPECT_TRUE(code.has_value()) << "vpr " << args.front() << " did not finish: " << *output;
+    return code.value_or(-1);
+  }
+  std::vector<std::string> Dds() const { return {"--domain", std::to_string(domain_), "--timeout-ms", "15000"}; }
+  static bool Has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+  int runs_ = 0;
+};
+
+TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
+  const std::string db = dir_.File("cli.vprdb");
+  StartMatcher({"--database", db, "--threshold", "0.5"});
+  std::mt19937 rng(31);
+  DescriptorSet refs{vocabulary_.id, "global", 32, 8, {}, {}};
+  for (int i = 0; i < 6; ++i) {
+    refs.names.push_back("Image00" + std::to_string(i) + ".jpg");
+    refs.descriptors.push_back(RandomDescriptor(32, 8, 6, rng));
+  }
+  WriteDescriptorSet(dir_.File("night.vpd"), refs);
+  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q1.jpg", "q4.jpg"}, {}};
+  queries.descriptors.push_back(Perturbed(refs.descriptors[1], 0.02f, rng));
+  queries.descriptors.push_back(Perturbed(refs.descriptors[4], 0.02f, rng));
+  WriteDescriptorSet(dir_.File("day.vpd"), queries);
+
+  std::string out;
+  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("night.vpd")};
+  for (const auto& a : Dds()) args.push_back(a);
+  ASSERT_EQ(Vpr(args, &out), 0) << out;
+  // Source defaults to the file name; ids start at 1.
+  EXPECT_TRUE(Has(out, "enrolled 6 references as source 'night' into matcher 'test-matcher' (ids 1..6); database size 6"))
+      << out;
+
+  args = {"query", "--descriptors", dir_.File("day.vpd"), "--k", "2"};
+  for (const auto& a : Dds()) args.push_back(a);
+  ASSERT_EQ(Vpr(args, &out), 0) << out;
+  // Reference i + 1 is frame i, named refs.names[i]; the scores are those computed offline.
+  std::map<ReferenceId, VladDescriptor> by_id;
+  for (int i = 0; i < 6; ++i) by_id[i + 1] = refs.descriptors[i];
+  for (int q = 0; q < 2; ++q) {
+    const std::vector<ExpectedMatch> e = ExpectedTopK(queries.descriptors[q], by_id, 2);
+    const int frame = static_cast<int>(e[0].id) - 1;
+    char line[256];
+    std::snprintf(line, sizeof line, "%s: best reference %llu (source 'night' frame %d, %s) score %.4f -> %s",
+                  queries.names[q].c_str(), static_cast<unsigned long long>(e[0].id), frame,
+                  refs.names[frame].c_str(), e[0].score, e[0].score >= 0.5f ? "known place" : "new place");
+    EXPECT_TRUE(Has(out, line)) << "expected '" << line << "' in\n" << out;
+    std::snprintf(line, sizeof line, "    #2 reference %llu (", static_cast<unsigned long long>(e[1].id));
+    EXPECT_TRUE(Has(out, line)) << "expected '" << line << "' in\n" << out;
+  }
+  EXPECT_EQ(ExpectedTopK(queries.descriptors[0], by_id, 1)[0].id, 2u);
+  EXPECT_EQ(ExpectedTopK(queries.descriptors[1], by_id, 1)[0].id, 5u);
+
+  args = {"status"};
+  for (const auto& a : Dds()) args.push_back(a);
+  ASSERT_EQ(Vpr(args, &out), 0) << out;
+  EXPECT_TRUE(Has(out, "matcher: test-matcher\n")) << out;
+  EXPECT_TRUE(Has(out, "vocabulary: " + vocabulary_.id + " (V=32, K=8)\n")) << out;
+  EXPECT_TRUE(Has(out, "database_size: 6\n")) << out;
+  EXPECT_TRUE(Has(out, "enrolments: 6\n")) << out;
+  EXPECT_TRUE(Has(out, "rejected: 0\n")) << out;
+
+  args = {"save"};
+  for (const auto& a : Dds()) args.push_back(a);
+  ASSERT_EQ(Vpr(args, &out), 0) << out;
+  EXPECT_TRUE(Has(out, "matcher 'test-matcher' saved its database (6 references)")) << out;
+  EXPECT_TRUE(std::filesystem::exists(db));
+}
+
+TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
+  StartMatcher();
+  // A descriptor file of another vocabulary: the matcher refuses, vpr exits 1 naming the file entry.
+  const TestVocabulary other = WriteTestVocabulary(dir_.File("other.vocab"), 32, 8, 99);
+  std::mt19937 rng(32);
+  DescriptorSet refs{other.id, "global", 32, 8, {"a.jpg"}, {RandomDescriptor(32, 8, 4, rng)}};
+  WriteDescriptorSet(dir_.File("other.vpd"), refs);
+  std::string out;
+  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("other.vpd")};
+  for (const auto& a : Dds()) args.push_back(a);
+  EXPECT_EQ(Vpr(args, &out), 1) << out;
+  EXPECT_TRUE(Has(out, "a.jpg: matcher 'test-matcher' refused request 1: descriptor made with vocabulary '" +
+                           other.id + "'"))
+      << out;
+}
+
+TEST_F(MatcherCliTest, SaysWhenNoMatcherAnswers) {
+  std::string out;
+  const std::string domain = std::to_string(domain_);
+  EXPECT_EQ(Vpr({"status", "--domain", domain, "--timeout-ms", "300"}, &out), 1) << out;
+  EXPECT_TRUE(Has(out, "no matcher status received within 300 ms on domain " + domain)) << out;
+  EXPECT_EQ(Vpr({"save", "--domain", domain, "--timeout-ms", "400"}, &out), 1) << out;
+  EXPECT_TRUE(Has(out, "no matcher answered within 400 ms on domain " + domain + " (is vpr-matcher running")) << out;
+}
+
+}  // namespace
+}  // namespace vpr::matcher_testing

@@ -1,0 +1,204 @@
+// The real vpr-matcher process over loopback DDS: enrolments and queries answered exactly as the
+// offline scores say, asynchronous streams, two clients at once, and the status it publishes.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "matcher_fixture.h"
+
+namespace vpr::matcher_testing {
+namespace {
+
+class MatcherServiceTest : public MatcherFixture {
+ protected:
+  // Enrols `n` random references through `c`, recording their descriptors and fields.
+  void EnrolRandom(client::MatcherClient& c, int n, const std::string& source, std::mt19937& rng) {
+    for (int i = 0; i < n; ++i) {
+      const VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+      const std::string metadata = "{\"place\":\"" + source + "/" + std::to_string(i) + "\"}";
+      const ReferenceId id = c.Enrol(d, source, i, 1700000000000000000 + i, metadata, kTimeout);
+      ASSERT_EQ(references_.count(id), 0u) << "reference id " << id << " handed out twice";
+      references_[id] = d;
+      enrolled_[id] = {source, i, metadata};
+    }
+  }
+
+  std::map<ReferenceId, VladDescriptor> references_;
+  std::map<ReferenceId, Enrolled> enrolled_;
+};
+
+TEST_F(MatcherServiceTest, AnswersQueriesWithTheOfflineTopK) {
+  StartMatcher({"--top-k", "5", "--threshold", "0.5"});
+  auto c = Connect();
+  std::mt19937 rng(1);
+  EnrolRandom(*c, 20, "camA", rng);
+  EnrolRandom(*c, 20, "camB", rng);
+  // The database numbers references from 1, in enrolment order.
+  EXPECT_EQ(references_.begin()->first, 1u);
+  EXPECT_EQ(references_.rbegin()->first, 40u);
+
+  for (ReferenceId target : {3u, 17u, 22u, 39u}) {
+    const VladDescriptor q = Perturbed(references_.at(target), 0.02f, rng);
+    const client::QueryAnswer a = c->Query(q, {}, kTimeout);  // k = 0: the matcher's --top-k 5
+    const std::vector<ExpectedMatch> expected = ExpectedTopK(q, references_, 5);
+    EXPECT_EQ(expected.front().id, target);
+    ExpectMatches(a, expected, enrolled_);
+    EXPECT_EQ(a.known_place, expected.front().score >= 0.5f);
+    EXPECT_FLOAT_EQ(a.new_place_threshold, 0.5f);
+    EXPECT_EQ(a.matcher_id, matcher_id_);
+    EXPECT_EQ(a.database_size, 40u);
+    EXPECT_GE(a.match_ms, 0.f);
+  }
+
+  // Source filters and an explicit k.
+  const VladDescriptor q = Perturbed(references_.at(5), 0.02f, rng);
+  client::QueryOptions only_b;
+  only_b.k = 3;
+  only_b.include_sources = {"camB"};
+  ExpectMatches(c->Query(q, only_b, kTimeout),
+                ExpectedTopK(q, references_, 3, [&](ReferenceId id) { return enrolled_.at(id).source == "camB"; }),
+                enrolled_);
+  client::QueryOptions not_a;
+  not_a.k = 7;
+  not_a.exclude_sources = {"camA"};
+  ExpectMatches(c->Query(q, not_a, kTimeout),
+                ExpectedTopK(q, references_, 7, [&](ReferenceId id) { return enrolled_.at(id).source != "camA"; }),
+                enrolled_);
+
+  // A place never enrolled: known only if some reference happens to reach the threshold.
+  const VladDescriptor unknown = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+  const client::QueryAnswer a = c->Query(unknown, {}, kTimeout);
+  const std::vector<ExpectedMatch> expected = ExpectedTopK(unknown, references_, 5);
+  ExpectMatches(a, expected, enrolled_);
+  EXPECT_EQ(a.known_place, expected.front().score >= 0.5f);
+}
+
+TEST_F(MatcherServiceTest, StreamsAsynchronousRequestsAndCollectsThemBySequenceNumber) {
+  StartMatcher();
+  auto c = Connect();
+  std::mt19937 rng(2);
+  // Enrolments streamed without waiting for each answer.
+  std::vector<VladDescriptor> sent;
+  std::vector<uint64_t> sequence;
+  for (int i = 0; i < 50; ++i) {
+    sent.push_back(RandomDescriptor(vocabulary_.V, vocabulary_.K, 5, rng));
+    sequence.push_back(c->SendEnrol(sent.back(), {"stream", i, 0, "m" + std::to_string(i)}, kTimeout));
+  }
+  for (int i = 0; i < 50; ++i) {
+    const ReferenceId id = c->WaitEnrolled(sequence[i], kTimeout);
+    // One enrolling client: the matcher applies them in the order they were sent.
+    EXPECT_EQ(id, static_cast<ReferenceId>(i + 1));
+    references_[id] = sent[i];
+    enrolled_[id] = {"stream", i, "m" + std::to_string(i)};
+  }
+  // Queries streamed, collected in reverse order.
+  std::vector<VladDescriptor> queries;
+  sequence.clear();
+  for (int i = 0; i < 30; ++i) {
+    queries.push_back(Perturbed(sent[(i * 7) % 50], 0.02f, rng));
+    client::QueryOptions o;
+    o.k = 4;
+    sequence.push_back(c->SendQuery(queries.back(), o, kTimeout));
+  }
+  for (int i = 29; i >= 0; --i) ExpectMatches(c->WaitQuery(sequence[i], kTimeout), ExpectedTopK(queries[i], references_, 4), enrolled_);
+  EXPECT_EQ(c->outstanding(), 0u);
+}
+
+TEST_F(MatcherServiceTest, TwoClientsEnrolAtOnce) {
+  StartMatcher();
+  auto left = Connect();
+  auto right = Connect();
+  ASSERT_NE(left->client_id(), right->client_id());
+  constexpr int kEach = 40;
+  std::map<ReferenceId, VladDescriptor> by_client[2];
+  std::map<ReferenceId, Enrolled> fields[2];
+  auto enrol = [&](client::MatcherClient* c, int side) noexcept {
+    try {
+      std::mt19937 rng(100 + side);
+      const std::string source = side == 0 ? "left" : "right";
+      std::vector<std::pair<uint64_t, VladDescriptor>> pending;
+      for (int i = 0; i < kEach; ++i) {
+        VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+        pending.emplace_back(c->SendEnrol(d, {source, i, 0, source + std::to_string(i)}, kTimeout), d);
+      }
+      for (int i = 0; i < kEach; ++i) {
+        const ReferenceId id = c->WaitEnrolled(pending[i].first, kTimeout);
+        by_client[side][id] = pending[i].second;
+        fields[side][id] = {source, i, source + std::to_string(i)};
+      }
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "client " << side << ": " << e.what();
+    }
+  };
+  std::thread t0(enrol, left.get(), 0);
+  std::thread t1(enrol, right.get(), 1);
+  t0.join();
+  t1.join();
+
+  // Every id once, each client got its own answers.
+  std::map<ReferenceId, VladDescriptor> all = by_client[0];
+  all.insert(by_client[1].begin(), by_client[1].end());
+  ASSERT_EQ(all.size(), 2u * kEach) << "the two clients were given overlapping reference ids";
+  EXPECT_EQ(all.begin()->first, 1u);
+  EXPECT_EQ(all.rbegin()->first, 2u * kEach);
+  std::map<ReferenceId, Enrolled> everything = fields[0];
+  everything.insert(fields[1].begin(), fields[1].end());
+
+  std::mt19937 rng(3);
+  for (int side = 0; side < 2; ++side) {
+    ASSERT_EQ(by_client[side].size(), static_cast<size_t>(kEach));
+    const VladDescriptor q = Perturbed(by_client[side].begin()->second, 0.02f, rng);
+    client::QueryOptions o;
+    o.k = 6;
+    const client::QueryAnswer a = (side == 0 ? left : right)->Query(q, o, kTimeout);
+    ExpectMatches(a, ExpectedTopK(q, all, 6), everything);
+    EXPECT_EQ(a.database_size, 2u * kEach);
+  }
+}
+
+TEST_F(MatcherServiceTest, PublishesStatusWithTheCounts) {
+  StartMatcher();
+  auto c = Connect();
+  std::mt19937 rng(4);
+  EnrolRandom(*c, 3, "cam", rng);
+  for (int i = 0; i < 2; ++i) c->Query(Perturbed(references_.at(1), 0.01f, rng), {}, kTimeout);
+  vpr::msg::Descriptor bad = client::QueryMessage(references_.at(1), vocabulary_.id, {});
+  bad.vocabulary_id("00000000");
+  EXPECT_EQ(c->WaitAnswer(c->SendDescriptor(bad, kTimeout), kTimeout).kind(), vpr::msg::ANSWER_ERROR);
+  c->Command("ping", kTimeout);
+
+  const vpr::msg::MatcherStatus s = c->WaitForStatus(
+      [](const vpr::msg::MatcherStatus& m) { return m.enrolments() == 3 && m.queries() == 2 && m.rejected() == 1; },
+      kTimeout);
+  EXPECT_EQ(s.matcher_id(), matcher_id_);
+  EXPECT_EQ(s.vocabulary_id(), vocabulary_.id);
+  EXPECT_EQ(s.num_words(), 32u);
+  EXPECT_EQ(s.dim(), 8u);
+  EXPECT_EQ(s.database_size(), 3u);
+  EXPECT_GT(s.uptime_ms(), 0u);
+  // 6 descriptors answered (3 enrolments, 2 queries, 1 refusal): real, ordered percentiles.
+  EXPECT_GT(s.latency_p50_ms(), 0.f);
+  EXPECT_LE(s.latency_p50_ms(), s.latency_p90_ms());
+  EXPECT_LE(s.latency_p90_ms(), s.latency_p99_ms());
+  EXPECT_LT(s.latency_p99_ms(), 10000.f);
+
+  // A client that joins later gets the latest status at once (transient local).
+  client::MatcherClient late(ClientOptions());
+  EXPECT_EQ(late.LatestStatus(kTimeout).database_size(), 3u);
+}
+
+TEST_F(MatcherServiceTest, ReportsNoMatcherWithinTheTimeout) {
+  // Nothing started on this domain.
+  client::MatcherClient c(ClientOptions());
+  EXPECT_TRUE(c.UsesProfileTransportsOnly());
+  std::mt19937 rng(5);
+  EXPECT_FALSE(c.WaitForMatcher(Millis(200)));
+  const std::string domain = "on domain " + std::to_string(domain_);
+  EXPECT_VPR_ERROR(c.Query(RandomDescriptor(32, 8, 4, rng), {}, Millis(300)), "no matcher answered within 300 ms",
+                   domain, "--domain");
+  EXPECT_VPR_ERROR(c.Command("ping", Millis(250)), "no matcher answered within 250 ms", domain);
+  EXPECT_VPR_ERROR(c.LatestStatus(Millis(200)), "no matcher status", domain);
+}
+
+}  // namespace
+}  // namespace vpr::matcher_testing

@@ -1,0 +1,125 @@
+// Synthetic data for the matcher's tests: a vocabulary file of chosen shape, random sparse
+// descriptors, and the top-k a query should get, computed offline with vpr::Score (independently of
+// the database's search code).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "db/reference_database.h"
+#include "io/vocabulary_file.h"
+#include "vlad/vlad_descriptor.h"
+#include "vlad/vocabulary.h"
+
+namespace vpr::matcher_testing {
+
+struct TestVocabulary {
+  std::string path;
+  std::string id;
+  int V = 0;
+  int K = 0;
+};
+
+// A vocabulary of random centroids written to `path` (its id is the file's CRC, so another seed gives
+// another id).
+inline TestVocabulary WriteTestVocabulary(const std::string& path, int V, int K, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> normal;
+  std::vector<float> centroids(static_cast<size_t>(V) * K);
+  for (float& c : centroids) c = normal(rng);
+  Vocabulary vocabulary(VocabularyInfo{"synthetic", "none", 4, 1.f}, V, K, std::move(centroids));
+  WriteVocabulary(path, vocabulary);
+  return {path, vocabulary.id(), V, K};
+}
+
+// `n_words` distinct random words with Gaussian values, scaled to unit L2 norm (like a globally
+// normalised Region-VLAD descriptor).
+inline VladDescriptor RandomDescriptor(int V, int K, int n_words, std::mt19937& rng) {
+  std::vector<WordId> all(V);
+  std::iota(all.begin(), all.end(), 0);
+  std::shuffle(all.begin(), all.end(), rng);
+  VladDescriptor d;
+  d.V = V;
+  d.K = K;
+  d.words.assign(all.begin(), all.begin() + n_words);
+  std::sort(d.words.begin(), d.words.end());
+  std::normal_distribution<float> normal;
+  d.values.resize(static_cast<size_t>(n_words) * K);
+  double sq = 0;
+  for (float& v : d.values) {
+    v = normal(rng);
+    sq += double{v} * v;
+  }
+  for (float& v : d.values) v = static_cast<float>(v / std::sqrt(sq));
+  return d;
+}
+
+// `base` with Gaussian noise of deviation `sigma` added to its values (same words): a query of the
+// place `base` was enrolled for.
+inline VladDescriptor Perturbed(const VladDescriptor& base, float sigma, std::mt19937& rng) {
+  VladDescriptor d = base;
+  std::normal_distribution<float> normal(0.f, sigma);
+  for (float& v : d.values) v += normal(rng);
+  return d;
+}
+
+struct ExpectedMatch {
+  ReferenceId id = 0;
+  float score = 0.f;
+};
+
+// Best `k` references by vpr::Score, ties to the lower id, among those `allowed` accepts.
+inline std::vector<ExpectedMatch> ExpectedTopK(const VladDescriptor& query,
+                                               const std::map<ReferenceId, VladDescriptor>& references, int k,
+                                               const std::function<bool(ReferenceId)>& allowed = {}) {
+  std::vector<ExpectedMatch> all;
+  for (const auto& [id, d] : references)
+    if (!allowed || allowed(id)) all.push_back({id, Score(query, d)});
+  std::sort(all.begin(), all.end(), [](const ExpectedMatch& a, const ExpectedMatch& b) {
+    return a.score != b.score ? a.score > b.score : a.id < b.id;
+  });
+  if (all.size() > static_cast<size_t>(k)) all.resize(k);
+  return all;
+}
+
+// A DDS domain id in [0, 232] of this test's own: starting from a hash of the test's name and the
+// process id, the first domain whose lock file (/tmp/vpr_dds_domain_N.lock) this process can lock
+// exclusively; the lock lasts until the process exits (or crashes), so tests running at the same
+// time (ctest -j) never share a domain and see each other's matchers. $VPR_TEST_DOMAIN overrides it
+// (to reproduce a run, or to make two tests share a domain on purpose).
+inline int TestDomain() {
+  if (const char* forced = std::getenv("VPR_TEST_DOMAIN")) return std::atoi(forced);
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
+  name += "/" + std::to_string(::getpid());
+  static std::map<int, int> held;  // domain -> open, locked file descriptor (never closed)
+  const int start = static_cast<int>(std::hash<std::string>{}(name) % 233);
+  for (int i = 0; i < 233; ++i) {
+    const int domain = (start + i) % 233;
+    if (held.count(domain)) continue;
+    const std::string path = "/tmp/vpr_dds_domain_" + std::to_string(domain) + ".lock";
+    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      held[domain] = fd;
+      return domain;
+    }
+    ::close(fd);
+  }
+  ADD_FAILURE() << "every DDS domain 0..232 is locked by another test process";
+  return start;
+}
+
+}  // namespace vpr::matcher_testing

@@ -1,0 +1,204 @@
+// RequestHandler over a real database, no DDS: answers checked against vpr::Score computed here.
+#include "request_handler.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "db/database_file.h"
+#include "matcher_test_support.h"
+#include "request_wire.h"
+#include "testing/test_support.h"
+
+namespace vpr::matcher {
+namespace {
+
+using matcher_testing::ExpectedTopK;
+using matcher_testing::Perturbed;
+using matcher_testing::RandomDescriptor;
+
+constexpr int kV = 16;
+constexpr int kK = 4;
+
+class RequestHandlerTest : public ::testing::Test {
+ protected:
+  explicit RequestHandlerTest(std::string snapshot = "") {
+    DatabaseOptions o{"1234abcd", kV, kK, 1};
+    database_ = CreateDatabase(o);
+    writer_ = std::make_unique<DatabaseWriter>(*database_, snapshot);
+    HandlerOptions h;
+    h.matcher_id = "unit";
+    h.default_top_k = 3;
+    h.new_place_threshold = 0.6f;
+    h.log = [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(log_mutex_);
+      log_.push_back(line);
+    };
+    handler_ = std::make_unique<RequestHandler>(VocabularyIdentity{"1234abcd", kV, kK}, *database_, *writer_, h);
+  }
+
+  vpr::msg::Answer Enrol(const VladDescriptor& d, const std::string& source, int64_t frame, uint64_t seq = 1) {
+    vpr::msg::Descriptor m = client::EnrolmentMessage(d, "1234abcd", {source, frame, 42, source + "#" + std::to_string(frame)});
+    m.client_id("c1");
+    m.sequence_number(seq);
+    return handler_->HandleDescriptor(m, Clock::now());
+  }
+  vpr::msg::Answer Query(const VladDescriptor& d, const client::QueryOptions& o, uint64_t seq = 1) {
+    vpr::msg::Descriptor m = client::QueryMessage(d, "1234abcd", o, {"q", 0, 0, ""});
+    m.client_id("c2");
+    m.sequence_number(seq);
+    return handler_->HandleDescriptor(m, Clock::now());
+  }
+  vpr::msg::Answer Run(const std::string& command) {
+    vpr::msg::Command c = client::CommandMessage(command, "");
+    c.client_id("op");
+    c.sequence_number(77);
+    return handler_->HandleCommand(c, Clock::now());
+  }
+
+  std::unique_ptr<ReferenceDatabase> database_;
+  std::unique_ptr<DatabaseWriter> writer_;
+  std::unique_ptr<RequestHandler> handler_;
+  std::mutex log_mutex_;
+  std::vector<std::string> log_;
+};
+
+TEST_F(RequestHandlerTest, EnrolsAndAnswersWithTheOfflineTopK) {
+  std::mt19937 rng(1);
+  std::map<ReferenceId, VladDescriptor> refs;
+  for (int i = 0; i < 12; ++i) {
+    const VladDescriptor d = RandomDescriptor(kV, kK, 5, rng);
+    const vpr::msg::Answer a = Enrol(d, i < 6 ? "a" : "b", i, 100 + i);
+    ASSERT_EQ(a.kind(), vpr::msg::ANSWER_ENROLLED) << a.error();
+    EXPECT_EQ(a.reference_id(), static_cast<ReferenceId>(i + 1));
+    EXPECT_EQ(a.client_id(), "c1");
+    EXPECT_EQ(a.sequence_number(), 100u + i);
+    EXPECT_EQ(a.database_size(), static_cast<uint64_t>(i + 1));
+    EXPECT_EQ(a.matcher_id(), "unit");
+    refs[a.reference_id()] = d;
+  }
+  const VladDescriptor q = Perturbed(refs[8], 0.01f, rng);
+  const vpr::msg::Answer a = Query(q, {}, 5);  // k = 0: the default 3
+  ASSERT_EQ(a.kind(), vpr::msg::ANSWER_MATCHES) << a.error();
+  EXPECT_EQ(a.client_id(), "c2");
+  EXPECT_EQ(a.sequence_number(), 5u);
+  const auto expected = ExpectedTopK(q, refs, 3);
+  ASSERT_EQ(a.matches().size(), 3u);
+  EXPECT_EQ(expected[0].id, 8u);
+  for (size_t r = 0; r < 3; ++r) {
+    EXPECT_EQ(a.matches()[r].reference_id(), expected[r].id);
+    EXPECT_NEAR(a.matches()[r].score(), expected[r].score, 1e-5);
+    const int frame = static_cast<int>(expected[r].id) - 1;
+    EXPECT_EQ(a.matches()[r].frame(), frame);
+    EXPECT_EQ(a.matches()[r].source(), frame < 6 ? "a" : "b");
+    EXPECT_EQ(a.matches()[r].metadata(), a.matches()[r].source() + "#" + std::to_string(frame));
+  }
+  EXPECT_EQ(a.known_place(), expected[0].score >= 0.6f);
+  EXPECT_FLOAT_EQ(a.new_place_threshold(), 0.6f);
+
+  client::QueryOptions only_a;
+  only_a.k = 10;
+  only_a.include_sources = {"a"};
+  const vpr::msg::Answer fa = Query(q, only_a);
+  const auto ea = ExpectedTopK(q, refs, 10, [](ReferenceId id) { return id <= 6; });
+  ASSERT_EQ(fa.matches().size(), ea.size());
+  for (size_t r = 0; r < ea.size(); ++r) EXPECT_EQ(fa.matches()[r].reference_id(), ea[r].id);
+
+  const RequestCounters c = handler_->counters();
+  EXPECT_EQ(c.enrolments, 12u);
+  EXPECT_EQ(c.queries, 2u);
+  EXPECT_EQ(c.rejected, 0u);
+  EXPECT_TRUE(log_.empty());
+}
+
+TEST_F(RequestHandlerTest, EmptyDatabaseIsANewPlace) {
+  std::mt19937 rng(2);
+  const vpr::msg::Answer a = Query(RandomDescriptor(kV, kK, 3, rng), {});
+  EXPECT_EQ(a.kind(), vpr::msg::ANSWER_MATCHES);
+  EXPECT_TRUE(a.matches().empty());
+  EXPECT_FALSE(a.known_place());
+}
+
+TEST_F(RequestHandlerTest, RefusesWithoutTouchingTheDatabase) {
+  std::mt19937 rng(3);
+  ASSERT_EQ(Enrol(RandomDescriptor(kV, kK, 4, rng), "a", 0).kind(), vpr::msg::ANSWER_ENROLLED);
+  VladDescriptor bad = RandomDescriptor(kV, kK, 4, rng);
+  bad.values[1] = std::nanf("");
+  const vpr::msg::Answer a = Enrol(bad, "cam9", 31, 8);
+  EXPECT_EQ(a.kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(a.error(), "non-finite value nan at index 1");
+  EXPECT_EQ(a.sequence_number(), 8u);
+  EXPECT_EQ(database_->size(), 1u);
+  EXPECT_EQ(database_->next_id(), 2u);
+  ASSERT_EQ(log_.size(), 1u);
+  EXPECT_EQ(log_[0],
+            "vpr-matcher unit: rejected source 'cam9' frame 31 from client 'c1' (sequence 8): non-finite value nan at "
+            "index 1");
+  EXPECT_EQ(handler_->counters().rejected, 1u);
+  EXPECT_EQ(handler_->counters().enrolments, 1u);
+}
+
+TEST_F(RequestHandlerTest, RunsCommands) {
+  EXPECT_EQ(Run("ping").kind(), vpr::msg::ANSWER_DONE);
+  const vpr::msg::Answer save = Run("save");  // no snapshot path
+  EXPECT_EQ(save.kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_NE(save.error().find("--database"), std::string::npos) << save.error();
+  const vpr::msg::Answer unknown = Run("reboot");
+  EXPECT_EQ(unknown.kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(unknown.error(), "unknown command 'reboot' (known: save, ping)");
+  EXPECT_EQ(unknown.client_id(), "op");
+  EXPECT_EQ(unknown.sequence_number(), 77u);
+  EXPECT_EQ(handler_->counters().rejected, 1u);  // the failed save was not the request's fault
+}
+
+class RequestHandlerSnapshotTest : public RequestHandlerTest {
+ protected:
+  RequestHandlerSnapshotTest() : RequestHandlerTest(SnapshotPath()) {}
+  static std::string SnapshotPath() {
+    return (std::filesystem::temp_directory_path() / ("vpr_handler_" + std::to_string(::getpid()) + ".vprdb")).string();
+  }
+  ~RequestHandlerSnapshotTest() override { std::filesystem::remove(SnapshotPath()); }
+};
+
+TEST_F(RequestHandlerSnapshotTest, SaveWritesWhatWasEnrolled) {
+  std::mt19937 rng(4);
+  std::vector<VladDescriptor> ds;
+  for (int i = 0; i < 4; ++i) {
+    ds.push_back(RandomDescriptor(kV, kK, 4, rng));
+    Enrol(ds.back(), "s", i);
+  }
+  ASSERT_EQ(Run("save").kind(), vpr::msg::ANSWER_DONE);
+  const auto loaded = ReadDatabase(SnapshotPath(), "1234abcd", 1);
+  ASSERT_EQ(loaded->size(), 4u);
+  VladDescriptor got;
+  ASSERT_TRUE(loaded->GetDescriptor(3, &got));
+  EXPECT_EQ(got.words, ds[2].words);
+  EXPECT_EQ(got.values, ds[2].values);
+}
+
+TEST_F(RequestHandlerTest, QueriesRunWhileEnrolmentsAreApplied) {
+  std::mt19937 rng(5);
+  std::vector<VladDescriptor> ds;
+  for (int i = 0; i < 200; ++i) ds.push_back(RandomDescriptor(kV, kK, 4, rng));
+  std::thread enroller([&] {
+    for (int i = 0; i < 200; ++i) Enrol(ds[i], "s", i);
+  });
+  std::vector<std::thread> queriers;
+  std::atomic<int> errors{0};
+  for (int t = 0; t < 2; ++t)
+    queriers.emplace_back([&] {
+      for (int i = 0; i < 100; ++i)
+        if (Query(ds[i], {}).kind() != vpr::msg::ANSWER_MATCHES) ++errors;
+    });
+  enroller.join();
+  for (auto& t : queriers) t.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(database_->size(), 200u);
+  const auto ids = database_->Ids();
+  EXPECT_EQ(ids.front(), 1u);
+  EXPECT_EQ(ids.back(), 200u);
+  EXPECT_EQ(handler_->counters().queries, 200u);
+}
+
+}  // namespace
+}  // namespace vpr::matcher

@@ -1,0 +1,136 @@
+#include "request_validation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "db/reference_database.h"
+
+namespace vpr::matcher {
+namespace {
+
+const VocabularyIdentity kVocabulary{"0a1b2c3d", 8, 2};
+
+// Words 1 and 4 of V=8, K=2.
+vpr::msg::Descriptor Good(uint8_t role = vpr::msg::ROLE_REFERENCE) {
+  vpr::msg::Descriptor m;
+  m.client_id("host-1-abc");
+  m.sequence_number(9);
+  m.source("cam0");
+  m.frame(12);
+  m.vocabulary_id("0a1b2c3d");
+  m.num_words(8);
+  m.dim(2);
+  m.role(role);
+  m.words({1, 4});
+  m.values({0.5f, -0.5f, 0.25f, 1.f});
+  return m;
+}
+
+std::string Reason(const vpr::msg::Descriptor& m) { return ValidateDescriptor(m, kVocabulary).reason; }
+
+TEST(RequestValidation, AcceptsWellFormedReferencesAndQueries) {
+  EXPECT_TRUE(ValidateDescriptor(Good(), kVocabulary).ok());
+  EXPECT_TRUE(ValidateDescriptor(Good(vpr::msg::ROLE_QUERY), kVocabulary).ok());
+  vpr::msg::Descriptor empty = Good();  // an image with no regions: all-zero, still a descriptor
+  empty.words({});
+  empty.values({});
+  EXPECT_TRUE(ValidateDescriptor(empty, kVocabulary).ok());
+  vpr::msg::Descriptor full = Good();  // every word
+  full.words({0, 1, 2, 3, 4, 5, 6, 7});
+  full.values(std::vector<float>(16, 0.1f));
+  EXPECT_TRUE(ValidateDescriptor(full, kVocabulary).ok());
+}
+
+TEST(RequestValidation, NamesEachProblem) {
+  vpr::msg::Descriptor m = Good();
+  m.role(5);
+  EXPECT_EQ(Reason(m), "unknown role 5 (expected 0 = reference or 1 = query)");
+
+  m = Good();
+  m.vocabulary_id("ffffffff");
+  EXPECT_EQ(Reason(m),
+            "descriptor made with vocabulary 'ffffffff' but this matcher serves vocabulary '0a1b2c3d'; encode with "
+            "the matcher's vocabulary file");
+
+  m = Good();
+  m.num_words(9);
+  EXPECT_EQ(Reason(m), "descriptor shape V=9 K=2 differs from the vocabulary's V=8 K=2");
+  m = Good();
+  m.dim(3);
+  EXPECT_EQ(Reason(m), "descriptor shape V=8 K=3 differs from the vocabulary's V=8 K=2");
+
+  m = Good();
+  m.words({4, 1});
+  EXPECT_EQ(Reason(m), "word ids not sorted ascending at position 1 (4 then 1)");
+  m = Good();
+  m.words({4, 4});
+  EXPECT_EQ(Reason(m), "duplicate word id 4 at position 1");
+  m = Good();
+  m.words({1, 8});
+  EXPECT_EQ(Reason(m), "word id 8 at position 1 out of range [0, 8)");
+  m = Good();
+  m.words({-1, 4});
+  EXPECT_EQ(Reason(m), "word id -1 at position 0 out of range [0, 8)");
+
+  m = Good();
+  m.values({0.5f, -0.5f, 0.25f});
+  EXPECT_EQ(Reason(m), "3 values for 2 words of K=2 (expected 4)");
+  m = Good();
+  m.words({0, 1, 2, 3, 4, 5, 6, 7, 7});
+  EXPECT_EQ(Reason(m), "9 word ids for a vocabulary of V=8");
+
+  m = Good();
+  m.values()[2] = std::nanf("");
+  EXPECT_EQ(Reason(m), "non-finite value nan at index 2");
+  m = Good();
+  m.values()[3] = -std::numeric_limits<float>::infinity();
+  EXPECT_EQ(Reason(m), "non-finite value -inf at index 3");
+}
+
+TEST(RequestValidation, BoundsTopKOfQueriesOnly) {
+  vpr::msg::Descriptor q = Good(vpr::msg::ROLE_QUERY);
+  q.top_k(kMaxTopK);
+  EXPECT_TRUE(ValidateDescriptor(q, kVocabulary).ok());
+  q.top_k(kMaxTopK + 1);
+  EXPECT_EQ(Reason(q), "top_k 1001 exceeds the limit of 1000");
+  vpr::msg::Descriptor r = Good();
+  r.top_k(kMaxTopK + 1);  // ignored for enrolments
+  EXPECT_TRUE(ValidateDescriptor(r, kVocabulary).ok());
+}
+
+TEST(RequestValidation, BoundsSourceAndMetadataAsTheDatabaseDoes) {
+  vpr::msg::Descriptor m = Good();
+  m.source(std::string(kMaxSourceLength, 's'));
+  EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
+  m.source(std::string(kMaxSourceLength + 1, 's'));
+  EXPECT_EQ(Reason(m), "source name of 4097 bytes exceeds the limit of 4096");
+  m = Good();
+  m.metadata(std::string(kMaxMetadataLength + 1, 'm'));
+  EXPECT_EQ(Reason(m), "metadata of 1048577 bytes exceeds the limit of 1048576");
+}
+
+TEST(RequestValidation, TakesTheDescriptorOutOfTheMessage) {
+  vpr::msg::Descriptor m = Good();
+  const VladDescriptor d = TakeDescriptor(m);
+  EXPECT_EQ(d.V, 8);
+  EXPECT_EQ(d.K, 2);
+  EXPECT_EQ(d.words, (std::vector<WordId>{1, 4}));
+  EXPECT_EQ(d.values, (std::vector<float>{0.5f, -0.5f, 0.25f, 1.f}));
+  d.Validate();
+}
+
+TEST(RequestValidation, StampAndDescription) {
+  vpr::msg::Descriptor m = Good();
+  m.stamp().sec(2);
+  m.stamp().nanosec(5);
+  EXPECT_EQ(StampNs(m), 2000000005);
+  m.stamp().sec(-1);
+  m.stamp().nanosec(999999999);
+  EXPECT_EQ(StampNs(m), -1);
+  EXPECT_EQ(DescribeRequest(m), "source 'cam0' frame 12 from client 'host-1-abc' (sequence 9)");
+}
+
+}  // namespace
+}  // namespace vpr::matcher
