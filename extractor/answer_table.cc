@@ -94,7 +94,7 @@ void AnswerTable::WriteCsv(const std::string& path, const std::vector<std::strin
     text += CsvField(r.query.source) + "," + std::to_string(r.query.frame) + ",";
     if (r.has_match) {
       char score[32];
-      std::snprintf(score, sizeof score, "%.6f", r.score);
+      std::snprintf(score, sizeof score, "%.9g", r.score);  // round-trips a float exactly
       text += std::to_string(r.reference_id) + "," + CsvField(r.reference_source) + "," +
               std::to_string(r.reference_frame) + "," + score + ",";
     } else {

@@ -12,7 +12,7 @@
 namespace vpr {
 
 struct RegionOptions {
-  int top_n = 200;        // regions kept per image (the paper: 200 or 400)
+  int top_n = 400;        // regions kept per image (the paper: 200 or 400; 400 measured best, docs/results.md)
   float step = 1.0f;      // quantisation step q of the levels, > 0
 
   void Check() const;

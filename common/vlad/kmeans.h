@@ -8,7 +8,7 @@
 namespace vpr {
 
 struct KMeansOptions {
-  int clusters = 128;           // V
+  int clusters = 256;           // V (the paper: 64, 128, 256; 256 measured best with N=400, docs/results.md)
   int max_iterations = 100;     // Lloyd iterations at most; stops earlier when no assignment changes
   uint64_t seed = 20190101;     // fixed seed: the same data give the same centroids
   void Check() const;

@@ -155,8 +155,8 @@ TEST_F(ExtractorFolder, AnswersCsvHoldsTheBestMatchOfEveryQuery) {
   // Sorted by frame; the corrupt frame 2 was never sent, so it has no line.
   EXPECT_EQ(text.str(),
             "source,frame,reference_id,reference_source,reference_frame,score,known_place,error\n"
-            "qs,0,1000,refs,0,0.500000,1,\n"
-            "qs,1,1001,refs,10,0.600000,0,\n"
+            "qs,0,1000,refs,0,0.5,1,\n"  // %.9g: every float round-trips
+            "qs,1,1001,refs,10,0.600000024,0,\n"  // 0.6f is 0.60000002384...
             "qs,3,,,,,,\"database busy, try again\"\n")
       << extractor.Output();
 }

@@ -208,7 +208,7 @@ TEST(ModelSpec, ShippedSqueezeNetSpec) {
   const ModelSpec s = FindModelSpec("squeezenet1.1_places365");
   EXPECT_EQ(s.format, "caffe");
   EXPECT_EQ(s.dir, "/shared/models/squeezenet1.1_places365");
-  EXPECT_EQ(s.default_blob, "fire6/concat");
+  EXPECT_EQ(s.default_blob, "fire7/concat");  // the best measured blob (docs/results.md)
   EXPECT_EQ(s.input_width, 227);
   EXPECT_EQ(s.input_height, 227);
   EXPECT_FALSE(s.swap_rb);

@@ -154,12 +154,14 @@ TEST(TraverseEncoderSharedData, SqueezeNetFire6Shape) {
     GTEST_SKIP() << "needs $VPR_SHARED_DIR/models/squeezenet1.1_places365 and Gardens Point (VPR_SHARED_DIR="
                  << testing::SharedDataDir() << ")";
   const ModelSpec spec = FindModelSpec("squeezenet1.1_places365");
-  FeatureNetwork net(spec);
-  EXPECT_EQ(net.blob(), "fire6/concat");
-  const FeatureMaps m = net.Compute(ReadImage(Frame("day_right", 0)));
-  EXPECT_EQ(m.K, 384);  // 227 x 227 input: fire6/concat is 384 x 13 x 13, the shape of AlexNet conv3
-  EXPECT_EQ(m.H, 13);
-  EXPECT_EQ(m.W, 13);
+  for (const std::string blob : {"fire6/concat", "fire7/concat"}) {
+    FeatureNetwork net(spec, blob);
+    EXPECT_EQ(net.blob(), blob);
+    const FeatureMaps m = net.Compute(ReadImage(Frame("day_right", 0)));
+    EXPECT_EQ(m.K, 384) << blob;  // 227 x 227 input: 384 x 13 x 13, the shape of AlexNet conv3
+    EXPECT_EQ(m.H, 13) << blob;
+    EXPECT_EQ(m.W, 13) << blob;
+  }
   // Night frames are 640x360, day 960x540: both go to 227 x 227.
   const FeatureMaps n = net.Compute(ReadImage(Frame("night_right", 0)));
   EXPECT_EQ(n.K * n.H * n.W, 384 * 13 * 13);
