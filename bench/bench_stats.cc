@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numeric>
 
 #include "util/check.h"
@@ -12,6 +13,22 @@ namespace vpr::bench {
 namespace {
 constexpr int kLabelWidth = 46;
 }  // namespace
+
+ClockKind ParseClockKind(const std::string& name) {
+  if (name == "wall") return ClockKind::kWall;
+  if (name == "cpu") return ClockKind::kThreadCpu;
+  Fail("unknown clock '", name, "'; use 'wall' or 'cpu'");
+}
+
+const char* ToString(ClockKind kind) {
+  return kind == ClockKind::kWall ? "wall clock" : "thread CPU time (CLOCK_THREAD_CPUTIME_ID)";
+}
+
+double Stopwatch::Now(ClockKind kind) {
+  timespec t{};
+  clock_gettime(kind == ClockKind::kWall ? CLOCK_MONOTONIC : CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 Stats Summarize(std::vector<double> samples) {
   VPR_CHECK(!samples.empty(), "bench: no timing samples to summarise");

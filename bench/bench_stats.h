@@ -2,23 +2,32 @@
 // and the fixed-width rows of their tables.
 #pragma once
 
-#include <chrono>
 #include <cstddef>
 #include <string>
 #include <vector>
 
 namespace vpr::bench {
 
-// Wall-clock time on the monotonic clock.
+enum class ClockKind {
+  kWall,       // monotonic wall clock: what a caller waits
+  kThreadCpu,  // CPU time of the calling thread only: leaves out time spent waiting while other processes
+               // hold the cores (not their cache pressure); blind to work on other threads (OpenCV's pool)
+};
+
+ClockKind ParseClockKind(const std::string& name);  // "wall" | "cpu"; throws otherwise
+const char* ToString(ClockKind kind);
+
+// Elapsed time on one clock, in ms.
 class Stopwatch {
  public:
-  Stopwatch() : start_(Clock::now()) {}
-  void Restart() { start_ = Clock::now(); }
-  double ElapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
+  explicit Stopwatch(ClockKind kind = ClockKind::kWall) : kind_(kind), start_(Now(kind)) {}
+  void Restart() { start_ = Now(kind_); }
+  double ElapsedMs() const { return (Now(kind_) - start_) * 1e3; }
 
  private:
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point start_;
+  static double Now(ClockKind kind);  // seconds
+  ClockKind kind_;
+  double start_;
 };
 
 // Order statistics of one stage's samples (all in the samples' unit).

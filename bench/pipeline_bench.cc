@@ -14,9 +14,16 @@
 #include "score_prototype.h"
 #include "util/check.h"
 #include "util/flags.h"
+#include "vlad/kmeans.h"
 
 namespace vpr::bench {
 namespace {
+
+// The setting the speed targets were set for (the library's defaults may have moved on since; the
+// header line names them, and --model/--blob/--regions time any other).
+constexpr const char* kDefaultModel = "squeezenet1.1_places365";
+constexpr const char* kDefaultModelBlob = "fire6/concat";
+constexpr int kDefaultRegions = 200;
 
 const char* kHelp =
     "usage: vpr_bench_pipeline [flags]\n"
@@ -26,12 +33,15 @@ const char* kHelp =
     "  --repeats R         passes over the images for the stage timings (default 1)\n"
     "  --vocab FILE        vocabulary to use (default: train one, see --train-images)\n"
     "  --train-images DIR  vocabulary training images (default .../day_right)\n"
-    "  --words V           vocabulary size when training (default 128)\n"
+    "  --words V           vocabulary size when training (default 128, the setting of the targets)\n"
     "  --iterations I      k-means iterations at most when training (default 100)\n"
     "  --model NAME        model spec (default squeezenet1.1_places365)\n"
-    "  --blob NAME         feature blob (default: the spec's, fire6/concat)\n"
+    "  --blob NAME         feature blob (default fire6/concat with the default model, else the spec's)\n"
     "  --regions N         regions per image (default 200)\n"
     "  --pairs P           descriptor pairs timed for Score (default 20000)\n"
+    "  --clock wall|cpu    clock of the stage timings 1-7 (default wall; cpu = this thread's CPU time, which\n"
+    "                      leaves out time spent waiting for a core held by another process, not cache\n"
+    "                      sharing; forward' and Score stay on the wall clock)\n"
     "  --no-throughput     skip the EncodeImages throughput runs\n";
 
 // The "Parallel framework:" entry of OpenCV's build information (pthreads, TBB, OpenMP...).
@@ -45,7 +55,7 @@ std::string OpenCvParallelFramework() {
 }
 
 // Per-stage table and the summary lines of the targets; `forward_mt` is forward with OpenCV's threads.
-void PrintStages(const StageSamples& s, const Stats& forward_mt, int opencv_threads,
+void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt, int opencv_threads,
                  const std::vector<VladDescriptor>& d, const IndexPairs& pairs, int V, int top_n) {
   const ScoreTiming score = MeasureScore(d, pairs, Score);
   const ScoreTiming score_prototype = MeasureScore(d, pairs, ScorePrototype);
@@ -53,8 +63,8 @@ void PrintStages(const StageSamples& s, const Stats& forward_mt, int opencv_thre
   double words = 0.0;
   for (const auto& x : d) words += static_cast<double>(x.words.size()) / static_cast<double>(d.size());
 
-  std::printf("\nPer-stage cost, ms per image, SINGLE-THREADED (cv::setNumThreads(1)), %zu samples each:\n",
-              s.decode.size());
+  std::printf("\nPer-stage cost, ms per image, SINGLE-THREADED (cv::setNumThreads(1)), %zu samples each, %s:\n",
+              s.decode.size(), ToString(clock));
   PrintStatsHeader("ms");
   const Stats decode = Summarize(s.decode), pre = Summarize(s.preprocess), fwd = Summarize(s.forward);
   const Stats reg = Summarize(s.regions), feat = Summarize(s.features), vlad = Summarize(s.vlad);
@@ -72,20 +82,23 @@ void PrintStages(const StageSamples& s, const Stats& forward_mt, int opencv_thre
   PrintStatsRow("5 regional features (RegionalFeatures)", feat);
   PrintStatsRow("6 VLAD (EncodeVlad)", vlad);
   PrintStatsRow("  6a of which Vocabulary::Assign", Summarize(s.assign));
-  PrintStatsRow("7 regions+features+VLAD (PlaceEncoder::Encode)", together);
   char note[160];
+  std::snprintf(note, sizeof note, "(max |difference| %.2g)", s.vlad_prototype_difference);
+  const Stats vlad_prototype = Summarize(s.vlad_prototype);
+  PrintStatsRow("  6' EncodeVlad, bench prototype", vlad_prototype, 1.0, 3, note);
+  PrintStatsRow("7 regions+features+VLAD (PlaceEncoder::Encode)", together);
   std::snprintf(note, sizeof note, "(%zu pairs, %.1f shared words; untimed loop %.2f us/pair)", pairs.size(),
                 shared_words, score.batched_us);
-  PrintStatsRow("8 Score, one descriptor pair, in MICROseconds", Summarize(score.samples), 1e3, 2, note);
+  PrintStatsRow("8 Score per pair, in MICROseconds, wall", Summarize(score.samples), 1e3, 2, note);
   std::snprintf(note, sizeof note, "(untimed loop %.2f us/pair; max |difference| %.2g)", score_prototype.batched_us,
                 score_diff);
-  PrintStatsRow("  8' Score, bench prototype, in MICROseconds", Summarize(score_prototype.samples), 1e3, 2, note);
-  PrintStatsRow("3' forward, OpenCV DEFAULT threads (" + std::to_string(opencv_threads) + ")", forward_mt);
+  PrintStatsRow("  8' Score, bench prototype, MICROseconds", Summarize(score_prototype.samples), 1e3, 2, note);
+  PrintStatsRow("3' forward, OpenCV DEFAULT threads (" + std::to_string(opencv_threads) + "), wall", forward_mt);
   std::printf("  regions: %.0f found per image on average, %d kept; descriptors: %.1f of %d words non-empty%s\n",
               s.regions_found / static_cast<double>(s.find_all.size()), top_n, words, V,
               s.mismatches ? "; WARNING: Encode() or FindAllRegions+SelectTopRegions differed from the stages" : "");
 
-  std::printf("\nSummary (medians, single-threaded):\n");
+  std::printf("\nSummary (medians, single-threaded, %s):\n", ToString(clock));
   std::printf("  regions + VLAD = %.3f ms per image (target <= 2 ms): %s  [stage 7; stages 4+5+6 = %.3f ms]\n",
               together.median, together.median <= 2.0 ? "MET" : "NOT MET", reg.median + feat.median + vlad.median);
   const double ratio = (fwd.median + together.median) / fwd.median;
@@ -98,8 +111,9 @@ void PrintStages(const StageSamples& s, const Stats& forward_mt, int opencv_thre
               (front + together.median) / front);
   std::printf("  with OpenCV's default threads in forward: (forward' + regions + VLAD) / forward' = %.3f\n",
               (forward_mt.median + together.median) / forward_mt.median);
-  const double projected = together.median - (find_all.median - find_all_prototype.median);
-  std::printf("  projected with the FindAllRegions prototype (stage 7 - 4a + 4a'): regions + VLAD = %.3f ms, "
+  const double projected =
+      together.median - (find_all.median - find_all_prototype.median) - (vlad.median - vlad_prototype.median);
+  std::printf("  projected with the bench prototypes (stage 7 - 4a + 4a' - 6 + 6'): regions + VLAD = %.3f ms, "
               "(forward + regions + VLAD) / forward = %.3f\n",
               projected, (fwd.median + projected) / fwd.median);
 }
@@ -130,11 +144,12 @@ int Run(int argc, char** argv) {
     return 0;
   }
   flags.AllowOnly({"help", "images", "frames", "repeats", "vocab", "train-images", "words", "iterations", "model",
-                   "blob", "regions", "pairs", "no-throughput"});
+                   "blob", "regions", "pairs", "clock", "no-throughput"});
   const std::string images_dir = flags.String("images", GardensPointDir("day_left"));
   const int frames = flags.Int("frames", 200);
   const int repeats = flags.Int("repeats", 1);
   const int pairs = flags.Int("pairs", 20000);
+  const ClockKind clock = ParseClockKind(flags.String("clock", "wall"));
   VPR_CHECK(frames >= 1 && repeats >= 1 && pairs >= 1, "--frames, --repeats and --pairs must be positive");
   VocabularySource source;
   source.file = flags.String("vocab", "");
@@ -142,10 +157,11 @@ int Run(int argc, char** argv) {
   source.words = flags.Int("words", source.words);
   source.iterations = flags.Int("iterations", source.iterations);
   RegionOptions regions;
-  regions.top_n = flags.Int("regions", regions.top_n);
+  const int library_top_n = regions.top_n;
+  regions.top_n = flags.Int("regions", kDefaultRegions);
   regions.Check();
-  const ModelSpec spec = FindModelSpec(flags.String("model", "squeezenet1.1_places365"));
-  const std::string blob = flags.String("blob", spec.default_blob);
+  const ModelSpec spec = FindModelSpec(flags.String("model", kDefaultModel));
+  const std::string blob = flags.String("blob", flags.Has("model") ? spec.default_blob : kDefaultModelBlob);
 
   std::vector<std::string> dirs = {images_dir};
   if (source.file.empty()) dirs.push_back(source.train_images);
@@ -172,17 +188,23 @@ int Run(int argc, char** argv) {
   std::printf("images: %s, %zu frames (%dx%d) x %d repeats\n", images_dir.c_str(), images.size(), first.cols,
               first.rows, repeats);
   std::printf("vocabulary: %s\n", how.c_str());
+  const int library_words = KMeansOptions{}.clusters;
+  if (blob != spec.default_blob || regions.top_n != library_top_n || vocabulary.V() != library_words)
+    std::printf("note: the library's defaults are blob %s, N=%d, V=%d (time them with --blob %s --regions %d "
+                "--words %d)\n",
+                spec.default_blob.c_str(), library_top_n, library_words, spec.default_blob.c_str(), library_top_n,
+                library_words);
   std::printf("OpenCV %s, parallel framework '%s', default threads %d, %u cores\n", CV_VERSION,
               OpenCvParallelFramework().c_str(), opencv_threads, std::thread::hardware_concurrency());
   std::fflush(stdout);
 
   cv::setNumThreads(1);
-  const StageSamples s = MeasureStages(net, encoder, images, repeats);
+  const StageSamples s = MeasureStages(net, encoder, images, repeats, clock);
   const IndexPairs score_pairs = ScorePairs(s.descriptors.size(), static_cast<size_t>(pairs));
   cv::setNumThreads(opencv_threads);
   const Stats forward_mt = Summarize(MeasureForward(net, images));
   cv::setNumThreads(1);
-  PrintStages(s, forward_mt, opencv_threads, s.descriptors, score_pairs, vocabulary.V(), regions.top_n);
+  PrintStages(s, clock, forward_mt, opencv_threads, s.descriptors, score_pairs, vocabulary.V(), regions.top_n);
   if (!flags.Has("no-throughput")) PrintThroughput(spec, blob, images, encoder, opencv_threads);
   return 0;
 }

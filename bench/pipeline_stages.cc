@@ -11,6 +11,7 @@
 #include "regions_prototype.h"
 #include "score_prototype.h"
 #include "util/check.h"
+#include "vlad_prototype.h"
 
 namespace vpr::bench {
 
@@ -21,12 +22,12 @@ bool SameDescriptor(const VladDescriptor& a, const VladDescriptor& b) {
 }  // namespace
 
 StageSamples MeasureStages(FeatureNetwork& net, const PlaceEncoder& encoder, const std::vector<std::string>& images,
-                           int repeats) {
+                           int repeats, ClockKind clock_kind) {
   StageSamples s;
   net.Forward(net.Preprocess(ReadImage(images[0])));  // warm-up: OpenCV allocates its buffers on the first pass
   for (int r = 0; r < repeats; ++r) {
     for (const auto& path : images) {
-      Stopwatch clock;
+      Stopwatch clock(clock_kind);
       const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
       s.decode.push_back(clock.ElapsedMs());
       VPR_CHECK(!image.empty(), "bench: could not decode ", path);
@@ -46,6 +47,11 @@ StageSamples MeasureStages(FeatureNetwork& net, const PlaceEncoder& encoder, con
       VladDescriptor staged = EncodeVlad(encoder.vocabulary(), features.data(), static_cast<int>(regions.size()),
                                          encoder.vlad_options());
       s.vlad.push_back(clock.ElapsedMs());
+      clock.Restart();
+      const VladDescriptor staged_prototype = EncodeVladPrototype(
+          encoder.vocabulary(), features.data(), static_cast<int>(regions.size()), encoder.vlad_options());
+      s.vlad_prototype.push_back(clock.ElapsedMs());
+      s.vlad_prototype_difference = std::max(s.vlad_prototype_difference, MaxDifference(staged, staged_prototype));
       clock.Restart();
       VladDescriptor whole = encoder.Encode(maps);
       s.together.push_back(clock.ElapsedMs());

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench_stats.h"
 #include "cnn/feature_network.h"
 #include "pipeline/place_encoder.h"
 
@@ -15,6 +16,8 @@ struct StageSamples {
   std::vector<double> decode, preprocess, forward, regions, features, vlad, together;
   std::vector<double> find_all, select_top, assign;  // parts of stages 4 and 6, timed again on their own
   std::vector<double> find_all_prototype;             // bench/regions_prototype.h
+  std::vector<double> vlad_prototype;                 // bench/vlad_prototype.h
+  double vlad_prototype_difference = 0.0;             // largest |prototype - library| descriptor value
   double regions_found = 0.0;                         // FindAllRegions output, summed over the samples
   int mismatches = 0;            // Encode() or FindAll+SelectTop != the stage-by-stage results (a bug)
   int prototype_mismatches = 0;  // prototype regions != library regions
@@ -24,9 +27,9 @@ struct StageSamples {
 // Decode, preprocess, forward, regions, features, VLAD, then PlaceEncoder::Encode of the same maps,
 // and the sub-stages, for every image `repeats` times (after one untimed warm-up image).
 StageSamples MeasureStages(FeatureNetwork& net, const PlaceEncoder& encoder, const std::vector<std::string>& images,
-                           int repeats);
+                           int repeats, ClockKind clock);
 
-// Forward alone; inputs prepared outside the clock.
+// Forward alone on the wall clock (OpenCV's pool may do the work); inputs prepared outside the clock.
 std::vector<double> MeasureForward(FeatureNetwork& net, const std::vector<std::string>& images);
 
 using ScoreFunction = float (*)(const VladDescriptor&, const VladDescriptor&);
@@ -36,7 +39,7 @@ using IndexPairs = std::vector<std::pair<size_t, size_t>>;
 IndexPairs ScorePairs(size_t count, size_t max_pairs);
 
 struct ScoreTiming {
-  std::vector<double> samples;  // each call timed on its own, ms
+  std::vector<double> samples;  // each call timed on its own, ms, wall clock
   double batched_us = 0.0;      // mean of one untimed loop over the same pairs (no clock overhead)
 };
 ScoreTiming MeasureScore(const std::vector<VladDescriptor>& d, const IndexPairs& pairs, ScoreFunction score);

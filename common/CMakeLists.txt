@@ -3,12 +3,17 @@ add_library(vpr_common
   cnn/feature_network.cc
   cnn/model_spec.cc
   db/database_file.cc
+  db/durable_database.cc
   db/inverted_word_store.cc
   db/inverted_word_store_search.cc
+  db/journal.cc
+  db/journal_format.cc
+  db/journal_reader.cc
   db/reference_database.cc
   db/source_table.cc
   db/top_k.cc
   db/word_block.cc
+  db/half_float.cc
   eval/evaluation.cc
   eval/ground_truth.cc
   eval/pr_curve.cc
@@ -39,5 +44,7 @@ target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
 # are inlined here; the warning is in the compiler's headers, not in this code.
 set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# The same false warning inside _mm512_cvtph_ps (db/half_float.h's Widen32, used by the fp16 kernel).
+set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 add_subdirectory(cli)

@@ -9,6 +9,8 @@ add_library(vpr_matcher_core STATIC
   matcher_options.cc
   request_handler.cc
   request_validation.cc
+  shard_identity.cc
+  shard_record.cc
   status_wire.cc
 )
 target_include_directories(vpr_matcher_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

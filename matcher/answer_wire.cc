@@ -3,7 +3,7 @@
 namespace vpr::matcher {
 
 vpr::msg::Answer AnswerTo(const std::string& client_id, uint64_t sequence_number, const std::string& matcher_id,
-                          uint64_t database_size, float new_place_threshold) {
+                          uint64_t database_size, float new_place_threshold, const ShardIdentity& shard) {
   vpr::msg::Answer a;
   a.client_id(client_id);
   a.sequence_number(sequence_number);
@@ -11,6 +11,8 @@ vpr::msg::Answer AnswerTo(const std::string& client_id, uint64_t sequence_number
   a.database_size(database_size);
   a.new_place_threshold(new_place_threshold);
   a.known_place(false);
+  a.shard_index(shard.index);
+  a.shard_count(shard.count);
   return a;
 }
 
@@ -19,8 +21,10 @@ void SetEnrolled(vpr::msg::Answer& answer, ReferenceId reference_id) {
   answer.reference_id(reference_id);
 }
 
-void SetMatches(vpr::msg::Answer& answer, const std::vector<Match>& matches, const ReferenceDatabase& database) {
+void SetMatches(vpr::msg::Answer& answer, const std::vector<Match>& matches, const ReferenceDatabase& database,
+                const ShardIdentity& shard, int k) {
   answer.kind(vpr::msg::ANSWER_MATCHES);
+  answer.top_k(static_cast<uint32_t>(k));
   std::vector<vpr::msg::Match>& out = answer.matches();
   out.clear();
   out.reserve(matches.size());
@@ -28,7 +32,7 @@ void SetMatches(vpr::msg::Answer& answer, const std::vector<Match>& matches, con
   for (const Match& m : matches) {
     if (!database.GetInfo(m.id, &info)) continue;
     vpr::msg::Match w;
-    w.reference_id(m.id);
+    w.reference_id(shard.GlobalId(m.id));
     w.source(info.source);
     w.frame(info.frame);
     w.score(m.score);

@@ -9,19 +9,23 @@
 
 #include "Answer.h"
 #include "db/reference_database.h"
+#include "shard_identity.h"
 
 namespace vpr::matcher {
 
-// The fields every answer of this matcher carries: correlation, matcher id, database size and the
-// new-place threshold in force.
+// The fields every answer of this matcher carries: correlation, matcher id, database size, the
+// new-place threshold in force and the shard that answers.
 vpr::msg::Answer AnswerTo(const std::string& client_id, uint64_t sequence_number, const std::string& matcher_id,
-                          uint64_t database_size, float new_place_threshold);
+                          uint64_t database_size, float new_place_threshold, const ShardIdentity& shard);
 
+// `reference_id`: the global id (ShardIdentity::GlobalId of the database's own).
 void SetEnrolled(vpr::msg::Answer& answer, ReferenceId reference_id);
 
-// Matches best first, each with its reference's source, frame and metadata looked up in `database`
-// (a reference removed since the search is left out). known_place: best score >= the threshold.
-void SetMatches(vpr::msg::Answer& answer, const std::vector<Match>& matches, const ReferenceDatabase& database);
+// Matches best first (searched with `k`), each with its reference's source, frame and metadata looked
+// up in `database` by the local id (a reference removed since the search is left out) and sent with its
+// global id. known_place: best score >= the threshold.
+void SetMatches(vpr::msg::Answer& answer, const std::vector<Match>& matches, const ReferenceDatabase& database,
+                const ShardIdentity& shard, int k);
 
 void SetError(vpr::msg::Answer& answer, const std::string& reason);
 void SetDone(vpr::msg::Answer& answer);

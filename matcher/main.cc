@@ -34,11 +34,14 @@ const char* kUsage =
     "  --status-period-ms MS   status publication period (default 1000)\n"
     "  --threads N             query worker threads (default 2)\n"
     "  --search-threads N      threads one search may use, 0 = all cores (default 1)\n"
-    "  --latency-window N      requests the status latency percentiles cover (default 1000)\n";
+    "  --latency-window N      requests the status latency percentiles cover (default 1000)\n"
+    "  --shards N              the references are split over N matchers (default 1: unsharded)\n"
+    "  --shard-index I         this matcher's shard, in [0, N) (default 0); each shard needs its own\n"
+    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n";
 
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "id", "top-k", "threshold",
-                   "status-period-ms", "threads", "search-threads", "latency-window"});
+                   "status-period-ms", "threads", "search-threads", "latency-window", "shards", "shard-index"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
@@ -53,6 +56,11 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   o.threads = flags.Int("threads", o.threads);
   o.search_threads = flags.Int("search-threads", o.search_threads);
   o.latency_window = flags.Int("latency-window", o.latency_window);
+  const int shards = flags.Int("shards", static_cast<int>(o.shard.count));
+  const int shard_index = flags.Int("shard-index", static_cast<int>(o.shard.index));
+  VPR_CHECK(shards >= 1, "--shards must be in [1, ", vpr::matcher::kMaxShards, "], got ", shards);
+  VPR_CHECK(shard_index >= 0, "--shard-index must be in [0, --shards), got ", shard_index);
+  o.shard = {static_cast<uint32_t>(shard_index), static_cast<uint32_t>(shards)};
   o.Check();
   return o;
 }

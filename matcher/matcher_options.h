@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dds/participant.h"
+#include "shard_identity.h"
 
 namespace vpr::matcher {
 
@@ -22,6 +23,7 @@ struct MatcherOptions {
   int threads = 2;                  // --threads: query worker threads (enrolments are serialised apart)
   int search_threads = 1;           // --search-threads: threads one search may use (0 = all cores)
   int latency_window = 1000;        // --latency-window: requests the status percentiles are taken over
+  ShardIdentity shard;              // --shards, --shard-index: which part of the references this matcher holds
 
   // Throws vpr::Error naming the first bad field as its flag.
   void Check() const;

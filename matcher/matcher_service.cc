@@ -12,6 +12,7 @@
 #include "dds/qos.h"
 #include "dds/topics.h"
 #include "io/vocabulary_file.h"
+#include "shard_record.h"
 #include "status_wire.h"
 #include "util/check.h"
 
@@ -32,6 +33,8 @@ std::unique_ptr<ReferenceDatabase> OpenDatabase(const MatcherOptions& o, const V
     std::unique_ptr<ReferenceDatabase> db = ReadDatabase(o.database_path, v.id, o.search_threads);
     VPR_CHECK(db->V() == v.V && db->K() == v.K, "database '", o.database_path, "' has shape V=", db->V(), " K=",
               db->K(), " but vocabulary '", o.vocabulary_path, "' has V=", v.V, " K=", v.K);
+    // A shard's snapshot holds only its references: refuse one saved by another shard (shard_record.h).
+    CheckSnapshotShard(o.database_path, o.shard, *db);
     *origin = std::to_string(db->size()) + " references loaded from " + o.database_path;
     return db;
   }
@@ -64,11 +67,14 @@ MatcherService::MatcherService(const MatcherOptions& options)
   }
   std::string origin;
   database_ = OpenDatabase(options_, vocabulary_, &origin);
+  // Recorded before any snapshot of this shard is written, so every one of them has its record.
+  if (options_.shard.sharded() && !options_.database_path.empty()) WriteShardRecord(options_.database_path, options_.shard);
   writer_ = std::make_unique<DatabaseWriter>(*database_, options_.database_path);
   HandlerOptions h;
   h.matcher_id = options_.matcher_id;
   h.default_top_k = options_.top_k;
   h.new_place_threshold = options_.new_place_threshold;
+  h.shard = options_.shard;
   handler_ = std::make_unique<RequestHandler>(vocabulary_, *database_, *writer_, h);
 
   participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
@@ -88,7 +94,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
 
   Log("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
       std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
-      " profile '" + options_.dds.profile + "'");
+      " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : ""));
 }
 
 MatcherService::~MatcherService() {
@@ -177,6 +183,8 @@ void MatcherService::DrainDescriptors() {
     if (descriptor_reader_->take_next_sample(&q.request, &info) != ReturnCode_t::RETCODE_OK) break;
     if (!info.valid_data) continue;
     q.received = Clock::now();
+    // Every shard reads every enrolment; only its owner answers it (the rule in shard_identity.h).
+    if (!handler_->IsMine(q.request)) continue;
     if (q.request.role() == vpr::msg::ROLE_QUERY) {
       if (!queries_.Push(std::move(q))) break;
       continue;
@@ -232,6 +240,7 @@ void MatcherService::PublishStatus() {
   s.database_size = database_->size();
   s.counters = handler_->counters();
   s.latency = latency_.Percentiles();
+  s.shard = options_.shard;
   vpr::msg::MatcherStatus message = ToWire(s);
   if (!status_writer_->write(&message)) Log("could not write the status sample");
 }

@@ -15,6 +15,7 @@ float MillisecondsSince(Clock::time_point start) {
 RequestHandler::RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase& database, DatabaseWriter& writer,
                                HandlerOptions options)
     : vocabulary_(std::move(vocabulary)), database_(database), writer_(writer), options_(std::move(options)) {
+  options_.shard.Check();
   VPR_CHECK(options_.default_top_k >= 1 && static_cast<uint32_t>(options_.default_top_k) <= kMaxTopK,
             "default top-k must be in [1, ", kMaxTopK, "], got ", options_.default_top_k);
   if (!options_.log) {
@@ -23,7 +24,15 @@ RequestHandler::RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase&
 }
 
 vpr::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
-  return AnswerTo(client_id, sequence_number, options_.matcher_id, database_.size(), options_.new_place_threshold);
+  return AnswerTo(client_id, sequence_number, options_.matcher_id, database_.size(), options_.new_place_threshold,
+                  options_.shard);
+}
+
+bool RequestHandler::IsMine(const vpr::msg::Descriptor& request) {
+  if (request.role() == vpr::msg::ROLE_QUERY) return true;
+  if (options_.shard.Owns(request.source(), request.frame())) return true;
+  ++not_mine_;
+  return false;
 }
 
 vpr::msg::Answer RequestHandler::Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason) {
@@ -64,7 +73,7 @@ void RequestHandler::Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answ
   m.descriptor = TakeDescriptor(request);
   const ReferenceId id = writer_.Apply(std::move(m));
   ++enrolments_;
-  SetEnrolled(answer, id);
+  SetEnrolled(answer, options_.shard.GlobalId(id));
   answer.database_size(database_.size());
 }
 
@@ -75,7 +84,7 @@ void RequestHandler::Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answ
   params.exclude_sources = request.exclude_sources();
   const VladDescriptor query = TakeDescriptor(request);
   const std::vector<Match> matches = database_.Search(query, params);
-  SetMatches(answer, matches, database_);
+  SetMatches(answer, matches, database_, options_.shard, params.k);
   ++queries_;
 }
 
@@ -111,6 +120,7 @@ RequestCounters RequestHandler::counters() const {
   c.queries = queries_.load();
   c.enrolments = enrolments_.load();
   c.rejected = rejected_.load();
+  c.not_mine = not_mine_.load();
   return c;
 }
 

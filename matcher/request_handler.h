@@ -15,6 +15,7 @@
 #include "database_writer.h"
 #include "db/reference_database.h"
 #include "request_validation.h"
+#include "shard_identity.h"
 
 namespace vpr::matcher {
 
@@ -24,6 +25,7 @@ struct HandlerOptions {
   std::string matcher_id = "matcher";  // echoed in every answer
   int default_top_k = 10;              // matches per query when the request's top_k is 0
   float new_place_threshold = 0.1f;    // known_place = best score >= this
+  ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
   // Where refusals and failures are reported, one line each; default: stderr.
   std::function<void(const std::string& line)> log;
 };
@@ -33,6 +35,7 @@ struct RequestCounters {
   uint64_t queries = 0;     // queries answered with matches
   uint64_t enrolments = 0;  // references added
   uint64_t rejected = 0;    // descriptors and commands refused (answered ANSWER_ERROR)
+  uint64_t not_mine = 0;    // enrolments ignored because another shard owns them
 };
 
 // Thread-safety: HandleDescriptor and HandleCommand may run on several threads at once; enrolments
@@ -41,6 +44,11 @@ class RequestHandler {
  public:
   RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase& database, DatabaseWriter& writer,
                  HandlerOptions options);
+
+  // Whether this matcher handles `request`: every query (each shard searches its own references), and
+  // any other descriptor (enrolments, also malformed ones) only when this shard owns its (source,
+  // frame). The others are to be dropped without an answer (the owner answers); counted as not_mine.
+  bool IsMine(const vpr::msg::Descriptor& request);
 
   // Enrols (ROLE_REFERENCE) or searches (ROLE_QUERY). A refused request gives an ANSWER_ERROR with
   // the reason, a log line naming source, frame and client, and one more `rejected`; the database is
@@ -67,6 +75,7 @@ class RequestHandler {
   std::atomic<uint64_t> queries_{0};
   std::atomic<uint64_t> enrolments_{0};
   std::atomic<uint64_t> rejected_{0};
+  std::atomic<uint64_t> not_mine_{0};
 };
 
 // Milliseconds from `start` to now.

@@ -16,6 +16,9 @@ vpr::msg::MatcherStatus ToWire(const StatusSnapshot& s) {
   m.latency_p50_ms(s.latency.p50_ms);
   m.latency_p90_ms(s.latency.p90_ms);
   m.latency_p99_ms(s.latency.p99_ms);
+  m.shard_index(s.shard.index);
+  m.shard_count(s.shard.count);
+  m.not_mine(s.counters.not_mine);
   return m;
 }
 

@@ -17,6 +17,7 @@ struct StatusSnapshot {
   uint64_t database_size = 0;
   RequestCounters counters;
   LatencyPercentiles latency;  // over the recent descriptors (queries and enrolments)
+  ShardIdentity shard;
 };
 
 vpr::msg::MatcherStatus ToWire(const StatusSnapshot& snapshot);

@@ -11,6 +11,8 @@ set -euo pipefail
 # One line per benchmark: the executable, as built under $BUILD_DIR/bench/.
 BENCHMARKS=(
   vpr_bench_pipeline
+  vpr_bench_db
+  vpr_bench_service
 )
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -33,10 +35,23 @@ else
   cmake -S "$ROOT" -B "$BUILD_DIR" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DVPR_BUILD_BENCH=ON ${CMAKE_ARGS:-} \
     >/dev/null
 fi
-cmake --build "$BUILD_DIR" --target "${selected[@]}" -- -j"$(nproc)"
+# A benchmark whose optional dependencies are missing is not configured (bench/CMakeLists.txt says why).
+configured() {
+  if [[ -f "$BUILD_DIR/build.ninja" ]]; then
+    grep -q "^build $1: phony" "$BUILD_DIR/build.ninja"
+  else
+    make -C "$BUILD_DIR" help 2>/dev/null | grep -qw "$1"
+  fi
+}
+runnable=()
+for bench in "${selected[@]}"; do
+  if configured "$bench"; then runnable+=("$bench"); else echo "bench.sh: $bench not configured (missing dependency?), skipped" >&2; fi
+done
+[[ ${#runnable[@]} -gt 0 ]] || exit 0
+cmake --build "$BUILD_DIR" --target "${runnable[@]}" -- -j"$(nproc)"
 
 status=0
-for bench in "${selected[@]}"; do
+for bench in "${runnable[@]}"; do
   echo
   echo "=== $bench"
   "$BUILD_DIR/bench/$bench" "${args[@]}" || { echo "bench.sh: $bench failed (exit $?)" >&2; status=1; }

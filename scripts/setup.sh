@@ -10,7 +10,7 @@ packages=(
   libopencv-dev libeigen3-dev zlib1g-dev
   libfastrtps-dev fastddsgen fastdds-tools
   libsuitesparse-dev libgraphblas-dev
-  libgtest-dev cyclonedds-dev
+  libgtest-dev cyclonedds-dev cyclonedds-tools
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,7 @@
 #include "db/inverted_word_store.h"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <thread>
 
@@ -26,7 +27,7 @@ int ResolveThreads(const DatabaseOptions& options) {
 }  // namespace
 
 InvertedWordStore::InvertedWordStore(const DatabaseOptions& options)
-    : options_(options), threads_(ResolveThreads(options)), blocks_(options.V, WordBlock(options.K)) {}
+    : options_(options), threads_(ResolveThreads(options)), blocks_(options.V, WordBlock(options.K, options.half_precision)) {}
 
 void InvertedWordStore::CheckDescriptor(const VladDescriptor& d, const char* what) const {
   VPR_CHECK(d.V == V() && d.K == K(), "reference database (vocabulary '", vocabulary_id(), "'): ", what,
@@ -36,6 +37,11 @@ void InvertedWordStore::CheckDescriptor(const VladDescriptor& d, const char* wha
     d.Validate();
   } catch (const Error& e) {
     Fail("reference database: ", what, ": invalid descriptor: ", e.what());
+  }
+  if (options_.half_precision) {
+    for (float v : d.values)
+      VPR_CHECK(std::abs(v) <= kMaxHalf, "reference database: ", what, ": value ", v,
+                " does not fit half precision (|v| <= 65504); normalise the descriptor or use a float database");
   }
 }
 
@@ -161,8 +167,8 @@ VladDescriptor InvertedWordStore::DescriptorOf(SlotIndex slot) const {
   d.words = slots_[slot].words;
   d.values.reserve(d.words.size() * K());
   for (WordId u : d.words) {
-    const float* row = blocks_[u].row(blocks_[u].FindRow(slot));
-    d.values.insert(d.values.end(), row, row + K());
+    d.values.resize(d.values.size() + K());
+    blocks_[u].CopyRow(blocks_[u].FindRow(slot), d.values.data() + d.values.size() - K());
   }
   return d;
 }

@@ -90,6 +90,10 @@ struct DatabaseOptions {
   int V = 0;                  // required
   int K = 0;                  // required
   int threads = 0;            // threads one search may use; 0 = all cores
+  // Store rows as IEEE binary16 (half the memory and the bytes a query reads; queries stay float and
+  // scores change by the rows' rounding only, see docs/scoring.md). GetDescriptor returns the rounded
+  // values; snapshots hold them as float32 and do not record the flag (docs/formats.md).
+  bool half_precision = false;
   void Check() const;
 };
 

@@ -1,10 +1,14 @@
-// One visual word's slice of the reference database: the K-float residual rows of every reference
+// One visual word's slice of the reference database: the K-value residual rows of every reference
 // that holds the word, stored contiguously so a query word is scored by one pass over one block.
+// Rows are float32, or IEEE binary16 when the store was made with half_precision (half the bytes a
+// query streams; widened exactly inside the dot product, so only the storage rounding differs).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "db/half_float.h"
 
 namespace vpr {
 
@@ -13,21 +17,25 @@ namespace vpr {
 using SlotIndex = uint32_t;
 constexpr SlotIndex kDeadSlot = UINT32_MAX;
 
-// Layout: row r is values[r*K, (r+1)*K), owned by slot_of_row[r]; rows in strictly ascending slot
+// Layout: row r is values[r*K, (r+1)*K) (or halves[...] in half precision), owned by slot_of_row[r]; rows in strictly ascending slot
 // order (appends come in slot order and compaction keeps it), which makes FindRow a binary search.
 // Thread-safety: none of its own; the owning store's lock makes const calls concurrent-safe.
 class WordBlock {
  public:
-  explicit WordBlock(int K) : K_(K) {}
+  WordBlock(int K, bool half_precision) : K_(K), half_(half_precision) {}
 
   size_t rows() const { return slot_of_row_.size(); }
   SlotIndex slot(size_t row) const { return slot_of_row_[row]; }
-  const float* row(size_t r) const { return values_.data() + r * static_cast<size_t>(K_); }
+  bool half_precision() const { return half_; }
+  // Bytes one row occupies (what a query streams per row).
+  size_t row_bytes() const { return static_cast<size_t>(K_) * (half_ ? sizeof(Half) : sizeof(float)); }
+  // Row r as K floats into `out` (exact: a half row widens without rounding).
+  void CopyRow(size_t r, float* out) const;
 
   // Makes room for one more row, growing geometrically; the only step of an append that can throw,
   // so a store can reserve every block before changing any.
   void ReserveOneMore();
-  // Appends a row; requires ReserveOneMore() first and `slot` above every slot already here.
+  // Appends a row (rounded to nearest-even in half precision); requires ReserveOneMore() first and `slot` above every slot already here.
   void Append(SlotIndex slot, const float* values);
   // Row of `slot`, or rows() when the slot has no row here.
   size_t FindRow(SlotIndex slot) const;
@@ -42,12 +50,15 @@ class WordBlock {
   void Compact(const std::vector<SlotIndex>& new_slot);
 
   size_t memory_bytes() const {
-    return values_.capacity() * sizeof(float) + slot_of_row_.capacity() * sizeof(SlotIndex);
+    return values_.capacity() * sizeof(float) + halves_.capacity() * sizeof(Half) +
+           slot_of_row_.capacity() * sizeof(SlotIndex);
   }
 
  private:
   int K_;
-  std::vector<float> values_;
+  bool half_;
+  std::vector<float> values_;  // float32 rows (empty in half precision)
+  std::vector<Half> halves_;   // binary16 rows (empty in float precision)
   std::vector<SlotIndex> slot_of_row_;
 };
 

@@ -31,6 +31,12 @@
         <metatrafficUnicastLocatorList>
           <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
         </metatrafficUnicastLocatorList>
+        <!-- Announce every second instead of every 3 s: a newly started process finds the running
+             services within about a second even when its first announcements are missed. -->
+        <discovery_config>
+          <leaseDuration><sec>10</sec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+        </discovery_config>
         <initialPeersList>
           <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
         </initialPeersList>

@@ -2,9 +2,11 @@
 add_library(vpr_matcher_client STATIC
   answer_mailbox.cc
   client_id.cc
+  handshake.cc
   matcher_client.cc
   query_answer.cc
   request_wire.cc
+  shard_merge.cc
 )
 target_include_directories(vpr_matcher_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpr_matcher_client PUBLIC vpr_idl PRIVATE vpr_warnings)

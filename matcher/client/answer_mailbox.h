@@ -1,5 +1,6 @@
 // Answers that have arrived for a client's outstanding requests, by sequence number: the receive
-// thread delivers, callers wait for the one they sent.
+// thread delivers, callers wait for the one they sent. With sharded matchers (docs/dds.md,
+// "Sharding") one request may get an answer from every shard; the mailbox collects them.
 #pragma once
 
 #include <chrono>
@@ -8,28 +9,49 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #include "Answer.h"
 
 namespace vpr::client {
 
-// Only answers to sequence numbers announced with Expect are kept, and only the first of each (a
-// second matcher on the domain answers too; an abandoned request's late answer is dropped), so the
-// mailbox holds at most one answer per outstanding request.
+// What a request expects back.
+struct Expectation {
+  enum class Request { kEnrolment, kQuery, kCommand };
+  // Enrolments (and any descriptor that is not a query): one answer, from the shard that owns it.
+  // Queries and commands: one from every shard.
+  Request request = Request::kEnrolment;
+  uint32_t shards = 0;  // every-shard requests: how many; 0 = the shard_count of the first answer
+  int k = 0;            // queries: the k asked for (0 = the matchers' --top-k); used by the merge
+  bool every_shard() const { return request != Request::kEnrolment; }
+};
+
+// The answers one request got: the first of each shard (by Answer::shard_index), in arrival order.
+struct Collected {
+  Expectation expectation;
+  std::vector<vpr::msg::Answer> answers;
+  uint32_t shard_count = 0;  // shards expected: given, or learned from the first answer (0 read as 1)
+  bool complete = false;     // one answer (enrolment), or one from every shard in [0, shard_count)
+};
+
+// Only answers to sequence numbers announced with Expect are kept, and only the first of each shard
+// (two unsharded matchers on one domain both answer as shard 0: the first is kept; an abandoned
+// request's late answer is dropped), so the mailbox holds at most one answer per shard and request.
 // Thread-safety: every method may be called from any thread.
 class AnswerMailbox {
  public:
   using Deadline = std::chrono::steady_clock::time_point;
 
   // Before sending request `sequence_number`.
-  void Expect(uint64_t sequence_number);
-  // False when nobody expects it (kept otherwise).
+  void Expect(uint64_t sequence_number, Expectation expectation = {});
+  // False when nobody expects it or its shard already answered (kept otherwise).
   bool Deliver(vpr::msg::Answer answer);
-  // The answer, removed from the mailbox; nullopt at the deadline, and the request is then forgotten
-  // (its answer, should it still come, is dropped).
-  std::optional<vpr::msg::Answer> Wait(uint64_t sequence_number, Deadline deadline);
-  // The answer if it has arrived (removed), else nullopt and the request stays expected.
-  std::optional<vpr::msg::Answer> TryTake(uint64_t sequence_number);
+  // The answers, removed from the mailbox, once complete or at the deadline (then possibly only some
+  // shards'); nullopt when none arrived by the deadline. The request is forgotten either way (a
+  // later answer to it is dropped).
+  std::optional<Collected> Wait(uint64_t sequence_number, Deadline deadline);
+  // The answers if complete (removed), else nullopt and the request stays expected.
+  std::optional<Collected> TryTake(uint64_t sequence_number);
   // Stops expecting it (a request whose send failed).
   void Forget(uint64_t sequence_number);
   // Requests expected and not yet collected.
@@ -38,7 +60,7 @@ class AnswerMailbox {
  private:
   mutable std::mutex mutex_;
   std::condition_variable arrived_;
-  std::map<uint64_t, std::optional<vpr::msg::Answer>> slots_;  // expected; filled once answered
+  std::map<uint64_t, Collected> slots_;  // expected; filled as answers arrive
 };
 
 }  // namespace vpr::client

@@ -1,8 +1,11 @@
 // `vpr enrol | query | status | save`: the DDS subcommands of the vpr command line, talking to a
 // running vpr-matcher through MatcherClient (common/cli declares them; this file is compiled into
 // the vpr binary by matcher/CMakeLists.txt, so common/ stays free of DDS).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
@@ -19,8 +22,9 @@ const char* kDdsFlagsHelp =
     "  --domain N          DDS domain id of the matcher (default 0)\n"
     "  --dds-profiles FILE Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)\n"
     "  --dds-profile NAME  participant profile (default loopback)\n"
-    "  --timeout-ms MS     how long to wait for the matcher, per request (default 5000)\n";
-const std::set<std::string> kDdsFlags = {"help", "domain", "dds-profiles", "dds-profile", "timeout-ms"};
+    "  --timeout-ms MS     how long to wait for the matcher, per request (default 5000)\n"
+    "  --shards N          the matcher is split into N shards: wait for all N (default: as the answers say)\n";
+const std::set<std::string> kDdsFlags = {"help", "domain", "dds-profiles", "dds-profile", "timeout-ms", "shards"};
 
 std::set<std::string> With(std::set<std::string> a, const std::set<std::string>& b) {
   a.insert(b.begin(), b.end());
@@ -33,17 +37,36 @@ client::Millis TimeoutFromFlags(const Flags& flags) {
   return client::Millis(ms);
 }
 
-// A connected client: throws the no-matcher error when none is discovered within the timeout.
-std::unique_ptr<client::MatcherClient> Connect(const Flags& flags, const std::string& vocabulary_id) {
+client::ClientOptions ClientOptionsFromFlags(const Flags& flags, const std::string& vocabulary_id) {
   client::ClientOptions o;
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
   o.vocabulary_id = vocabulary_id;
   o.name = "vpr-cli";
+  const int shards = flags.Int("shards", 0);
+  VPR_CHECK(shards >= 0, "--shards must be >= 1 (or 0: as the answers say), got ", shards);
+  o.shards = static_cast<uint32_t>(shards);
+  return o;
+}
+
+std::string ShardList(const std::vector<uint32_t>& shards) {
+  std::string s;
+  for (uint32_t i : shards) s += (s.empty() ? "" : ",") + std::to_string(i);
+  return s.empty() ? "none" : s;
+}
+
+// A connected client: throws the no-matcher error when no shard completes the handshake within the
+// timeout; goes on with a warning when only some do (their answers will be partial).
+std::unique_ptr<client::MatcherClient> Connect(const Flags& flags, const std::string& vocabulary_id) {
+  const client::ClientOptions o = ClientOptionsFromFlags(flags, vocabulary_id);
   auto c = std::make_unique<client::MatcherClient>(o);
   const client::Millis timeout = TimeoutFromFlags(flags);
-  if (!c->WaitForMatcher(timeout)) throw Error(client::NoMatcherMessage(o.dds, timeout));
+  const client::ShardsReady ready = c->Handshake(timeout);
+  if (ready.ready.empty()) throw Error(client::NoMatcherMessage(o.dds, timeout));
+  if (!ready.complete())
+    std::fprintf(stderr, "vpr: only shards %s of %u answered within %lld ms; answers will be partial\n",
+                 ShardList(ready.ready).c_str(), ready.shard_count, static_cast<long long>(timeout.count()));
   return c;
 }
 
@@ -112,6 +135,7 @@ int RunEnrol(int argc, char** argv) {
   std::vector<uint64_t> sequence(in.descriptors.size());
   vpr::msg::Answer last;
   ReferenceId first_id = 0;
+  std::map<std::pair<uint32_t, std::string>, std::pair<size_t, uint64_t>> per_shard;  // -> (enrolled, db size)
   const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch()).count();
   for (size_t i = 0, collected = 0; collected < in.descriptors.size();) {
@@ -128,12 +152,24 @@ int RunEnrol(int argc, char** argv) {
       Fail(in.names[collected], ": ", e.what());
     }
     if (collected == 0) first_id = last.reference_id();
+    auto& shard = per_shard[{last.shard_index(), last.matcher_id()}];
+    ++shard.first;
+    shard.second = last.database_size();
     ++collected;
   }
-  std::printf("enrolled %zu references as source '%s' into matcher '%s' (ids %llu..%llu); database size %llu\n",
-              in.descriptors.size(), source.c_str(), last.matcher_id().c_str(),
-              static_cast<unsigned long long>(first_id), static_cast<unsigned long long>(last.reference_id()),
-              static_cast<unsigned long long>(last.database_size()));
+  if (per_shard.size() <= 1 && last.shard_count() <= 1) {
+    std::printf("enrolled %zu references as source '%s' into matcher '%s' (ids %llu..%llu); database size %llu\n",
+                in.descriptors.size(), source.c_str(), last.matcher_id().c_str(),
+                static_cast<unsigned long long>(first_id), static_cast<unsigned long long>(last.reference_id()),
+                static_cast<unsigned long long>(last.database_size()));
+    return 0;
+  }
+  // Sharded: each reference went to the shard that owns it (docs/dds.md, "Sharding").
+  std::printf("enrolled %zu references as source '%s' into %u shards:\n", in.descriptors.size(), source.c_str(),
+              last.shard_count());
+  for (const auto& [key, counts] : per_shard)
+    std::printf("  shard %u matcher '%s': %zu enrolled, database size %llu\n", key.first, key.second.c_str(),
+                counts.first, static_cast<unsigned long long>(counts.second));
   return 0;
 }
 
@@ -144,7 +180,9 @@ int RunQuery(int argc, char** argv) {
                 "  Asks a running vpr-matcher for the best references of each query and prints them.\n"
                 "  --k K               matches printed per query (default 1)\n"
                 "  --include-source S  only references of source S (repeatable)\n"
-                "  --exclude-source S  never references of source S (repeatable)\n%s%s",
+                "  --exclude-source S  never references of source S (repeatable)\n"
+                "  With shards, every shard answers and the answers are merged; a query some shard did not\n"
+                "  answer within --timeout-ms is printed with a 'partial' line naming them.\n%s%s",
                 kDdsFlagsHelp, kEncoderFlagsHelp);
     return 0;
   }
@@ -158,6 +196,7 @@ int RunQuery(int argc, char** argv) {
   const client::Millis timeout = TimeoutFromFlags(flags);
   auto c = Connect(flags, in.vocabulary_id);
   int known = 0;
+  size_t partial = 0;
   double total_round_trip_ms = 0;
   for (size_t i = 0; i < in.descriptors.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
@@ -171,6 +210,11 @@ int RunQuery(int argc, char** argv) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_round_trip_ms += round_trip_ms;
     known += a.known_place;
+    if (a.partial) {
+      ++partial;
+      std::printf("%s: partial: shards %s of %u answered (%s)\n", in.names[i].c_str(),
+                  ShardList(a.shards_answered).c_str(), a.shard_count, a.error.c_str());
+    }
     if (a.matches.empty()) {
       std::printf("%s: no reference (database size %llu) -> new place\n", in.names[i].c_str(),
                   static_cast<unsigned long long>(a.database_size));
@@ -190,47 +234,85 @@ int RunQuery(int argc, char** argv) {
   }
   std::printf("%zu queries: %d known places, %zu new; mean round trip %.2f ms\n", in.descriptors.size(), known,
               in.descriptors.size() - known, in.descriptors.empty() ? 0.0 : total_round_trip_ms / in.descriptors.size());
+  if (partial > 0) std::printf("%zu partial answers (some shard did not answer)\n", partial);
   return 0;
 }
 
 int RunStatus(int argc, char** argv) {
   const Flags flags(argc, argv, 1, {"help"});
   if (flags.Has("help")) {
-    std::printf("usage: vpr status [flags]\n  Prints the latest status a vpr-matcher published.\n%s", kDdsFlagsHelp);
+    std::printf("usage: vpr status [flags]\n  Prints the latest status of every vpr-matcher (every shard) on the domain,\n"
+                "  one line each, waiting up to --timeout-ms for all shards to report.\n%s",
+                kDdsFlagsHelp);
     return 0;
   }
   flags.AllowOnly(kDdsFlags);
-  client::ClientOptions o;
-  o.dds.domain = flags.Int("domain", o.dds.domain);
-  o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
-  o.dds.profile = flags.String("dds-profile", o.dds.profile);
-  o.name = "vpr-cli";
+  const client::ClientOptions o = ClientOptionsFromFlags(flags, "");
   client::MatcherClient c(o);
-  const vpr::msg::MatcherStatus s = c.LatestStatus(TimeoutFromFlags(flags));
-  std::printf("matcher: %s\nuptime_ms: %llu\nvocabulary: %s (V=%u, K=%u)\ndatabase_size: %llu\nqueries: %llu\n"
-              "enrolments: %llu\nrejected: %llu\nlatency_ms: p50 %.3f, p90 %.3f, p99 %.3f (receipt to answer)\n",
-              s.matcher_id().c_str(), static_cast<unsigned long long>(s.uptime_ms()), s.vocabulary_id().c_str(),
-              s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
-              static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
-              static_cast<unsigned long long>(s.rejected()), s.latency_p50_ms(), s.latency_p90_ms(),
-              s.latency_p99_ms());
+  const client::Millis timeout = TimeoutFromFlags(flags);
+  c.LatestStatus(timeout);  // throws "no matcher status ..." when there is none
+  // Then every shard the statuses name (or --shards), for at most the same timeout.
+  auto shard_count = [&](const std::vector<vpr::msg::MatcherStatus>& all) {
+    uint32_t n = o.shards;
+    for (const auto& s : all) n = std::max(n, s.shard_count());
+    return std::max<uint32_t>(n, 1);
+  };
+  auto shards_seen = [&](const std::vector<vpr::msg::MatcherStatus>& all) {
+    std::set<uint32_t> seen;
+    for (const auto& s : all) seen.insert(s.shard_index());
+    return seen;
+  };
+  std::vector<vpr::msg::MatcherStatus> all;
+  try {
+    all = c.WaitForStatuses(
+        [&](const std::vector<vpr::msg::MatcherStatus>& s) { return shards_seen(s).size() >= shard_count(s); },
+        timeout);
+  } catch (const Error&) {
+    all = c.Statuses();  // some shard is silent: print the others, and say so below
+  }
+  uint64_t total = 0;
+  for (const vpr::msg::MatcherStatus& s : all) {
+    total += s.database_size();
+    std::printf("matcher %s shard %u of %u: vocabulary %s (V=%u, K=%u), database_size %llu, queries %llu, "
+                "enrolments %llu, not_mine %llu, rejected %llu, latency_ms p50 %.3f p90 %.3f p99 %.3f, uptime_ms %llu\n",
+                s.matcher_id().c_str(), s.shard_index(), std::max<uint32_t>(1, s.shard_count()),
+                s.vocabulary_id().c_str(), s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
+                static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
+                static_cast<unsigned long long>(s.not_mine()), static_cast<unsigned long long>(s.rejected()),
+                s.latency_p50_ms(), s.latency_p90_ms(), s.latency_p99_ms(),
+                static_cast<unsigned long long>(s.uptime_ms()));
+  }
+  const uint32_t n = shard_count(all);
+  if (n > 1 || all.size() > 1) {
+    const std::set<uint32_t> seen = shards_seen(all);
+    std::printf("total: %llu references in %zu of %u shards\n", static_cast<unsigned long long>(total), seen.size(), n);
+    std::string missing;
+    for (uint32_t i = 0; i < n; ++i)
+      if (!seen.count(i)) missing += (missing.empty() ? "" : ",") + std::to_string(i);
+    if (!missing.empty())
+      std::printf("missing: shards %s sent no status within %lld ms\n", missing.c_str(),
+                  static_cast<long long>(timeout.count()));
+  }
   return 0;
 }
 
 int RunSave(int argc, char** argv) {
   const Flags flags(argc, argv, 1, {"help"});
   if (flags.Has("help")) {
-    std::printf("usage: vpr save [flags]\n  Asks a running vpr-matcher to write its database file now.\n%s",
+    std::printf("usage: vpr save [flags]\n  Asks a running vpr-matcher (every shard) to write its database file now.\n%s",
                 kDdsFlagsHelp);
     return 0;
   }
   flags.AllowOnly(kDdsFlags);
   const client::Millis timeout = TimeoutFromFlags(flags);
   auto c = Connect(flags, "");
-  const vpr::msg::Answer a = c->WaitAnswer(c->SendCommand("save", "", timeout), timeout);
-  client::CheckAnswer(a, vpr::msg::ANSWER_DONE);
-  std::printf("matcher '%s' saved its database (%llu references)\n", a.matcher_id().c_str(),
-              static_cast<unsigned long long>(a.database_size()));
+  client::Collected all = c->WaitAnswers(c->SendCommand("save", "", timeout), timeout);
+  client::CheckCommandAnswers(all, timeout);  // throws on any refusal, or a shard that did not answer
+  std::sort(all.answers.begin(), all.answers.end(),
+            [](const vpr::msg::Answer& a, const vpr::msg::Answer& b) { return a.shard_index() < b.shard_index(); });
+  for (const vpr::msg::Answer& a : all.answers)
+    std::printf("matcher '%s' saved its database (%llu references)\n", a.matcher_id().c_str(),
+                static_cast<unsigned long long>(a.database_size()));
   return 0;
 }
 

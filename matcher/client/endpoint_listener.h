@@ -8,7 +8,10 @@
 #include <condition_variable>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/rtps/common/Guid.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <mutex>
+#include <set>
 
 namespace vpr::client {
 
@@ -49,14 +52,25 @@ class EventSignal {
   bool data_pending_ = false;
 };
 
-// Counts the remote endpoints matched with one writer or reader, and signals its data.
+// Counts the remote endpoints matched with one writer or reader, and signals its data. A writer's
+// listener also remembers which participants its matched readers live in (MatchedIn).
 class EndpointListener : public eprosima::fastdds::dds::DataWriterListener,
                          public eprosima::fastdds::dds::DataReaderListener {
  public:
+  using GuidPrefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+
   explicit EndpointListener(EventSignal& signal) : signal_(signal) {}
 
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+    try {
+      const eprosima::fastrtps::rtps::GUID_t reader = eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle);
+      std::lock_guard<std::mutex> lock(readers_mutex_);
+      if (status.current_count_change > 0) readers_.insert(reader);
+      if (status.current_count_change < 0) readers_.erase(reader);
+    } catch (...) {
+      // Nothing may escape into Fast DDS (only a broken system makes these throw).
+    }
     matched_ = status.current_count;
     signal_.Notify(false);
   }
@@ -69,9 +83,19 @@ class EndpointListener : public eprosima::fastdds::dds::DataWriterListener,
 
   int matched() const { return matched_.load(); }
 
+  // Whether a reader this writer is matched with belongs to participant `participant`.
+  bool MatchedIn(const GuidPrefix& participant) const {
+    std::lock_guard<std::mutex> lock(readers_mutex_);
+    for (const auto& r : readers_)
+      if (r.guidPrefix == participant) return true;
+    return false;
+  }
+
  private:
   EventSignal& signal_;
   std::atomic<int> matched_{0};
+  mutable std::mutex readers_mutex_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
 };
 
 }  // namespace vpr::client

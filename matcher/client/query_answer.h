@@ -16,6 +16,9 @@ struct QueryOptions {
   int k = 0;                                 // matches wanted; 0 = the matcher's --top-k
   std::vector<std::string> include_sources;  // only references of these sources (empty = all)
   std::vector<std::string> exclude_sources;  // never these sources
+  // Shards to wait for (docs/dds.md, "Sharding"); 0 = ClientOptions::shards, else the shard_count the
+  // first answer carries.
+  uint32_t shards = 0;
 };
 
 // One matching reference, with what was enrolled with it.
@@ -32,8 +35,15 @@ struct QueryAnswer {
   bool known_place = false;        // best score >= new_place_threshold
   float new_place_threshold = 0.f;
   float match_ms = 0.f;            // matcher time from receipt to answer
-  std::string matcher_id;
-  uint64_t database_size = 0;      // references in the matcher when it answered
+  std::string matcher_id;          // the shards' ids joined with ',' when several answered
+  uint64_t database_size = 0;      // references in the matcher (all shards that answered) when it answered
+
+  // Sharding: the matches are the merge of the shards in `shards_answered`. Partial when some shard
+  // did not answer by the deadline or refused; `error` then says which and why.
+  uint32_t shard_count = 1;
+  std::vector<uint32_t> shards_answered;  // ascending
+  bool partial = false;
+  std::string error;
 };
 
 // Throws vpr::Error with the matcher's reason for an ANSWER_ERROR, and for an answer of another kind

@@ -31,3 +31,17 @@ vpr_add_gtest(common_inverted_word_store_removal_test db/inverted_word_store_rem
 vpr_add_gtest(common_inverted_word_store_threads_test db/inverted_word_store_threads_test.cc)
 vpr_add_gtest(common_database_file_test db/database_file_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_writer_priority_mutex_test db/writer_priority_mutex_test.cc)
+vpr_add_gtest(common_journal_test db/journal_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_journal_reader_test db/journal_reader_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_durable_database_test db/durable_database_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_durable_database_checkpoint_test db/durable_database_checkpoint_test.cc LIBS ZLIB::ZLIB)
+# Enrols until killed, printing each durable id (and, with --count, the durable rate): the kill -9 test's subject.
+add_executable(vpr_journal_crash_helper db/journal_crash_helper.cc)
+target_include_directories(vpr_journal_crash_helper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vpr_journal_crash_helper PRIVATE vpr_common vpr_warnings)
+set_target_properties(vpr_journal_crash_helper PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/db)
+vpr_add_gtest(common_journal_crash_test db/journal_crash_test.cc LIBS ZLIB::ZLIB)
+add_dependencies(common_journal_crash_test vpr_journal_crash_helper)
+target_compile_definitions(common_journal_crash_test PRIVATE
+  VPR_JOURNAL_CRASH_HELPER="$<TARGET_FILE:vpr_journal_crash_helper>")
+vpr_add_gtest(common_half_precision_test db/half_precision_test.cc)

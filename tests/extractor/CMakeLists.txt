@@ -15,3 +15,6 @@ foreach(name extractor_image_from_wire_test extractor_options_test extractor_bou
              extractor_folder_test extractor_dds_camera_test)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()
+
+# A ROS 2 camera under Cyclone DDS feeding vpr-extractor (built only when Cyclone DDS is installed).
+add_subdirectory(cyclone)

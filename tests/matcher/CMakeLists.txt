@@ -8,7 +8,10 @@ vpr_add_gtest(matcher_request_handler_test request_handler_test.cc LIBS vpr_matc
 vpr_add_gtest(matcher_answer_mailbox_test answer_mailbox_test.cc LIBS vpr_matcher_client)
 vpr_add_gtest(matcher_request_wire_test request_wire_test.cc LIBS vpr_matcher_client)
 vpr_add_gtest(matcher_decode_guard_test decode_guard_test.cc LIBS vpr_matcher_core vpr_matcher_client)
-foreach(t latency_stats request_validation request_handler answer_mailbox request_wire decode_guard)
+vpr_add_gtest(matcher_shard_identity_test shard_identity_test.cc LIBS vpr_matcher_core)
+vpr_add_gtest(matcher_shard_merge_test shard_merge_test.cc LIBS vpr_matcher_client)
+foreach(t latency_stats request_validation request_handler answer_mailbox request_wire decode_guard shard_identity
+          shard_merge)
   target_include_directories(matcher_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()
 
@@ -22,13 +25,16 @@ endif()
 
 # Integration tests over loopback DDS: as vpr_add_gtest, plus the paths of the executables they start
 # and the shared-memory clean-up fixture.
-foreach(name service rejection persistence cli)
+foreach(name service rejection persistence cli sharding)
   set(target matcher_${name}_test)
   add_executable(${target} matcher_${name}_test.cc)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/common)
   target_link_libraries(${target} PRIVATE GTest::gtest_main vpr_common vpr_matcher_client vpr_warnings)
   target_compile_definitions(${target} PRIVATE VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>"
                                                VPR_CLI_EXE="$<TARGET_FILE:vpr>")
+  if(FASTDDS_TOOL)
+    target_compile_definitions(${target} PRIVATE VPR_FASTDDS_TOOL="${FASTDDS_TOOL}")
+  endif()
   add_dependencies(${target} vpr-matcher vpr)
   gtest_discover_tests(${target}
     TEST_PREFIX "matcher."

@@ -104,6 +104,13 @@ class ChildProcess {
     return *code;
   }
 
+  // SIGKILL (a crash: no clean stop, no save) and reap; the exit code (128 + 9).
+  int Kill(Millis timeout = Millis(10000)) {
+    if (!running()) return exit_code_.value_or(-1);
+    ::kill(pid_, SIGKILL);
+    return WaitExit(timeout).value_or(-1);
+  }
+
   // Everything it wrote so far.
   std::string Log() const {
     std::ifstream in(log_path_);

@@ -77,11 +77,12 @@ TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
   args = {"status"};
   for (const auto& a : Dds()) args.push_back(a);
   ASSERT_EQ(Vpr(args, &out), 0) << out;
-  EXPECT_TRUE(Has(out, "matcher: test-matcher\n")) << out;
-  EXPECT_TRUE(Has(out, "vocabulary: " + vocabulary_.id + " (V=32, K=8)\n")) << out;
-  EXPECT_TRUE(Has(out, "database_size: 6\n")) << out;
-  EXPECT_TRUE(Has(out, "enrolments: 6\n")) << out;
-  EXPECT_TRUE(Has(out, "rejected: 0\n")) << out;
+  // One line per matcher; an unsharded one is shard 0 of 1.
+  EXPECT_TRUE(Has(out, "matcher test-matcher shard 0 of 1: vocabulary " + vocabulary_.id +
+                           " (V=32, K=8), database_size 6, queries "))
+      << out;
+  EXPECT_TRUE(Has(out, ", enrolments 6, not_mine 0, rejected 0, latency_ms p50 ")) << out;
+  EXPECT_FALSE(Has(out, "total:")) << "a total line for a single matcher: " << out;
 
   args = {"save"};
   for (const auto& a : Dds()) args.push_back(a);

@@ -161,6 +161,10 @@ TEST_F(MatcherPersistenceTest, RefusesBadUsage) {
   ChildProcess& m = StartMatcher({"--top-k", "0"});
   ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(2));
   EXPECT_NE(m.Log().find("--top-k must be in [1, 1000], got 0"), std::string::npos) << m.Log();
+  ChildProcess shard(VPR_MATCHER_EXE, {"--vocab", vocabulary_.path, "--shards", "3", "--shard-index", "3"},
+                     dir_.File("shard.log"));
+  ASSERT_EQ(shard.WaitExit(kTimeout), std::optional<int>(2));
+  EXPECT_NE(shard.Log().find("--shard-index must be in [0, --shards) = [0, 3), got 3"), std::string::npos) << shard.Log();
   ChildProcess missing(VPR_MATCHER_EXE, {"--domain", "3"}, dir_.File("missing.log"));
   ASSERT_EQ(missing.WaitExit(kTimeout), std::optional<int>(2));
   EXPECT_NE(missing.Log().find("--vocab"), std::string::npos) << missing.Log();

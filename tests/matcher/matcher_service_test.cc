@@ -187,6 +187,42 @@ TEST_F(MatcherServiceTest, PublishesStatusWithTheCounts) {
   EXPECT_EQ(late.LatestStatus(kTimeout).database_size(), 3u);
 }
 
+// Answers are volatile: one written before the matcher's answer writer has matched a new client's
+// reader is lost. WaitForMatcher's ping handshake proves that match, so a brand-new client's first
+// request is always answered.
+TEST_F(MatcherServiceTest, AFreshClientIsAnsweredRightAfterTheHandshake) {
+  StartMatcher();
+  std::mt19937 rng(6);
+  for (int i = 0; i < 4; ++i) {
+    client::MatcherClient c(ClientOptions());
+    ASSERT_TRUE(c.WaitForMatcher(kTimeout)) << MatcherLog();
+    const client::ShardsReady ready = c.shards_ready();
+    EXPECT_EQ(ready.shard_count, 1u);
+    EXPECT_EQ(ready.ready, (std::vector<uint32_t>{0}));
+    EXPECT_TRUE(c.WaitForMatcher(Millis(0))) << "the handshake is remembered";
+    // The first request, sent at once, with a deadline far below the test's generous one.
+    EXPECT_EQ(c.Enrol(RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng), "fresh", i, 0, "", Millis(3000)),
+              static_cast<ReferenceId>(i + 1));
+  }
+}
+
+TEST_F(MatcherServiceTest, AHandshakeExpectingMoreShardsThanAnswerIsIncomplete) {
+  StartMatcher();
+  client::ClientOptions o = ClientOptions();
+  o.shards = 2;  // only one (unsharded) matcher runs
+  client::MatcherClient c(o);
+  EXPECT_FALSE(c.WaitForMatcher(Millis(1500)));
+  const client::ShardsReady ready = c.shards_ready();
+  EXPECT_EQ(ready.shard_count, 2u);
+  EXPECT_EQ(ready.ready, (std::vector<uint32_t>{0})) << "shard 0 (the unsharded matcher) did not answer within 1.5 s";
+  // Queries still go out and come back partial at their deadline.
+  std::mt19937 rng(7);
+  const client::QueryAnswer a = c.Query(RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng), {}, Millis(300));
+  EXPECT_TRUE(a.partial);
+  EXPECT_EQ(a.shards_answered, (std::vector<uint32_t>{0}));
+  EXPECT_EQ(a.error, "shard 1 of 2 did not answer within 300 ms");
+}
+
 TEST_F(MatcherServiceTest, ReportsNoMatcherWithinTheTimeout) {
   // Nothing started on this domain.
   client::MatcherClient c(ClientOptions());

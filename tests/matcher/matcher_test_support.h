@@ -94,6 +94,22 @@ inline std::vector<ExpectedMatch> ExpectedTopK(const VladDescriptor& query,
   return all;
 }
 
+// CRC-32 (IEEE 802.3: reflected, polynomial 0xEDB88320, initial and final XOR 0xFFFFFFFF) bit by
+// bit: an independent route to the partition rule (vpr::Crc32 uses zlib's table-driven code).
+inline uint32_t BitwiseCrc32(const std::string& bytes) {
+  uint32_t crc = 0xFFFFFFFFu;
+  for (unsigned char c : bytes) {
+    crc ^= c;
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xFFFFFFFFu;
+}
+
+// The shard that owns (source, frame) by the rule of docs/dds.md, "Sharding".
+inline uint32_t ExpectedShard(const std::string& source, int64_t frame, uint32_t shard_count) {
+  return BitwiseCrc32(source + "\n" + std::to_string(frame)) % shard_count;
+}
+
 // A DDS domain id in [0, 232] of this test's own: starting from a hash of the test's name and the
 // process id, the first domain whose lock file (/tmp/vpr_dds_domain_N.lock) this process can lock
 // exclusively; the lock lasts until the process exits (or crashes), so tests running at the same

@@ -13,6 +13,7 @@
 namespace vpr::matcher {
 namespace {
 
+using matcher_testing::ExpectedShard;
 using matcher_testing::ExpectedTopK;
 using matcher_testing::Perturbed;
 using matcher_testing::RandomDescriptor;
@@ -22,7 +23,7 @@ constexpr int kK = 4;
 
 class RequestHandlerTest : public ::testing::Test {
  protected:
-  explicit RequestHandlerTest(std::string snapshot = "") {
+  explicit RequestHandlerTest(std::string snapshot = "", ShardIdentity shard = {}) {
     DatabaseOptions o{"1234abcd", kV, kK, 1};
     database_ = CreateDatabase(o);
     writer_ = std::make_unique<DatabaseWriter>(*database_, snapshot);
@@ -30,6 +31,7 @@ class RequestHandlerTest : public ::testing::Test {
     h.matcher_id = "unit";
     h.default_top_k = 3;
     h.new_place_threshold = 0.6f;
+    h.shard = shard;
     h.log = [this](const std::string& line) {
       std::lock_guard<std::mutex> lock(log_mutex_);
       log_.push_back(line);
@@ -41,6 +43,12 @@ class RequestHandlerTest : public ::testing::Test {
     vpr::msg::Descriptor m = client::EnrolmentMessage(d, "1234abcd", {source, frame, 42, source + "#" + std::to_string(frame)});
     m.client_id("c1");
     m.sequence_number(seq);
+    return handler_->HandleDescriptor(m, Clock::now());
+  }
+  // As the service does: only a descriptor this shard takes is handled; nullopt for the others.
+  std::optional<vpr::msg::Answer> Offer(const VladDescriptor& d, const std::string& source, int64_t frame) {
+    vpr::msg::Descriptor m = client::EnrolmentMessage(d, "1234abcd", {source, frame, 0, ""});
+    if (!handler_->IsMine(m)) return std::nullopt;
     return handler_->HandleDescriptor(m, Clock::now());
   }
   vpr::msg::Answer Query(const VladDescriptor& d, const client::QueryOptions& o, uint64_t seq = 1) {
@@ -198,6 +206,80 @@ TEST_F(RequestHandlerTest, QueriesRunWhileEnrolmentsAreApplied) {
   EXPECT_EQ(ids.front(), 1u);
   EXPECT_EQ(ids.back(), 200u);
   EXPECT_EQ(handler_->counters().queries, 200u);
+}
+
+TEST_F(RequestHandlerTest, UnshardedTakesEveryEnrolmentAsShardZeroOfOne) {
+  std::mt19937 rng(6);
+  for (int frame = 0; frame < 20; ++frame) ASSERT_TRUE(Offer(RandomDescriptor(kV, kK, 3, rng), "cam", frame));
+  const vpr::msg::Answer a = Enrol(RandomDescriptor(kV, kK, 3, rng), "cam", 99);
+  EXPECT_EQ(a.reference_id(), 21u);
+  EXPECT_EQ(a.shard_index(), 0u);
+  EXPECT_EQ(a.shard_count(), 1u);
+  EXPECT_EQ(handler_->counters().not_mine, 0u);
+}
+
+class RequestHandlerShardTest : public RequestHandlerTest {
+ protected:
+  RequestHandlerShardTest() : RequestHandlerTest("", ShardIdentity{1, 3}) {}
+};
+
+TEST_F(RequestHandlerShardTest, TakesOnlyItsEnrolmentsAndAnswersWithGlobalIds) {
+  std::mt19937 rng(7);
+  std::map<ReferenceId, VladDescriptor> mine;  // by global id
+  std::map<ReferenceId, int64_t> frame_of;
+  int others = 0;
+  for (int64_t frame = 0; frame < 40; ++frame) {
+    const VladDescriptor d = RandomDescriptor(kV, kK, 5, rng);
+    const std::optional<vpr::msg::Answer> a = Offer(d, "cam", frame);
+    // The rule, computed independently: CRC-32("cam\n<frame>") % 3 == 1.
+    ASSERT_EQ(a.has_value(), ExpectedShard("cam", frame, 3) == 1) << "frame " << frame;
+    if (!a) {
+      ++others;
+      continue;
+    }
+    ASSERT_EQ(a->kind(), vpr::msg::ANSWER_ENROLLED) << a->error();
+    // The n-th reference of shard 1 of 3 gets global id n * 3 + 1.
+    EXPECT_EQ(a->reference_id(), (mine.size() + 1) * 3 + 1);
+    EXPECT_EQ(a->shard_index(), 1u);
+    EXPECT_EQ(a->shard_count(), 3u);
+    mine[a->reference_id()] = d;
+    frame_of[a->reference_id()] = frame;
+  }
+  ASSERT_GT(mine.size(), 5u);
+  ASSERT_GT(others, 15);
+  EXPECT_EQ(database_->size(), mine.size());
+  RequestCounters c = handler_->counters();
+  EXPECT_EQ(c.enrolments, mine.size());
+  EXPECT_EQ(c.not_mine, static_cast<uint64_t>(others));
+  EXPECT_EQ(c.rejected, 0u);
+
+  // A malformed enrolment owned by another shard is not this shard's to refuse.
+  VladDescriptor bad = RandomDescriptor(kV, kK, 3, rng);
+  bad.values[0] = std::nanf("");
+  int64_t foreign = 0;
+  while (ExpectedShard("cam", foreign, 3) == 1) ++foreign;
+  EXPECT_FALSE(Offer(bad, "cam", foreign).has_value());
+  EXPECT_EQ(handler_->counters().rejected, 0u);
+  EXPECT_TRUE(log_.empty());
+
+  // Every shard takes every query; the matches carry global ids.
+  const ReferenceId target = std::next(mine.begin(), 2)->first;
+  const VladDescriptor q = Perturbed(mine.at(target), 0.01f, rng);
+  vpr::msg::Descriptor qm = client::QueryMessage(q, "1234abcd", {}, {"q", 0, 0, ""});
+  EXPECT_TRUE(handler_->IsMine(qm));
+  const vpr::msg::Answer a = Query(q, {});
+  ASSERT_EQ(a.kind(), vpr::msg::ANSWER_MATCHES) << a.error();
+  EXPECT_EQ(a.top_k(), 3u);  // the default k it searched with
+  EXPECT_EQ(a.shard_index(), 1u);
+  EXPECT_EQ(a.shard_count(), 3u);
+  const auto expected = ExpectedTopK(q, mine, 3);
+  EXPECT_EQ(expected[0].id, target);
+  ASSERT_EQ(a.matches().size(), 3u);
+  for (size_t r = 0; r < 3; ++r) {
+    EXPECT_EQ(a.matches()[r].reference_id(), expected[r].id);
+    EXPECT_EQ(a.matches()[r].frame(), frame_of.at(expected[r].id));
+    EXPECT_NEAR(a.matches()[r].score(), expected[r].score, 1e-5);
+  }
 }
 
 }  // namespace

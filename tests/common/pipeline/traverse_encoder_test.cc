@@ -161,10 +161,10 @@ TEST(TraverseEncoderSharedData, SqueezeNetFire6Shape) {
     EXPECT_EQ(m.K, 384) << blob;  // 227 x 227 input: 384 x 13 x 13, the shape of AlexNet conv3
     EXPECT_EQ(m.H, 13) << blob;
     EXPECT_EQ(m.W, 13) << blob;
+    // Night frames are 640x360, day 960x540: both go to 227 x 227.
+    const FeatureMaps n = net.Compute(ReadImage(Frame("night_right", 0)));
+    EXPECT_EQ(n.K * n.H * n.W, 384 * 13 * 13) << blob;
   }
-  // Night frames are 640x360, day 960x540: both go to 227 x 227.
-  const FeatureMaps n = net.Compute(ReadImage(Frame("night_right", 0)));
-  EXPECT_EQ(n.K * n.H * n.W, 384 * 13 * 13);
 }
 
 TEST(TraverseEncoderSharedData, SamePlaceDayNightBeatsFarPlace) {

@@ -13,6 +13,8 @@
 
 #include "Answer.h"
 #include "AnswerPubSubTypes.h"
+#include "Command.h"
+#include "CommandPubSubTypes.h"
 #include "CompressedImage.h"
 #include "CompressedImagePubSubTypes.h"
 #include "Descriptor.h"
@@ -29,7 +31,8 @@ namespace fdds = eprosima::fastdds::dds;
 using Millis = std::chrono::milliseconds;
 
 // Receives every Descriptor on rt/vpr/descriptors. With `answer` set it also publishes, for each
-// descriptor, the Answer that function returns (a fake matcher).
+// descriptor, the Answer that function returns (a fake matcher), and answers every Command with
+// ANSWER_DONE (the client library's handshake pings before it sends).
 class DescriptorSink : public fdds::DataReaderListener {
  public:
   using AnswerFn = std::function<vpr::msg::Answer(const vpr::msg::Descriptor&)>;
@@ -39,12 +42,17 @@ class DescriptorSink : public fdds::DataReaderListener {
     if (answer_) {
       fdds::Topic* t = participant_.GetTopic(dds::kAnswerTopic, fdds::TypeSupport(new vpr::msg::AnswerPubSubType()));
       answer_writer_ = participant_.CreateWriter(t, dds::ReliableWriterQos());
+      fdds::Topic* c = participant_.GetTopic(dds::kCommandTopic, fdds::TypeSupport(new vpr::msg::CommandPubSubType()));
+      command_reader_ = participant_.CreateReader(c, dds::ReliableReaderQos(), this);
     }
     fdds::Topic* t =
         participant_.GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()));
     reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(), this);
   }
-  ~DescriptorSink() override { reader_->set_listener(nullptr); }
+  ~DescriptorSink() override {
+    reader_->set_listener(nullptr);
+    if (command_reader_) command_reader_->set_listener(nullptr);
+  }
 
   bool UsesProfileTransportsOnly() const { return participant_.UsesProfileTransportsOnly(); }
 
@@ -64,6 +72,19 @@ class DescriptorSink : public fdds::DataReaderListener {
   }
 
   void on_data_available(fdds::DataReader* reader) override {
+    if (reader == command_reader_) {
+      vpr::msg::Command c;
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&c, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        vpr::msg::Answer a;
+        a.client_id(c.client_id());
+        a.sequence_number(c.sequence_number());
+        a.kind(vpr::msg::ANSWER_DONE);
+        answer_writer_->write(&a);
+      }
+      return;
+    }
     vpr::msg::Descriptor d;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&d, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
@@ -77,7 +98,8 @@ class DescriptorSink : public fdds::DataReaderListener {
       cv_.notify_all();
     }
   }
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& s) override {
+    if (reader == command_reader_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     matched_ = s.current_count;
     cv_.notify_all();
@@ -88,6 +110,7 @@ class DescriptorSink : public fdds::DataReaderListener {
   AnswerFn answer_;
   fdds::DataWriter* answer_writer_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
+  fdds::DataReader* command_reader_ = nullptr;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<vpr::msg::Descriptor> received_;

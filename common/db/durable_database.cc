@@ -1,0 +1,284 @@
+#include "db/durable_database.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "db/database_file.h"
+#include "util/check.h"
+
+namespace vpr {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSnapshotName = "snapshot.vdb";
+constexpr const char* kJournalName = "journal.log";
+
+// What InvertedWordStore::Add would refuse, checked before the record is journalled so that the
+// journal only ever holds changes that apply.
+void CheckAddable(const ReferenceInfo& info, const VladDescriptor& d, const ReferenceDatabase& db) {
+  VPR_CHECK(d.V == db.V() && d.K == db.K(), "durable database (vocabulary '", db.vocabulary_id(),
+            "'): add: descriptor of shape V=", d.V, " K=", d.K, ", the database holds V=", db.V(), " K=", db.K(),
+            " (encoded with another vocabulary or network layer?)");
+  try {
+    d.Validate();
+  } catch (const Error& e) {
+    Fail("durable database: add: invalid descriptor: ", e.what());
+  }
+  VPR_CHECK(info.source.size() <= kMaxSourceLength, "durable database: source name of ", info.source.size(),
+            " bytes exceeds the limit of ", kMaxSourceLength);
+  VPR_CHECK(info.metadata.size() <= kMaxMetadataLength, "durable database: metadata of ", info.metadata.size(),
+            " bytes exceeds the limit of ", kMaxMetadataLength);
+}
+
+std::string ParentOf(const std::string& file) {
+  const fs::path parent = fs::path(file).parent_path();
+  return parent.empty() ? "." : parent.string();
+}
+
+void RemoveLeftover(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);  // a .tmp never renamed into place is no part of the state
+}
+
+}  // namespace
+
+void DurableDatabaseOptions::Check() const {
+  VPR_CHECK(!directory.empty() || (!snapshot_file.empty() && !journal_file.empty()),
+            "durable database: a folder is required (or both a snapshot file and a journal file)");
+  database.Check();
+  VPR_CHECK(max_syncs_in_flight >= 1 && max_syncs_in_flight <= 64,
+            "durable database: max_syncs_in_flight must be in [1, 64], got ", max_syncs_in_flight);
+}
+
+DurableDatabase::DurableDatabase(DurableDatabaseOptions options) : options_(std::move(options)) {
+  options_.Check();
+  if (!options_.log) options_.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  Recover();
+  due_records_ = options_.checkpoint_every_records;
+  due_bytes_ = options_.checkpoint_every_bytes;
+  if (options_.background_checkpoints) checkpointer_ = std::thread(&DurableDatabase::CheckpointLoop, this);
+  WakeCheckpointerIfDue();  // a long journal replayed at open is folded into a snapshot soon
+}
+
+DurableDatabase::~DurableDatabase() {
+  {
+    std::lock_guard<std::mutex> lock(background_mutex_);
+    stopping_ = true;
+  }
+  background_wake_.notify_all();
+  if (checkpointer_.joinable()) checkpointer_.join();
+}
+
+std::string DurableDatabase::snapshot_path() const {
+  return options_.snapshot_file.empty() ? (fs::path(options_.directory) / kSnapshotName).string()
+                                        : options_.snapshot_file;
+}
+std::string DurableDatabase::journal_path() const {
+  return options_.journal_file.empty() ? (fs::path(options_.directory) / kJournalName).string() : options_.journal_file;
+}
+
+void DurableDatabase::Log(const std::string& line) { options_.log("vpr durable database: " + line); }
+
+void DurableDatabase::Recover() {
+  const DatabaseOptions& o = options_.database;
+  if (!options_.directory.empty()) {
+    std::error_code ec;
+    fs::create_directories(options_.directory, ec);
+    VPR_CHECK(fs::is_directory(options_.directory), "durable database: cannot create folder '", options_.directory,
+              "': ", ec ? ec.message() : "a file of that name is in the way");
+  }
+  const std::string snapshot = snapshot_path(), journal = journal_path();
+  for (const std::string& file : {snapshot, journal}) {
+    VPR_CHECK(fs::is_directory(ParentOf(file)), "durable database: folder '", ParentOf(file), "' of '", file,
+              "' does not exist");
+  }
+  RemoveLeftover(snapshot + ".tmp");
+  RemoveLeftover(journal + ".tmp");
+
+  if (fs::exists(snapshot)) {
+    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads);  // refuses another vocabulary id
+    VPR_CHECK(database_->V() == o.V && database_->K() == o.K, "snapshot '", snapshot, "' has shape V=",
+              database_->V(), " K=", database_->K(), ", but the vocabulary in use has V=", o.V, " K=", o.K);
+    recovery_.snapshot_loaded = true;
+    recovery_.snapshot_references = database_->size();
+  } else {
+    database_ = CreateDatabase(o);
+  }
+  recovery_.journal_found = fs::exists(journal);
+  if (recovery_.journal_found) {
+    recovery_.replay = ReplayJournal(journal, *database_);
+    const JournalReplay& r = recovery_.replay;
+    if (r.damage) recovery_.messages.push_back(r.damage->message);
+    if (r.stale) {
+      recovery_.messages.push_back(
+          "journal '" + journal + "' continues next id " + std::to_string(r.header.base_next_id) + " but snapshot '" +
+          snapshot + "' is newer (next id " + std::to_string(database_->next_id()) +
+          "): a checkpoint was interrupted after writing the snapshot, which holds every change of the journal; "
+          "starting a new journal");
+    }
+  }
+  if (!recovery_.journal_found || recovery_.replay.stale) {
+    CreateJournalFile(journal, JournalHeader{o.vocabulary_id, o.V, o.K, database_->next_id()});
+  } else {
+    journal_records_ = recovery_.replay.records;
+  }
+  for (const std::string& m : recovery_.messages) Log(m);
+  next_id_ = database_->next_id();
+  journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);
+}
+
+void DurableDatabase::CheckWritable() const {
+  VPR_CHECK(journal_ != nullptr, refusal_);
+}
+
+size_t DurableDatabase::Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply) {
+  const uint64_t seq = journal_->Append(std::move(record));
+  ++journal_records_;
+  std::unique_lock<std::mutex> lock(apply_mutex_);
+  turns_[seq % kTurns].wait(lock, [&] { return applied_ + 1 == seq; });
+  lock.unlock();
+  // Only this thread may apply now: sequence seq + 1 waits for it, even if apply throws.
+  struct Done {
+    DurableDatabase* self;
+    uint64_t seq;
+    ~Done() {
+      {
+        std::lock_guard<std::mutex> l(self->apply_mutex_);
+        self->applied_ = seq;
+      }
+      self->turns_[(seq + 1) % kTurns].notify_all();
+    }
+  } done{this, seq};
+  return apply();
+}
+
+ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {
+  CheckAddable(info, descriptor, *database_);
+  ReferenceId id = 0;
+  {
+    std::shared_lock<WriterPriorityMutex> hold(gate_);
+    CheckWritable();
+    // Taken under the gate, so every ADD of a journal has an id at or above its base next id.
+    id = next_id_++;
+    ReferenceInfo with_id = info;
+    with_id.id = id;
+    Commit(EncodeJournalAdd(with_id, descriptor), [&] {
+      database_->Restore(with_id, descriptor);
+      return size_t{1};
+    });
+  }
+  WakeCheckpointerIfDue();
+  return id;
+}
+
+bool DurableDatabase::Remove(ReferenceId id) {
+  size_t removed = 0;
+  {
+    std::shared_lock<WriterPriorityMutex> hold(gate_);
+    CheckWritable();
+    // An id not present now is not worth a sync: only a guessed id can be in flight, and its ADD
+    // then applies after this no-op, in memory as in a replay.
+    ReferenceInfo present;
+    if (!database_->GetInfo(id, &present)) return false;
+    removed = Commit(EncodeJournalRemove(id), [&] { return database_->Remove(id) ? size_t{1} : size_t{0}; });
+  }
+  WakeCheckpointerIfDue();
+  return removed == 1;
+}
+
+size_t DurableDatabase::RemoveSource(const std::string& source) {
+  VPR_CHECK(source.size() <= kMaxSourceLength, "durable database: source name of ", source.size(),
+            " bytes exceeds the limit of ", kMaxSourceLength);
+  size_t removed = 0;
+  {
+    std::shared_lock<WriterPriorityMutex> hold(gate_);
+    CheckWritable();
+    removed = Commit(EncodeJournalRemoveSource(source), [&] { return database_->RemoveSource(source); });
+  }
+  WakeCheckpointerIfDue();
+  return removed;
+}
+
+void DurableDatabase::Checkpoint() {
+  std::lock_guard<std::mutex> one(checkpoint_mutex_);
+  std::unique_lock<WriterPriorityMutex> hold(gate_);
+  // No change is in flight: memory is the snapshot plus every record of the journal, applied.
+  const DatabaseOptions& o = options_.database;
+  database_->RaiseNextId(next_id_);  // ids taken by changes whose append failed stay spent
+  const ReferenceId next = database_->next_id();
+  // Step 1: the snapshot, durable and in place. Until the rename the old snapshot + journal stand.
+  WriteDatabase(snapshot_path(), *database_);
+  SyncDirectory(ParentOf(snapshot_path()));
+  // From here the old journal is stale (its base next id is below the snapshot's whenever it holds
+  // an ADD): appending to it would put acknowledged changes where open discards them.
+  journal_.reset();
+  refusal_ = "durable database '" + snapshot_path() +
+             "': a checkpoint wrote the snapshot but could not start a new journal; changes are refused until a "
+             "checkpoint succeeds";
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kSnapshotWritten);
+  // Step 2: the empty journal continuing this snapshot, durable and in place.
+  CreateJournalFile(journal_path(), JournalHeader{o.vocabulary_id, o.V, o.K, next});
+  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight);
+  refusal_.clear();
+  applied_ = 0;  // the new writer numbers its records from 1
+  journal_records_ = 0;
+  due_records_ = options_.checkpoint_every_records;
+  due_bytes_ = options_.checkpoint_every_bytes;
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalReplaced);
+}
+
+uint64_t DurableDatabase::journal_bytes() const {
+  std::shared_lock<WriterPriorityMutex> hold(gate_);
+  return journal_ ? journal_->size_bytes() : 0;
+}
+
+bool DurableDatabase::DueLocked() const {
+  if (!journal_) return true;  // only a checkpoint lets changes in again
+  const uint64_t records = due_records_.load(), bytes = due_bytes_.load();
+  return (records > 0 && journal_records_.load() >= records) || (bytes > 0 && journal_->size_bytes() >= bytes);
+}
+
+bool DurableDatabase::CheckpointDue() const {
+  std::shared_lock<WriterPriorityMutex> hold(gate_);
+  return DueLocked();
+}
+
+std::string DurableDatabase::last_checkpoint_error() const {
+  std::lock_guard<std::mutex> lock(background_mutex_);
+  return last_checkpoint_error_;
+}
+
+void DurableDatabase::WakeCheckpointerIfDue() {
+  if (!options_.background_checkpoints || !CheckpointDue()) return;
+  {
+    std::lock_guard<std::mutex> lock(background_mutex_);
+    background_requested_ = true;
+  }
+  background_wake_.notify_one();
+}
+
+void DurableDatabase::CheckpointLoop() {
+  std::unique_lock<std::mutex> lock(background_mutex_);
+  for (;;) {
+    background_wake_.wait(lock, [&] { return stopping_ || background_requested_; });
+    if (stopping_) return;
+    background_requested_ = false;
+    lock.unlock();
+    std::string error;
+    try {
+      if (CheckpointDue()) Checkpoint();
+    } catch (const std::exception& e) {
+      error = e.what();
+      // Try again only after as much journal again, not at every change (a full disk stays full).
+      if (options_.checkpoint_every_records > 0) due_records_ = journal_records_ + options_.checkpoint_every_records;
+      if (options_.checkpoint_every_bytes > 0) due_bytes_ = journal_bytes() + options_.checkpoint_every_bytes;
+      Log("automatic checkpoint failed: " + error);
+    }
+    lock.lock();
+    last_checkpoint_error_ = error;
+  }
+}
+
+}  // namespace vpr

@@ -1,0 +1,147 @@
+// A reference database that survives crashes: a snapshot (db/database_file.h) plus a write-ahead
+// journal (db/journal.h) in one folder. Every change is journalled and on disk before it is applied
+// and acknowledged; opening loads the snapshot and replays the journal; a checkpoint writes a new
+// snapshot and starts an empty journal. Formats and crash ordering: docs/formats.md, "Enrolment
+// journal".
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "db/journal.h"
+#include "db/journal_reader.h"
+#include "db/reference_database.h"
+#include "db/writer_priority_mutex.h"
+
+namespace vpr {
+
+// The points of Checkpoint() between which a crash leaves a distinct state on disk (test seam).
+enum class CheckpointStep {
+  kSnapshotWritten,  // new snapshot renamed into place and the folder synced; old journal still there
+  kJournalReplaced,  // new empty journal renamed into place and the folder synced
+};
+
+struct DurableDatabaseOptions {
+  std::string directory;      // holds snapshot.vdb and journal.log; created if missing
+  std::string snapshot_file;  // instead of <directory>/snapshot.vdb (e.g. a matcher's --database FILE)
+  std::string journal_file;   // instead of <directory>/journal.log (e.g. FILE.journal)
+  DatabaseOptions database;  // vocabulary id, V, K (required) and search threads
+  // Automatic checkpoint once the journal holds this many records (0: never by count) ...
+  uint64_t checkpoint_every_records = 10000;
+  // ... or this many bytes (0: never by size). A journal this long takes about as long to replay.
+  uint64_t checkpoint_every_bytes = uint64_t{256} << 20;
+  bool background_checkpoints = true;  // run automatic checkpoints on a thread of this object
+  int max_syncs_in_flight = 4;         // overlapping journal fdatasyncs (1: one at a time)
+  // Where recovery notes (damage cut off, stale journal) and background checkpoint failures go,
+  // one line each; default: stderr.
+  std::function<void(const std::string& line)> log;
+  // Test seam: called (with changes held back) after each step of Checkpoint; may throw to stop it there.
+  std::function<void(CheckpointStep step)> on_checkpoint_step;
+  // Throws vpr::Error unless the files are named (a directory, or both files) and the rest is valid.
+  void Check() const;
+};
+
+// What opening found and did.
+struct RecoveryReport {
+  bool snapshot_loaded = false;
+  size_t snapshot_references = 0;
+  bool journal_found = false;
+  JournalReplay replay;               // over the snapshot (replay.stale: discarded, already in it)
+  std::vector<std::string> messages;  // also sent to options.log
+};
+
+// Changes go through Add / Remove / RemoveSource, each returning once its record is durable and the
+// change applied; searches go to database() directly. Changes reach memory in journal order, so
+// what is served is what a replay rebuilds. Ids are never reused, across restarts and checkpoints.
+//
+// Thread-safety: every method may be called from any threads at once; concurrent changes share
+// journal writes and syncs (group commit), searches run alongside. Checkpoint holds new changes back
+// while it writes the snapshot (the ones in flight finish first); searches go on.
+class DurableDatabase {
+ public:
+  // Opens or creates the folder (files given directly need their folders to exist), loads the snapshot if there is one and replays the journal (cutting
+  // a damaged tail, reported in recovery()). Throws vpr::Error naming the file for a snapshot or
+  // journal of another vocabulary or shape, a corrupt snapshot or journal header, or a journal that
+  // continues another snapshot.
+  explicit DurableDatabase(DurableDatabaseOptions options);
+  // Stops the background checkpoints; takes no checkpoint (the journal already holds everything).
+  ~DurableDatabase();
+  DurableDatabase(const DurableDatabase&) = delete;
+  DurableDatabase& operator=(const DurableDatabase&) = delete;
+
+  // For searches and reads; change it only through this class.
+  const ReferenceDatabase& database() const { return *database_; }
+
+  // As ReferenceDatabase::Add, durable on return. Throws vpr::Error (nothing journalled or changed)
+  // on an invalid descriptor or info, and when the journal cannot be written.
+  ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor);
+  // false when no such id (nothing journalled).
+  bool Remove(ReferenceId id);
+  // Number removed.
+  size_t RemoveSource(const std::string& source);
+
+  // Writes a new snapshot and starts an empty journal (steps and crash safety: docs/formats.md).
+  // Throws vpr::Error naming the file on failure; if the snapshot was replaced but the new journal
+  // could not be started, changes are refused until a later Checkpoint succeeds.
+  void Checkpoint();
+  // Whether the journal has reached the checkpoint policy's size.
+  bool CheckpointDue() const;
+
+  const RecoveryReport& recovery() const { return recovery_; }
+  std::string snapshot_path() const;
+  std::string journal_path() const;
+  uint64_t journal_records() const { return journal_records_.load(); }  // since the last checkpoint
+  uint64_t journal_bytes() const;                                       // header included
+  // The last background checkpoint failure ("" when the last one succeeded or none ran).
+  std::string last_checkpoint_error() const;
+
+ private:
+  void Recover();
+  void Log(const std::string& line);
+  // Appends `record` and, once durable, runs `apply` in journal order; returns what it returns.
+  // Caller holds gate_ shared.
+  size_t Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply);
+  void CheckWritable() const;  // gate_ held
+  bool DueLocked() const;      // gate_ held
+  void WakeCheckpointerIfDue();
+  void CheckpointLoop();
+
+  DurableDatabaseOptions options_;
+  std::unique_ptr<ReferenceDatabase> database_;
+  RecoveryReport recovery_;
+
+  // Shared by changes for their whole run, exclusive for a checkpoint (writer priority, so a stream
+  // of enrolments cannot starve it).
+  mutable WriterPriorityMutex gate_;
+  std::unique_ptr<JournalWriter> journal_;  // null after a checkpoint failed half-way
+  std::string refusal_;                     // why changes are refused while journal_ is null
+  std::atomic<ReferenceId> next_id_{1};     // the id the next Add takes
+  std::atomic<uint64_t> journal_records_{0};
+  // Journal records / bytes at which a checkpoint is due (0: never); moved on after a failed one.
+  std::atomic<uint64_t> due_records_{0}, due_bytes_{0};
+
+  // Changes reach memory in their journal order: sequence n waits for n - 1, on condition variable
+  // n % kTurns, so finishing one wakes only the next (waking every waiter at every step costs a
+  // context switch per waiter per change; sharing a slot only costs a spurious wake-up).
+  static constexpr size_t kTurns = 64;
+  std::mutex apply_mutex_;
+  std::condition_variable turns_[kTurns];
+  uint64_t applied_ = 0;
+
+  std::mutex checkpoint_mutex_;  // one checkpoint at a time
+  mutable std::mutex background_mutex_;
+  std::condition_variable background_wake_;
+  bool background_requested_ = false;
+  bool stopping_ = false;
+  std::string last_checkpoint_error_;
+  std::thread checkpointer_;
+};
+
+}  // namespace vpr

@@ -1,0 +1,159 @@
+#include "shard_merge.h"
+
+#include <algorithm>
+
+#include "util/check.h"
+
+namespace vpr::client {
+
+namespace {
+
+using Millis = std::chrono::milliseconds;
+
+// Which shards a merge covers, and what happened to the others.
+struct Coverage {
+  uint32_t shard_count = 1;
+  std::vector<uint32_t> answered;
+  std::vector<const vpr::msg::Answer*> refusals;  // by shard
+  std::vector<std::string> problems;
+
+  std::string Problems() const {
+    std::string s;
+    for (const std::string& p : problems) s += (s.empty() ? "" : "; ") + p;
+    return s;
+  }
+};
+
+std::string ShardName(uint32_t index, uint32_t count) {
+  return "shard " + std::to_string(index) + " of " + std::to_string(count);
+}
+
+// CheckAnswer's message for an answer that is not of the expected kind.
+std::string RefusalOf(const vpr::msg::Answer& a, uint8_t expected_kind) {
+  try {
+    CheckAnswer(a, expected_kind);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The answers of shards [0, shard_count) of kind `kind`, lowest shard first; everything else
+// described in `coverage`.
+std::vector<const vpr::msg::Answer*> Classify(const Collected& c, uint8_t kind, Millis timeout, Coverage* coverage) {
+  coverage->shard_count = std::max<uint32_t>(1, c.shard_count);
+  const uint32_t n = coverage->shard_count;
+  std::vector<const vpr::msg::Answer*> by_shard(n, nullptr);
+  for (const vpr::msg::Answer& a : c.answers) {
+    if (a.shard_index() < n) {
+      by_shard[a.shard_index()] = &a;
+    } else {
+      coverage->problems.push_back("matcher '" + a.matcher_id() + "' answered as " +
+                                   ShardName(a.shard_index(), a.shard_count()) + " but " + std::to_string(n) +
+                                   " shards were expected (are all shards started with the same --shards?)");
+    }
+  }
+  std::vector<const vpr::msg::Answer*> ok;
+  for (uint32_t s = 0; s < n; ++s) {
+    const vpr::msg::Answer* a = by_shard[s];
+    if (!a) {
+      coverage->problems.push_back(ShardName(s, n) + " did not answer within " + std::to_string(timeout.count()) +
+                                   " ms");
+    } else if (a->kind() == kind) {
+      ok.push_back(a);
+      coverage->answered.push_back(s);
+    } else {
+      coverage->refusals.push_back(a);
+      coverage->problems.push_back((n > 1 ? ShardName(s, n) + ": " : "") + RefusalOf(*a, kind));
+    }
+  }
+  return ok;
+}
+
+// The matches of `answers` merged (see MergeQueryAnswers), as one wire answer.
+vpr::msg::Answer MergeMatches(const std::vector<const vpr::msg::Answer*>& answers, int k, uint32_t shard_count) {
+  vpr::msg::Answer merged = *answers.front();
+  std::vector<vpr::msg::Match>& out = merged.matches();
+  out.clear();
+  uint32_t searched_k = 0;
+  uint64_t database_size = 0;
+  float match_ms = 0.f;
+  std::string ids;
+  for (const vpr::msg::Answer* a : answers) {
+    out.insert(out.end(), a->matches().begin(), a->matches().end());
+    searched_k = std::max<uint32_t>({searched_k, a->top_k(), static_cast<uint32_t>(a->matches().size())});
+    database_size += a->database_size();
+    match_ms = std::max(match_ms, a->match_ms());
+    ids += (ids.empty() ? "" : ",") + a->matcher_id();
+  }
+  std::sort(out.begin(), out.end(), [](const vpr::msg::Match& a, const vpr::msg::Match& b) {
+    return a.score() != b.score() ? a.score() > b.score() : a.reference_id() < b.reference_id();
+  });
+  const size_t keep = k > 0 ? static_cast<size_t>(k) : searched_k;
+  if (out.size() > keep) out.resize(keep);
+  // One shard's answer keeps its own verdict (as without sharding); several: the merged best decides.
+  if (answers.size() > 1) merged.known_place(!out.empty() && out.front().score() >= merged.new_place_threshold());
+  merged.database_size(database_size);
+  merged.match_ms(match_ms);
+  merged.matcher_id(ids);
+  merged.shard_index(0);
+  merged.shard_count(shard_count);
+  merged.top_k(static_cast<uint32_t>(keep));
+  return merged;
+}
+
+}  // namespace
+
+QueryAnswer MergeQueryAnswers(const Collected& collected, Millis timeout) {
+  Coverage coverage;
+  const std::vector<const vpr::msg::Answer*> ok = Classify(collected, vpr::msg::ANSWER_MATCHES, timeout, &coverage);
+  if (ok.empty()) {
+    if (!coverage.refusals.empty()) CheckAnswer(*coverage.refusals.front(), vpr::msg::ANSWER_MATCHES);
+    Fail("no shard answered the query: ", coverage.Problems());
+  }
+  QueryAnswer q = ToQueryAnswer(MergeMatches(ok, collected.expectation.k, coverage.shard_count));
+  q.shard_count = coverage.shard_count;
+  q.shards_answered = coverage.answered;
+  q.partial = coverage.answered.size() < coverage.shard_count;
+  q.error = coverage.Problems();
+  return q;
+}
+
+vpr::msg::Answer CheckCommandAnswers(const Collected& collected, Millis timeout) {
+  Coverage coverage;
+  const std::vector<const vpr::msg::Answer*> done = Classify(collected, vpr::msg::ANSWER_DONE, timeout, &coverage);
+  if (!coverage.refusals.empty()) CheckAnswer(*coverage.refusals.front(), vpr::msg::ANSWER_DONE);
+  VPR_CHECK(coverage.problems.empty() && !done.empty(), "request ",
+            collected.answers.empty() ? 0 : collected.answers.front().sequence_number(), ": ", coverage.Problems());
+  vpr::msg::Answer a = *done.front();
+  uint64_t database_size = 0;
+  for (const vpr::msg::Answer* d : done) database_size += d->database_size();
+  a.database_size(database_size);
+  return a;
+}
+
+vpr::msg::Answer CombinedAnswer(const Collected& collected, Millis timeout) {
+  if (collected.answers.empty()) {
+    vpr::msg::Answer none;
+    none.kind(vpr::msg::ANSWER_ERROR);
+    none.error("no answer within " + std::to_string(timeout.count()) + " ms");
+    return none;
+  }
+  if (!collected.expectation.every_shard()) return collected.answers.front();
+  const bool query = collected.expectation.request == Expectation::Request::kQuery;
+  Coverage coverage;
+  const std::vector<const vpr::msg::Answer*> ok =
+      Classify(collected, query ? vpr::msg::ANSWER_MATCHES : vpr::msg::ANSWER_DONE, timeout, &coverage);
+  if (!coverage.refusals.empty() && (!query || ok.empty())) return *coverage.refusals.front();
+  if (ok.empty()) return collected.answers.front();  // only shards that were not expected answered
+  vpr::msg::Answer a = query ? MergeMatches(ok, collected.expectation.k, coverage.shard_count) : *ok.front();
+  if (!query) {
+    uint64_t database_size = 0;
+    for (const vpr::msg::Answer* d : ok) database_size += d->database_size();
+    a.database_size(database_size);
+  }
+  a.error(coverage.Problems());
+  return a;
+}
+
+}  // namespace vpr::client

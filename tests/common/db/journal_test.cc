@@ -1,0 +1,222 @@
+// The enrolment journal's bytes and its group-commit writer (common/db/journal_format.h,
+// common/db/journal.h): records built by hand from docs/formats.md, appends read back, concurrent
+// appenders, and a writer that cannot write.
+#include "db/journal.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "db/journal_reader.h"
+#include "db/journal_test_support.h"
+#include "testing/test_support.h"
+
+namespace vpr {
+namespace {
+
+using testing::FileBytes;
+using testing::HandAddPayload;
+using testing::HandBytes;
+using testing::HandHeader;
+using testing::HandRecord;
+using testing::SeededDescriptor;
+using testing::SeededInfo;
+using testing::TempDir;
+
+constexpr int kV = 16, kK = 8;
+const JournalHeader kHeader{"vocab-j1", kV, kK, 1};
+
+ReferenceInfo InfoWithId(uint64_t seed, ReferenceId id) {
+  ReferenceInfo info = SeededInfo(seed);
+  info.id = id;
+  return info;
+}
+
+TEST(JournalFormat, HeaderAndRecordsAreTheDocumentedBytes) {
+  EXPECT_EQ(EncodeJournalHeader(JournalHeader{"abc", 300, 7, 42}), HandHeader("abc", 300, 7, 42));
+
+  const ReferenceInfo info = InfoWithId(5, 77);
+  const VladDescriptor d = SeededDescriptor(5, kV, kK, 3);
+  EXPECT_EQ(EncodeJournalAdd(info, d), HandRecord(1, HandAddPayload(info, d)));
+
+  HandBytes id;
+  id.U64(0x0102030405060708ull);
+  EXPECT_EQ(EncodeJournalRemove(0x0102030405060708ull), HandRecord(2, id.b));
+  HandBytes source;
+  source.Str("robot-7");
+  EXPECT_EQ(EncodeJournalRemoveSource("robot-7"), HandRecord(3, source.b));
+  // The framing of a REMOVE by hand: 8-byte payload, type 2, crc over length+type+payload.
+  const std::vector<uint8_t> r = EncodeJournalRemove(9);
+  ASSERT_EQ(r.size(), kJournalFrameBytes + 8);
+  EXPECT_EQ(r[4], 8);
+  EXPECT_EQ(r[8], 2);
+  EXPECT_EQ(r[9], 9);
+}
+
+TEST(JournalFormat, HeaderDecodesAndRefusesDamage) {
+  const std::vector<uint8_t> h = HandHeader("vocab-x", 128, 384, 9);
+  JournalHeader got;
+  EXPECT_EQ(DecodeJournalHeader(h.data(), h.size(), "j", &got), h.size());
+  EXPECT_EQ(got.vocabulary_id, "vocab-x");
+  EXPECT_EQ(got.V, 128);
+  EXPECT_EQ(got.K, 384);
+  EXPECT_EQ(got.base_next_id, 9u);
+
+  std::vector<uint8_t> bad = h;
+  bad[0] = 'X';
+  EXPECT_VPR_ERROR(DecodeJournalHeader(bad.data(), bad.size(), "j", &got), "bad magic");
+  bad = h;
+  bad[8] = 2;
+  EXPECT_VPR_ERROR(DecodeJournalHeader(bad.data(), bad.size(), "j", &got), "version 2");
+  bad = h;
+  bad[17] ^= 1;  // inside the vocabulary id (bytes 16..22)
+  EXPECT_VPR_ERROR(DecodeJournalHeader(bad.data(), bad.size(), "j", &got), "checksum mismatch");
+  EXPECT_VPR_ERROR(DecodeJournalHeader(h.data(), h.size() - 1, "j", &got), "truncated");
+  EXPECT_VPR_ERROR(DecodeJournalHeader(h.data(), 0, "j", &got), "empty");
+}
+
+TEST(JournalFormat, LargestPayloadIsTheBiggestPossibleAdd) {
+  // 8 id + (4 + 4096) source + 8 frame + 8 stamp + (4 + 2^20) metadata + 4 nwords + 4V + 4VK.
+  EXPECT_EQ(MaxJournalPayloadBytes(2, 3), 8u + 4100 + 16 + 4 + 1048576 + 4 + 8 + 24);
+  ReferenceInfo info = InfoWithId(1, 3);
+  info.source.assign(kMaxSourceLength, 's');
+  info.metadata.assign(kMaxMetadataLength, 'm');
+  VladDescriptor d;
+  d.V = 2;
+  d.K = 3;
+  d.words = {0, 1};
+  d.values.assign(6, 0.5f);
+  EXPECT_EQ(EncodeJournalAdd(info, d).size() - kJournalFrameBytes, MaxJournalPayloadBytes(2, 3));
+}
+
+TEST(JournalFormat, PayloadDecodingRefusesWhatNoWriterProduces) {
+  const ReferenceInfo info = InfoWithId(2, 4);
+  VladDescriptor d = SeededDescriptor(2, kV, kK, 2);
+  std::vector<uint8_t> p = HandAddPayload(info, d);
+  const JournalRecord back = DecodeJournalPayload(1, p.data(), p.size(), kV, kK);
+  EXPECT_EQ(back.info.id, 4u);
+  EXPECT_EQ(back.descriptor.words, d.words);
+  EXPECT_EQ(back.descriptor.values, d.values);
+
+  std::swap(d.words[0], d.words[1]);  // unsorted words
+  p = HandAddPayload(info, d);
+  EXPECT_VPR_ERROR(DecodeJournalPayload(1, p.data(), p.size(), kV, kK), "invalid descriptor");
+  p = HandAddPayload(InfoWithId(2, 0), SeededDescriptor(2, kV, kK, 2));
+  EXPECT_VPR_ERROR(DecodeJournalPayload(1, p.data(), p.size(), kV, kK), "invalid reference id 0");
+  p = HandAddPayload(info, SeededDescriptor(2, kV, kK, 2));
+  p.push_back(0);
+  EXPECT_VPR_ERROR(DecodeJournalPayload(1, p.data(), p.size(), kV, kK), "1 bytes after");
+  EXPECT_VPR_ERROR(DecodeJournalPayload(9, p.data(), p.size(), kV, kK), "unknown record type 9");
+  HandBytes short_remove;
+  short_remove.U32(1);
+  EXPECT_VPR_ERROR(DecodeJournalPayload(2, short_remove.b.data(), 4, kV, kK), "truncated");
+}
+
+TEST(JournalWriter, AppendsAreReadBackInOrderWithTheirBytes) {
+  TempDir dir;
+  const std::string path = dir.File("journal.log");
+  CreateJournalFile(path, kHeader);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  std::vector<std::vector<uint8_t>> records;
+  for (uint64_t i = 1; i <= 6; ++i)
+    records.push_back(EncodeJournalAdd(InfoWithId(i, i), SeededDescriptor(i, kV, kK, 1 + i % 5)));
+  records.push_back(EncodeJournalRemove(3));
+  records.push_back(EncodeJournalRemoveSource("robot-1"));
+  {
+    JournalWriter writer(path, 2);
+    for (size_t i = 0; i < records.size(); ++i) EXPECT_EQ(writer.Append(records[i]), i + 1);
+    EXPECT_EQ(writer.records(), records.size());
+    EXPECT_EQ(writer.size_bytes(), std::filesystem::file_size(path));
+  }
+  // The file is the header followed by the records, byte for byte.
+  std::vector<uint8_t> expected = HandHeader("vocab-j1", kV, kK, 1);
+  for (const auto& r : records) expected.insert(expected.end(), r.begin(), r.end());
+  EXPECT_EQ(FileBytes(path), expected);
+
+  JournalReader reader(path);
+  EXPECT_EQ(reader.header().vocabulary_id, "vocab-j1");
+  JournalRecord record;
+  for (uint64_t i = 1; i <= 6; ++i) {
+    ASSERT_TRUE(reader.Next(&record));
+    EXPECT_EQ(record.type, JournalRecordType::kAdd);
+    EXPECT_EQ(record.info.id, i);
+    EXPECT_EQ(record.info.metadata, SeededInfo(i).metadata);
+    EXPECT_EQ(record.descriptor.values, SeededDescriptor(i, kV, kK, 1 + i % 5).values);
+  }
+  ASSERT_TRUE(reader.Next(&record));
+  EXPECT_EQ(record.type, JournalRecordType::kRemove);
+  EXPECT_EQ(record.info.id, 3u);
+  ASSERT_TRUE(reader.Next(&record));
+  EXPECT_EQ(record.type, JournalRecordType::kRemoveSource);
+  EXPECT_EQ(record.info.source, "robot-1");
+  EXPECT_FALSE(reader.Next(&record));
+  EXPECT_FALSE(reader.damage().has_value());
+  EXPECT_EQ(reader.good_length(), expected.size());
+}
+
+// Each thread appends its own numbered records; all must come back, each thread's in its order,
+// with sequence numbers 1..N matching the file order.
+void AppendConcurrently(int max_syncs_in_flight) {
+  TempDir dir;
+  const std::string path = dir.File("journal.log");
+  CreateJournalFile(path, kHeader);
+  constexpr int kThreads = 8, kEach = 20;
+  std::vector<std::vector<uint64_t>> seqs(kThreads);
+  {
+    JournalWriter writer(path, max_syncs_in_flight);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&, t] {
+        for (int i = 0; i < kEach; ++i) {
+          const ReferenceId id = 1 + static_cast<ReferenceId>(t * kEach + i);
+          seqs[t].push_back(writer.Append(EncodeJournalAdd(InfoWithId(id, id), SeededDescriptor(id, kV, kK, 2))));
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+  }
+  std::map<uint64_t, ReferenceId> id_of_seq;
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_TRUE(std::is_sorted(seqs[t].begin(), seqs[t].end()));
+    for (int i = 0; i < kEach; ++i) id_of_seq[seqs[t][i]] = 1 + static_cast<ReferenceId>(t * kEach + i);
+  }
+  ASSERT_EQ(id_of_seq.size(), static_cast<size_t>(kThreads * kEach));  // no sequence number twice
+  EXPECT_EQ(id_of_seq.begin()->first, 1u);
+  EXPECT_EQ(id_of_seq.rbegin()->first, static_cast<uint64_t>(kThreads * kEach));
+
+  JournalReader reader(path);
+  JournalRecord record;
+  for (uint64_t seq = 1; seq <= kThreads * kEach; ++seq) {
+    ASSERT_TRUE(reader.Next(&record)) << "record " << seq;
+    EXPECT_EQ(record.info.id, id_of_seq[seq]) << "file order differs from sequence order at " << seq;
+    EXPECT_EQ(record.descriptor.values, SeededDescriptor(record.info.id, kV, kK, 2).values);
+  }
+  EXPECT_FALSE(reader.Next(&record));
+  EXPECT_FALSE(reader.damage().has_value());
+}
+
+TEST(JournalWriter, ConcurrentAppendersOneSyncAtATime) { AppendConcurrently(1); }
+TEST(JournalWriter, ConcurrentAppendersOverlappingSyncs) { AppendConcurrently(4); }
+
+TEST(JournalWriter, AFailedWriteRefusesEveryLaterAppend) {
+  // /dev/full accepts the open and refuses every write with ENOSPC.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  JournalWriter writer("/dev/full", 1);
+  EXPECT_VPR_ERROR(writer.Append(EncodeJournalRemove(1)), "journal '/dev/full'", "write failed",
+                   "No space left on device", "refused until a checkpoint");
+  EXPECT_VPR_ERROR(writer.Append(EncodeJournalRemove(2)), "write failed");
+  EXPECT_EQ(writer.records(), 0u);
+}
+
+TEST(JournalWriter, RefusesAMissingFileAndBadOptions) {
+  TempDir dir;
+  EXPECT_VPR_ERROR(JournalWriter(dir.File("absent.log"), 1), "cannot open journal", "absent.log");
+  CreateJournalFile(dir.File("j.log"), kHeader);
+  EXPECT_VPR_ERROR(JournalWriter(dir.File("j.log"), 0), "max_syncs_in_flight");
+}
+
+}  // namespace
+}  // namespace vpr

@@ -1,0 +1,109 @@
+// Helpers shared by the journal and durable database tests: a little-endian byte builder
+// independent of io/byte_io, hand-built journal bytes, and an exact comparison of stored references.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "db/reference_database.h"
+#include "db/seeded_reference.h"
+
+namespace vpr::testing {
+
+// Little-endian bytes built by hand, with zlib's crc32 (not vpr::Crc32).
+struct HandBytes {
+  std::vector<uint8_t> b;
+  void U8(uint8_t v) { b.push_back(v); }
+  void U32(uint32_t v) {
+    for (int i = 0; i < 4; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  }
+  void U64(uint64_t v) {
+    for (int i = 0; i < 8; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  }
+  void F32(float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    U32(u);
+  }
+  void Str(const std::string& s) {
+    U32(static_cast<uint32_t>(s.size()));
+    b.insert(b.end(), s.begin(), s.end());
+  }
+  void Append(const std::vector<uint8_t>& more) { b.insert(b.end(), more.begin(), more.end()); }
+};
+
+inline uint32_t ZlibCrc(const uint8_t* p, size_t n) { return static_cast<uint32_t>(crc32(0, p, static_cast<uInt>(n))); }
+
+// Journal header as docs/formats.md lays it out.
+inline std::vector<uint8_t> HandHeader(const std::string& vocabulary, uint32_t V, uint32_t K, uint64_t base) {
+  HandBytes h;
+  for (char c : std::string("VPRJOURN")) h.U8(static_cast<uint8_t>(c));
+  h.U32(1);
+  h.Str(vocabulary);
+  h.U32(V);
+  h.U32(K);
+  h.U64(base);
+  h.U32(ZlibCrc(h.b.data(), h.b.size()));
+  return h.b;
+}
+
+// A framed record: crc (of length, type, payload), length, type, payload.
+inline std::vector<uint8_t> HandRecord(uint8_t type, const std::vector<uint8_t>& payload) {
+  HandBytes tail;
+  tail.U32(static_cast<uint32_t>(payload.size()));
+  tail.U8(type);
+  tail.Append(payload);
+  HandBytes r;
+  r.U32(ZlibCrc(tail.b.data(), tail.b.size()));
+  r.Append(tail.b);
+  return r.b;
+}
+
+inline std::vector<uint8_t> HandAddPayload(const ReferenceInfo& info, const VladDescriptor& d) {
+  HandBytes p;
+  p.U64(info.id);
+  p.Str(info.source);
+  p.U64(static_cast<uint64_t>(info.frame));
+  p.U64(static_cast<uint64_t>(info.stamp_ns));
+  p.Str(info.metadata);
+  p.U32(static_cast<uint32_t>(d.words.size()));
+  for (WordId u : d.words) p.U32(static_cast<uint32_t>(u));
+  for (float v : d.values) p.F32(v);
+  return p.b;
+}
+
+inline std::vector<uint8_t> FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+inline void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes, size_t n) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(n));
+}
+
+// Every field of the stored reference `id` equals `info` (but its id) and `d`, bit for bit.
+inline ::testing::AssertionResult SameReference(const ReferenceDatabase& db, ReferenceId id,
+                                                const ReferenceInfo& info, const VladDescriptor& d) {
+  ReferenceInfo got;
+  VladDescriptor got_d;
+  if (!db.GetInfo(id, &got) || !db.GetDescriptor(id, &got_d))
+    return ::testing::AssertionFailure() << "reference " << id << " is missing";
+  if (got.id != id || got.source != info.source || got.frame != info.frame || got.stamp_ns != info.stamp_ns ||
+      got.metadata != info.metadata)
+    return ::testing::AssertionFailure() << "reference " << id << ": info differs (source '" << got.source
+                                         << "', frame " << got.frame << ")";
+  if (got_d.V != d.V || got_d.K != d.K || got_d.words != d.words || got_d.values.size() != d.values.size() ||
+      std::memcmp(got_d.values.data(), d.values.data(), d.values.size() * sizeof(float)) != 0)
+    return ::testing::AssertionFailure() << "reference " << id << ": descriptor bytes differ";
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace vpr::testing
