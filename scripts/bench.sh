@@ -13,7 +13,15 @@ BENCHMARKS=(
   vpr_bench_pipeline
   vpr_bench_db
   vpr_bench_service
+  vpr_bench_extractor
 )
+
+# FAISS is a benchmark-only dependency (the db benchmark's comparison column).
+if ! dpkg-query -W -f='${Status}' libfaiss-dev 2>/dev/null | grep -q "install ok installed"; then
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
+  { $sudo apt-get update -q && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q libfaiss-dev; } ||
+    echo "bench.sh: libfaiss-dev not installed; vpr_bench_db runs without its FAISS column" >&2
+fi
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
