@@ -4,12 +4,14 @@
 #include <mutex>
 #include <string>
 
+#include "db/durable_database.h"
 #include "db/reference_database.h"
 
 namespace vpr::matcher {
 
 // One change to the database. Only additions exist today; removals (by id, by source) will be more
-// kinds here, so that they too pass through DatabaseWriter::Apply.
+// kinds here, so that they too pass through DatabaseWriter::Apply (DurableDatabase::Remove and
+// RemoveSource journal them already).
 struct Mutation {
   enum class Kind { kAdd };
   Kind kind = Kind::kAdd;
@@ -17,30 +19,41 @@ struct Mutation {
   VladDescriptor descriptor;  // for kAdd
 };
 
-// Every mutation goes through Apply, one at a time, and Save takes the same lock. That makes this
-// the one place a crash-safe journal will go: Apply appends the mutation record (length + CRC) and
-// fsyncs before applying it (write-ahead); Save writes the snapshot then truncates the journal, and
-// start-up replays the journal over the snapshot. Nothing else in the matcher calls Add.
+// Every mutation goes through Apply; nothing else in the matcher changes the database. Two modes:
+// - durable (the matcher's --database FILE): a DurableDatabase (db/durable_database.h) with its
+//   snapshot at FILE and journal at FILE.journal. Apply appends the mutation to the journal and
+//   fdatasyncs it before applying and returning (write-ahead; concurrent Apply calls share writes and
+//   syncs); Save is a checkpoint (new snapshot, then a fresh journal); start-up replays the journal.
+// - plain: Apply changes `database` directly and Save writes it to `snapshot_path` (refused when
+//   that is empty: the matcher runs without --database). Used by tests and memory-only matchers.
 // Thread-safety: Apply and Save may be called from any threads; concurrent searches on the database
-// go on meanwhile (the database allows them alongside a writer).
+// go on meanwhile.
 class DatabaseWriter {
  public:
-  // `snapshot_path` empty: Save refuses (the matcher runs without --database).
   DatabaseWriter(ReferenceDatabase& database, std::string snapshot_path);
+  explicit DatabaseWriter(DurableDatabase& durable);
 
-  // The id of the new reference; throws vpr::Error (database unchanged) on an invalid descriptor.
+  // For searches; change it only through Apply.
+  const ReferenceDatabase& database() const { return durable_ ? durable_->database() : *database_; }
+
+  // The id of the new reference, on disk on return in durable mode; throws vpr::Error (database
+  // unchanged) on an invalid descriptor, and when the journal cannot be written.
   ReferenceId Apply(Mutation mutation);
 
-  // Writes the snapshot atomically (WriteDatabase: temp file + rename); throws vpr::Error naming the
-  // file on failure, leaving the previous snapshot in place.
+  // Writes the snapshot atomically (temp file + fsync + rename; durable mode then starts an empty
+  // journal); throws vpr::Error naming the file on failure, leaving the previous snapshot in place.
   void Save();
 
   const std::string& snapshot_path() const { return snapshot_path_; }
 
  private:
-  ReferenceDatabase& database_;
+  ReferenceDatabase* database_ = nullptr;  // plain mode
+  DurableDatabase* durable_ = nullptr;     // durable mode
   const std::string snapshot_path_;
-  std::mutex mutex_;  // one mutation or snapshot at a time
+  std::mutex mutex_;  // plain mode: one mutation or snapshot at a time (durable mode orders itself)
 };
+
+// Where the journal of snapshot FILE lives.
+inline std::string JournalPathOf(const std::string& snapshot_path) { return snapshot_path + ".journal"; }
 
 }  // namespace vpr::matcher

@@ -26,33 +26,36 @@ namespace {
 // Queries waiting for a worker; beyond this the dispatcher stops taking samples (see WorkQueue).
 constexpr size_t kQueryQueueCapacity = 256;
 
-std::unique_ptr<ReferenceDatabase> OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v,
-                                                std::string* origin) {
-  if (!o.database_path.empty() && std::filesystem::exists(o.database_path)) {
-    // ReadDatabase refuses (naming both ids) a snapshot of another vocabulary, and any damage.
-    std::unique_ptr<ReferenceDatabase> db = ReadDatabase(o.database_path, v.id, o.search_threads);
-    VPR_CHECK(db->V() == v.V && db->K() == v.K, "database '", o.database_path, "' has shape V=", db->V(), " K=",
-              db->K(), " but vocabulary '", o.vocabulary_path, "' has V=", v.V, " K=", v.K);
-    // A shard's snapshot holds only its references: refuse one saved by another shard (shard_record.h).
-    CheckSnapshotShard(o.database_path, o.shard, *db);
-    *origin = std::to_string(db->size()) + " references loaded from " + o.database_path;
-    return db;
-  }
-  if (!o.database_path.empty()) {
-    // Fail now rather than at the first save, hours later.
-    const std::filesystem::path parent = std::filesystem::absolute(o.database_path).parent_path();
-    VPR_CHECK(std::filesystem::is_directory(parent), "--database '", o.database_path, "': folder '", parent.string(),
-              "' does not exist");
-    *origin = "new database (will be saved to " + o.database_path + ")";
-  } else {
-    *origin = "new in-memory database (no --database: nothing is saved)";
-  }
+// Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, opened
+// (snapshot loaded, journal replayed, a torn tail cut and logged) by DurableDatabase, which refuses
+// (naming both ids) files of another vocabulary, and any damage it cannot cut off.
+void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::unique_ptr<ReferenceDatabase>* memory,
+                  std::unique_ptr<DurableDatabase>* durable, std::string* origin) {
   DatabaseOptions d;
   d.vocabulary_id = v.id;
   d.V = v.V;
   d.K = v.K;
   d.threads = o.search_threads;
-  return CreateDatabase(d);
+  if (o.database_path.empty()) {
+    *origin = "new in-memory database (no --database: nothing is saved)";
+    *memory = CreateDatabase(d);
+    return;
+  }
+  // Fail now rather than at the first enrolment.
+  const std::filesystem::path parent = std::filesystem::absolute(o.database_path).parent_path();
+  VPR_CHECK(std::filesystem::is_directory(parent), "--database '", o.database_path, "': folder '", parent.string(),
+            "' does not exist");
+  DurableDatabaseOptions options;
+  options.snapshot_file = o.database_path;
+  options.journal_file = JournalPathOf(o.database_path);
+  options.database = d;
+  *durable = std::make_unique<DurableDatabase>(options);
+  const RecoveryReport& r = (*durable)->recovery();
+  // A shard's snapshot holds only its references: refuse one saved by another shard (shard_record.h).
+  if (r.snapshot_loaded) CheckSnapshotShard(o.database_path, o.shard, (*durable)->database());
+  *origin = std::to_string((*durable)->database().size()) + " references loaded from " + o.database_path + " (" +
+            (r.snapshot_loaded ? std::to_string(r.snapshot_references) + " in the snapshot" : "no snapshot yet") +
+            ", " + std::to_string(r.replay.records) + " records replayed from journal " + options.journal_file + ")";
 }
 
 }  // namespace
@@ -66,16 +69,16 @@ MatcherService::MatcherService(const MatcherOptions& options)
     vocabulary_ = {vocabulary.id(), vocabulary.V(), vocabulary.K()};
   }
   std::string origin;
-  database_ = OpenDatabase(options_, vocabulary_, &origin);
+  OpenDatabase(options_, vocabulary_, &memory_, &durable_, &origin);
   // Recorded before any snapshot of this shard is written, so every one of them has its record.
   if (options_.shard.sharded() && !options_.database_path.empty()) WriteShardRecord(options_.database_path, options_.shard);
-  writer_ = std::make_unique<DatabaseWriter>(*database_, options_.database_path);
+  writer_ = durable_ ? std::make_unique<DatabaseWriter>(*durable_) : std::make_unique<DatabaseWriter>(*memory_, "");
   HandlerOptions h;
   h.matcher_id = options_.matcher_id;
   h.default_top_k = options_.top_k;
   h.new_place_threshold = options_.new_place_threshold;
   h.shard = options_.shard;
-  handler_ = std::make_unique<RequestHandler>(vocabulary_, *database_, *writer_, h);
+  handler_ = std::make_unique<RequestHandler>(vocabulary_, writer_->database(), *writer_, h);
 
   participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
   // What the matcher reads is decoded through a guard that marks half-decoded samples (decode_guard.h).
@@ -147,7 +150,7 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
   threads_.clear();
   if (!options_.database_path.empty()) {
     writer_->Save();
-    Log("saved " + std::to_string(database_->size()) + " references to " + options_.database_path);
+    Log("saved " + std::to_string(writer_->database().size()) + " references to " + options_.database_path);
   }
 }
 
@@ -237,7 +240,7 @@ void MatcherService::PublishStatus() {
   s.uptime_ms = static_cast<uint64_t>(
       std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started_).count());
   s.vocabulary = vocabulary_;
-  s.database_size = database_->size();
+  s.database_size = writer_->database().size();
   s.counters = handler_->counters();
   s.latency = latency_.Percentiles();
   s.shard = options_.shard;

@@ -61,8 +61,9 @@ class MatcherService {
   const MatcherOptions options_;
   const Clock::time_point started_;
   VocabularyIdentity vocabulary_;
-  std::unique_ptr<ReferenceDatabase> database_;
-  std::unique_ptr<DatabaseWriter> writer_;
+  std::unique_ptr<ReferenceDatabase> memory_;  // without --database
+  std::unique_ptr<DurableDatabase> durable_;   // with --database: snapshot + journal
+  std::unique_ptr<DatabaseWriter> writer_;     // the one way to change either
   std::unique_ptr<RequestHandler> handler_;
   LatencyStats latency_;
   WorkQueue<QueuedQuery> queries_;

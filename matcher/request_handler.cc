@@ -12,7 +12,7 @@ float MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<float, std::milli>(Clock::now() - start).count();
 }
 
-RequestHandler::RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase& database, DatabaseWriter& writer,
+RequestHandler::RequestHandler(VocabularyIdentity vocabulary, const ReferenceDatabase& database, DatabaseWriter& writer,
                                HandlerOptions options)
     : vocabulary_(std::move(vocabulary)), database_(database), writer_(writer), options_(std::move(options)) {
   options_.shard.Check();

@@ -42,7 +42,7 @@ struct RequestCounters {
 // are serialised by the DatabaseWriter, queries search concurrently.
 class RequestHandler {
  public:
-  RequestHandler(VocabularyIdentity vocabulary, ReferenceDatabase& database, DatabaseWriter& writer,
+  RequestHandler(VocabularyIdentity vocabulary, const ReferenceDatabase& database, DatabaseWriter& writer,
                  HandlerOptions options);
 
   // Whether this matcher handles `request`: every query (each shard searches its own references), and
@@ -69,7 +69,7 @@ class RequestHandler {
   vpr::msg::Answer Begin(const std::string& client_id, uint64_t sequence_number) const;
 
   const VocabularyIdentity vocabulary_;
-  ReferenceDatabase& database_;
+  const ReferenceDatabase& database_;
   DatabaseWriter& writer_;
   HandlerOptions options_;
   std::atomic<uint64_t> queries_{0};

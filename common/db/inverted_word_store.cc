@@ -60,8 +60,12 @@ void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
   const ReferenceId id = info.id;
   Slot slot{std::move(info), d.words};
   for (WordId u : d.words) blocks_[u].ReserveOneMore();
-  slots_.reserve(slots_.size() + 1);
-  slot_source_.reserve(slot_source_.size() + 1);
+  // Geometric growth: reserve(size + 1) would reallocate (and move every slot) on each insert.
+  auto make_room = [](auto& v) {
+    if (v.size() == v.capacity()) v.reserve(std::max<size_t>(64, 2 * v.capacity()));
+  };
+  make_room(slots_);
+  make_room(slot_source_);
   const auto index = static_cast<SlotIndex>(slots_.size());
   slot_of_id_.emplace(id, index);
   // No allocation from here on.
