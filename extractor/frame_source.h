@@ -1,7 +1,7 @@
 // An input of the extractor: something that delivers Frames into the pipeline's queue.
 #pragma once
 
-#include "extractor/bounded_queue.h"
+#include "util/bounded_queue.h"
 #include "extractor/frame.h"
 #include "extractor/source_stats.h"
 

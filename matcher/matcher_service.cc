@@ -23,7 +23,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-// Queries waiting for a worker; beyond this the dispatcher stops taking samples (see WorkQueue).
+// Queries waiting for a worker; beyond this the dispatcher stops taking samples (see util/bounded_queue.h).
 constexpr size_t kQueryQueueCapacity = 256;
 
 // Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, opened
@@ -200,10 +200,9 @@ void MatcherService::DrainDescriptors() {
 
 void MatcherService::QueryLoop() {
   try {
-    QueuedQuery q;
-    while (queries_.Pop(&q)) {
-      vpr::msg::Answer answer = handler_->HandleDescriptor(q.request, q.received);
-      WriteAnswer(answer, q.received, true);
+    while (std::optional<QueuedQuery> q = queries_.Pop()) {
+      vpr::msg::Answer answer = handler_->HandleDescriptor(q->request, q->received);
+      WriteAnswer(answer, q->received, true);
     }
   } catch (const std::exception& e) {
     Log(std::string("query worker failed, stopping: ") + e.what());

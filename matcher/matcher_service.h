@@ -17,7 +17,7 @@
 #include "matcher_options.h"
 #include "request_handler.h"
 #include "sample_signal.h"
-#include "work_queue.h"
+#include "util/bounded_queue.h"
 
 namespace vpr::matcher {
 
@@ -66,7 +66,7 @@ class MatcherService {
   std::unique_ptr<DatabaseWriter> writer_;     // the one way to change either
   std::unique_ptr<RequestHandler> handler_;
   LatencyStats latency_;
-  WorkQueue<QueuedQuery> queries_;
+  BoundedQueue<QueuedQuery> queries_;
 
   // Declared before the participant so it outlives the readers it listens to.
   SampleSignal signal_;

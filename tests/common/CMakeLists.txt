@@ -45,3 +45,4 @@ add_dependencies(common_journal_crash_test vpr_journal_crash_helper)
 target_compile_definitions(common_journal_crash_test PRIVATE
   VPR_JOURNAL_CRASH_HELPER="$<TARGET_FILE:vpr_journal_crash_helper>")
 vpr_add_gtest(common_half_precision_test db/half_precision_test.cc)
+vpr_add_gtest(common_bounded_queue_test util/bounded_queue_test.cc)

@@ -1,6 +1,8 @@
-// The bounded hand-over between input sources and pipeline workers. Folder and video readers use
-// Push, which waits for space (back-pressure: nothing is dropped); live cameras use TryPush, which
-// fails at once when full so the caller can count the drop (a DDS listener must never block).
+// A bounded, closable blocking queue: the hand-over between producers and workers (extractor input
+// sources -> pipeline workers; matcher dispatcher -> query workers). Push waits for space
+// (back-pressure: nothing is dropped, and a matcher that falls behind stops taking DDS samples so
+// reliable flow control slows the senders); TryPush fails at once when full so a live camera can
+// count the drop (a DDS listener must never block).
 #pragma once
 
 #include <condition_variable>
@@ -11,7 +13,7 @@
 
 #include "util/check.h"
 
-namespace vpr::extractor {
+namespace vpr {
 
 // Thread-safe: any number of producers and consumers.
 template <typename T>
@@ -73,4 +75,4 @@ class BoundedQueue {
   bool closed_ = false;
 };
 
-}  // namespace vpr::extractor
+}  // namespace vpr

@@ -1,14 +1,14 @@
 // BoundedQueue: back-pressure (Push waits for space), TryPush fails when full, Close wakes everyone
 // and leaves what was queued to be drained. Waiting threads are observed through the queue itself,
 // never through sleeps.
-#include "extractor/bounded_queue.h"
+#include "util/bounded_queue.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <thread>
 
-namespace vpr::extractor {
+namespace vpr {
 namespace {
 
 TEST(BoundedQueue, FifoWithinCapacity) {
@@ -73,4 +73,4 @@ TEST(BoundedQueue, CloseReleasesWaitingConsumers) {
 TEST(BoundedQueue, ZeroCapacityIsRefused) { EXPECT_THROW(BoundedQueue<int>(0), vpr::Error); }
 
 }  // namespace
-}  // namespace vpr::extractor
+}  // namespace vpr
