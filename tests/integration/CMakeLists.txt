@@ -4,4 +4,6 @@ add_test(NAME integration.TwoExtractorsEnrolAtOnce
 set_tests_properties(integration.TwoExtractorsEnrolAtOnce PROPERTIES
   ENVIRONMENT "VPR_SHARED_DIR=${VPR_SHARED_DIR}"
   SKIP_RETURN_CODE 77
-  TIMEOUT 240)
+  TIMEOUT 240
+  # After matcher.shm_clean: cleaning Fast DDS shared memory while this test's processes run breaks them.
+  FIXTURES_REQUIRED matcher_dds)
