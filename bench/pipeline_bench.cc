@@ -163,8 +163,10 @@ int Run(int argc, char** argv) {
   const ModelSpec spec = FindModelSpec(flags.String("model", kDefaultModel));
   const std::string blob = flags.String("blob", flags.Has("model") ? spec.default_blob : kDefaultModelBlob);
 
-  std::vector<std::string> dirs = {images_dir};
-  if (source.file.empty()) dirs.push_back(source.train_images);
+  // Only the shared defaults may be absent (skip); a folder named on the command line must exist.
+  std::vector<std::string> dirs;
+  if (!flags.Has("images")) dirs.push_back(images_dir);
+  if (source.file.empty() && !flags.Has("train-images")) dirs.push_back(source.train_images);
   const std::string missing = MissingSharedData(spec, dirs);
   if (!missing.empty()) {
     std::printf("vpr_bench_pipeline: skipped: %s (shared data absent; set VPR_SHARED_DIR, now '%s')\n",
