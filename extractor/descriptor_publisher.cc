@@ -47,6 +47,8 @@ vpr::msg::Descriptor DescriptorMessage(const FrameInfo& info, const VladDescript
     msg.top_k(query.top_k);
     msg.include_sources(query.include_sources);
     msg.exclude_sources(query.exclude_sources);
+    msg.exclude_recent_frames(query.exclude_recent_frames);
+    msg.exclude_recent_ns(query.exclude_recent_ns);
   }
   return msg;
 }

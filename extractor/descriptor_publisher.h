@@ -34,6 +34,8 @@ struct QueryParameters {
   uint32_t top_k = 0;
   std::vector<std::string> include_sources;
   std::vector<std::string> exclude_sources;
+  int64_t exclude_recent_frames = 0;  // loop closure (Descriptor.idl)
+  int64_t exclude_recent_ns = 0;
 };
 
 // Thread-safe: Publish may be called from every pipeline worker at once.

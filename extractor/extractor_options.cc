@@ -61,6 +61,9 @@ void ExtractorOptions::Check() const {
   VPR_CHECK(workers >= 0, "--workers must be >= 0 (0 = number of cores), got ", workers);
   VPR_CHECK(queue >= 1, "--queue must be >= 1, got ", queue);
   VPR_CHECK(top_k >= 0, "--top-k must be >= 0 (0 = matcher default), got ", top_k);
+  VPR_CHECK(exclude_recent_frames >= 0, "--exclude-recent-frames must be >= 0 (0 = off), got ", exclude_recent_frames);
+  VPR_CHECK(exclude_recent_seconds >= 0 && exclude_recent_seconds < 9e9,
+            "--exclude-recent-seconds must be in [0, 9e9) (0 = off), got ", exclude_recent_seconds);
   VPR_CHECK(wait_matcher_ms >= 0, "--wait-matcher-ms must be >= 0, got ", wait_matcher_ms);
   VPR_CHECK(finish_timeout_ms >= 0, "--finish-timeout-ms must be >= 0, got ", finish_timeout_ms);
   VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);

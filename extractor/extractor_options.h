@@ -49,6 +49,8 @@ struct ExtractorOptions {
   int top_k = 0;              // queries: matches asked for; 0 = the matcher's default
   std::vector<std::string> include_sources;  // queries: match only these reference sources (empty = all)
   std::vector<std::string> exclude_sources;  // queries: never match these sources
+  int exclude_recent_frames = 0;      // queries: not the query's own source's last M frames (loop closure)
+  double exclude_recent_seconds = 0;  // queries: nor its references younger than this
   std::string answers_csv;    // wait for the answers to this run's queries and write them here
   int wait_matcher_ms = 10000;  // before folder/video input: wait this long for a subscriber; fail if none
   int finish_timeout_ms = 30000;  // at the end: wait this long for acknowledgements and answers

@@ -65,6 +65,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   query_.top_k = static_cast<uint32_t>(options_.top_k);
   query_.include_sources = options_.include_sources;
   query_.exclude_sources = options_.exclude_sources;
+  query_.exclude_recent_frames = options_.exclude_recent_frames;
+  query_.exclude_recent_ns = static_cast<int64_t>(options_.exclude_recent_seconds * 1e9);
   publisher_ = std::make_unique<DescriptorPublisher>(participant_, MakeExtractorClientId(), vocabulary_.id(), query_);
   if (!options_.answers_csv.empty()) {
     vpr::client::ClientOptions client;

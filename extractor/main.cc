@@ -33,6 +33,8 @@ const char* kUsage =
     "  --top-k K             matches per query (default: the matcher's)\n"
     "  --include-source ID   match only these reference sources (repeatable)\n"
     "  --exclude-source ID   never match these sources (repeatable)\n"
+    "  --exclude-recent-frames M   loop closure: never match the query's own source's last M frames\n"
+    "  --exclude-recent-seconds S  ... nor its references younger than S seconds\n"
     "  --answers-csv FILE    wait for the answers to the queries and write them here\n"
     "DDS and run control:\n"
     "  --domain D            DDS domain id (default 0)\n"
@@ -48,7 +50,7 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   const vpr::Flags flags(argc, argv, 1, boolean);
   flags.AllowOnly({"help", "vocab", "model", "norm", "power", "images", "video", "camera-device", "dds-camera",
                    "source", "role", "domain", "dds-profiles", "dds-profile", "workers", "queue", "top-k",
-                   "include-source", "exclude-source", "answers-csv", "wait-matcher-ms", "finish-timeout-ms",
+                   "include-source", "exclude-source", "exclude-recent-frames", "exclude-recent-seconds", "answers-csv", "wait-matcher-ms", "finish-timeout-ms",
                    "stats-interval-ms", "exit-when-done"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::extractor::ExtractorOptions o;
@@ -65,6 +67,8 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   o.top_k = flags.Int("top-k", o.top_k);
   o.include_sources = flags.All("include-source");
   o.exclude_sources = flags.All("exclude-source");
+  o.exclude_recent_frames = flags.Int("exclude-recent-frames", 0);
+  o.exclude_recent_seconds = flags.Double("exclude-recent-seconds", 0.0);
   o.answers_csv = flags.String("answers-csv", o.answers_csv);
   o.wait_matcher_ms = flags.Int("wait-matcher-ms", o.wait_matcher_ms);
   o.finish_timeout_ms = flags.Int("finish-timeout-ms", o.finish_timeout_ms);

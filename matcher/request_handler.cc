@@ -82,6 +82,11 @@ void RequestHandler::Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answ
   params.k = request.top_k() == 0 ? options_.default_top_k : static_cast<int>(request.top_k());
   params.include_sources = request.include_sources();
   params.exclude_sources = request.exclude_sources();
+  params.recent.source = request.source();
+  params.recent.frame = request.frame();
+  params.recent.stamp_ns = StampNs(request);
+  params.recent.last_frames = request.exclude_recent_frames();
+  params.recent.age_ns = request.exclude_recent_ns();
   const VladDescriptor query = TakeDescriptor(request);
   const std::vector<Match> matches = database_.Search(query, params);
   SetMatches(answer, matches, database_, options_.shard, params.k);

@@ -52,8 +52,15 @@ RequestStatus ValidateDescriptor(const vpr::msg::Descriptor& msg, const Vocabula
     return Refuse("source name of ", msg.source().size(), " bytes exceeds the limit of ", kMaxSourceLength);
   if (msg.metadata().size() > kMaxMetadataLength)
     return Refuse("metadata of ", msg.metadata().size(), " bytes exceeds the limit of ", kMaxMetadataLength);
-  if (msg.role() == vpr::msg::ROLE_QUERY && msg.top_k() > kMaxTopK)
-    return Refuse("top_k ", msg.top_k(), " exceeds the limit of ", kMaxTopK);
+  if (msg.role() == vpr::msg::ROLE_QUERY) {
+    if (msg.top_k() > kMaxTopK) return Refuse("top_k ", msg.top_k(), " exceeds the limit of ", kMaxTopK);
+    if (msg.exclude_recent_frames() < 0)
+      return Refuse("exclude_recent_frames ", msg.exclude_recent_frames(), " is negative (0 = off)");
+    if (msg.exclude_recent_ns() < 0)
+      return Refuse("exclude_recent_ns ", msg.exclude_recent_ns(), " is negative (0 = off)");
+    if ((msg.exclude_recent_frames() > 0 || msg.exclude_recent_ns() > 0) && msg.source().empty())
+      return Refuse("a query excluding its own recent frames must name its source");
+  }
   return RequestStatus::Ok();
 }
 

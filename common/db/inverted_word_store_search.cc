@@ -66,6 +66,7 @@ std::vector<Match> InvertedWordStore::Search(const VladDescriptor& query, const 
   std::shared_lock<WriterPriorityMutex> lock(mutex_);
   const std::vector<float> scores = ScoreAllSlots(query);
   const std::vector<char> allowed = sources_.Allowed(params);
+  const SourceIndex own = params.recent.active() ? sources_.Find(params.recent.source) : SourceIndex{-1};
   // Every eligible reference is a candidate, those sharing no word with the query too (score 0
   // still outranks a negative dot product).
   std::vector<Match> candidates;
@@ -73,6 +74,7 @@ std::vector<Match> InvertedWordStore::Search(const VladDescriptor& query, const 
   for (SlotIndex s = 0; s < slots_.size(); ++s) {
     const SourceIndex source = slot_source_[s];
     if (source == kDeadSource || !allowed[source]) continue;
+    if (source == own && params.recent.Excludes(slots_[s].info.frame, slots_[s].info.stamp_ns)) continue;
     candidates.push_back(Match{slots_[s].info.id, scores[s]});
   }
   return SelectTopK(std::move(candidates), params.k);

@@ -2,13 +2,35 @@
 // and the factory.
 #include "db/reference_database.h"
 
+#include <limits>
+
 #include "db/inverted_word_store.h"
 #include "util/check.h"
 
 namespace vpr {
 
+namespace {
+
+// a - b for b >= 0, clamped at INT64_MIN instead of overflowing (a window reaching before the first
+// representable frame or stamp excludes everything of the source at or after it).
+int64_t SubtractClamped(int64_t a, int64_t b) {
+  return a < std::numeric_limits<int64_t>::min() + b ? std::numeric_limits<int64_t>::min() : a - b;
+}
+
+}  // namespace
+
+bool RecentExclusion::Excludes(int64_t reference_frame, int64_t reference_stamp_ns) const {
+  if (last_frames > 0 && reference_frame > SubtractClamped(frame, last_frames)) return true;
+  return age_ns > 0 && reference_stamp_ns > SubtractClamped(stamp_ns, age_ns);
+}
+
 void SearchParams::Check() const {
   VPR_CHECK(k >= 1, "search: k must be at least 1, got ", k);
+  VPR_CHECK(recent.last_frames >= 0, "search: the recent-frames exclusion must be >= 0 frames, got ",
+            recent.last_frames);
+  VPR_CHECK(recent.age_ns >= 0, "search: the recent-age exclusion must be >= 0 ns, got ", recent.age_ns);
+  VPR_CHECK(!recent.active() || !recent.source.empty(),
+            "search: excluding recent frames needs the query's source (whose recent frames to leave out)");
 }
 
 void DatabaseOptions::Check() const {

@@ -32,11 +32,27 @@ struct Match {
   float score = 0.f;
 };
 
+// Loop closure: a robot that enrols its frames and queries with the frame it has just seen must not
+// be told it is where it just was. The references of `source` that are among its last `last_frames`
+// frames, or younger than `age_ns`, counted back from the query's own frame and stamp, are left out;
+// other sources are unaffected. Off unless last_frames or age_ns is above 0.
+struct RecentExclusion {
+  std::string source;       // the querying robot / camera
+  int64_t frame = 0;        // the query's frame number within `source`
+  int64_t stamp_ns = 0;     // the query's capture time
+  int64_t last_frames = 0;  // > 0: leave out the source's references with frame > frame - last_frames
+  int64_t age_ns = 0;       // > 0: leave out those with stamp_ns > stamp_ns - age_ns
+  bool active() const { return last_frames > 0 || age_ns > 0; }
+  // Whether a reference of `source` with this frame and stamp is left out (requires active()).
+  bool Excludes(int64_t reference_frame, int64_t reference_stamp_ns) const;
+};
+
 // Per-query parameters (FAISS SearchParameters / IDSelector style).
 struct SearchParams {
   int k = 10;                                // matches returned, best first (ties: lower id first)
   std::vector<std::string> include_sources;  // if non-empty, only these sources
   std::vector<std::string> exclude_sources;  // never these sources
+  RecentExclusion recent;                    // and not the querying source's own recent frames
   void Check() const;
 };
 

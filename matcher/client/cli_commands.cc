@@ -181,18 +181,32 @@ int RunQuery(int argc, char** argv) {
                 "  --k K               matches printed per query (default 1)\n"
                 "  --include-source S  only references of source S (repeatable)\n"
                 "  --exclude-source S  never references of source S (repeatable)\n"
+                "  --source NAME       the queries' own source (robot/camera); query i is its frame i\n"
+                "  --exclude-recent-frames M   leave out the source's own references among its last M frames\n"
+                "                      before each query's frame (loop closure; needs --source)\n"
+                "  --exclude-recent-seconds S  leave out the source's own references younger than S seconds\n"
                 "  With shards, every shard answers and the answers are merged; a query some shard did not\n"
                 "  answer within --timeout-ms is printed with a 'partial' line naming them.\n%s%s",
                 kDdsFlagsHelp, kEncoderFlagsHelp);
     return 0;
   }
-  flags.AllowOnly(With(With(kDdsFlags, kInputFlags), {"image", "k", "include-source", "exclude-source"}));
+  flags.AllowOnly(With(With(kDdsFlags, kInputFlags), {"image", "k", "include-source", "exclude-source", "source",
+                                                     "exclude-recent-frames", "exclude-recent-seconds"}));
   const Inputs in = LoadInputs(flags, true);
   client::QueryOptions o;
   o.k = flags.Int("k", 1);
   VPR_CHECK(o.k >= 1, "--k must be at least 1, got ", o.k);
   o.include_sources = flags.All("include-source");
   o.exclude_sources = flags.All("exclude-source");
+  const std::string source = flags.String("source", "");
+  o.exclude_recent_frames = flags.Int("exclude-recent-frames", 0);
+  VPR_CHECK(o.exclude_recent_frames >= 0, "--exclude-recent-frames must be >= 0, got ", o.exclude_recent_frames);
+  const double recent_seconds = flags.Double("exclude-recent-seconds", 0.0);
+  VPR_CHECK(recent_seconds >= 0 && recent_seconds < 9e9, "--exclude-recent-seconds must be in [0, 9e9), got ",
+            recent_seconds);
+  o.exclude_recent_ns = static_cast<int64_t>(recent_seconds * 1e9);
+  VPR_CHECK((o.exclude_recent_frames == 0 && o.exclude_recent_ns == 0) || !source.empty(),
+            "--exclude-recent-frames and --exclude-recent-seconds need --source (whose recent frames to leave out)");
   const client::Millis timeout = TimeoutFromFlags(flags);
   auto c = Connect(flags, in.vocabulary_id);
   int known = 0;
@@ -202,7 +216,9 @@ int RunQuery(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     client::QueryAnswer a;
     try {
-      a = c->Query(in.descriptors[i], o, timeout);
+      const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::system_clock::now().time_since_epoch()).count();
+      a = c->Query(in.descriptors[i], o, timeout, client::ReferenceFields{source, static_cast<int64_t>(i), now_ns, ""});
     } catch (const Error& e) {
       Fail(in.names[i], ": ", e.what());
     }

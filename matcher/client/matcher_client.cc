@@ -125,9 +125,10 @@ ReferenceId MatcherClient::Enrol(const VladDescriptor& descriptor, const std::st
   return c.answers.front().reference_id();
 }
 
-QueryAnswer MatcherClient::Query(const VladDescriptor& descriptor, const QueryOptions& options, Millis timeout) {
+QueryAnswer MatcherClient::Query(const VladDescriptor& descriptor, const QueryOptions& options, Millis timeout,
+                                 const ReferenceFields& fields) {
   const Deadline deadline = std::chrono::steady_clock::now() + timeout;
-  vpr::msg::Descriptor message = QueryMessage(descriptor, options_.vocabulary_id, options);
+  vpr::msg::Descriptor message = QueryMessage(descriptor, options_.vocabulary_id, options, fields);
   const uint64_t sequence_number =
       Send(message, options.shards > 0 ? options.shards : options_.shards, deadline, timeout);
   return MergeQueryAnswers(Await(sequence_number, deadline, timeout), timeout);

@@ -87,7 +87,9 @@ class MatcherClient {
   // Command for every shard's completion.
   ReferenceId Enrol(const VladDescriptor& descriptor, const std::string& source, int64_t frame, int64_t stamp_ns,
                     const std::string& metadata, Millis timeout);
-  QueryAnswer Query(const VladDescriptor& descriptor, const QueryOptions& options, Millis timeout);
+  // `fields` name the query's own source, frame and stamp (needed by the recent-frame exclusions).
+  QueryAnswer Query(const VladDescriptor& descriptor, const QueryOptions& options, Millis timeout,
+                    const ReferenceFields& fields = {});
   // "save" (the matcher writes its database file) or "ping"; returns once every shard has done it.
   void Command(const std::string& command, Millis timeout, const std::string& argument = "");
 

@@ -16,6 +16,10 @@ struct QueryOptions {
   int k = 0;                                 // matches wanted; 0 = the matcher's --top-k
   std::vector<std::string> include_sources;  // only references of these sources (empty = all)
   std::vector<std::string> exclude_sources;  // never these sources
+  // Loop closure: leave out the querying source's own last M frames and its references younger
+  // than an age, counted back from the query's frame and stamp (SearchParams::recent); 0 = off.
+  int64_t exclude_recent_frames = 0;
+  int64_t exclude_recent_ns = 0;
   // Shards to wait for (docs/dds.md, "Sharding"); 0 = ClientOptions::shards, else the shard_count the
   // first answer carries.
   uint32_t shards = 0;

@@ -44,6 +44,13 @@ vpr::msg::Descriptor QueryMessage(const VladDescriptor& descriptor, const std::s
   msg.top_k(static_cast<uint32_t>(options.k));
   msg.include_sources(options.include_sources);
   msg.exclude_sources(options.exclude_sources);
+  VPR_CHECK(options.exclude_recent_frames >= 0 && options.exclude_recent_ns >= 0,
+            "query: the recent-frame and recent-age exclusions must be >= 0 (0 = off), got ",
+            options.exclude_recent_frames, " frames and ", options.exclude_recent_ns, " ns");
+  VPR_CHECK((options.exclude_recent_frames == 0 && options.exclude_recent_ns == 0) || !fields.source.empty(),
+            "query: excluding the source's own recent frames needs the query's source");
+  msg.exclude_recent_frames(options.exclude_recent_frames);
+  msg.exclude_recent_ns(options.exclude_recent_ns);
   return msg;
 }
 

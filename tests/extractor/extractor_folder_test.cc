@@ -55,7 +55,8 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   ASSERT_TRUE(sink.UsesProfileTransportsOnly());
   std::vector<std::string> args = BaseArgs(domain);
   for (std::string a : {"--images", refs_.c_str(), "--images", queries_.c_str(), "--role", "query", "--top-k", "3",
-                        "--include-source", "refs", "--exclude-source", "queries", "--exit-when-done"})
+                        "--include-source", "refs", "--exclude-source", "queries", "--exclude-recent-frames", "4",
+                        "--exclude-recent-seconds", "2.5", "--exit-when-done"})
     args.push_back(a);
   ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
@@ -85,6 +86,7 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
       EXPECT_EQ(d.metadata(), d.frame() == 0 ? "{\"file\":\"a.png\"}" : "{\"file\":\"b.png\"}");
       EXPECT_EQ(d.top_k(), 0u);  // query parameters are for queries only
       EXPECT_TRUE(d.include_sources().empty());
+      EXPECT_EQ(d.exclude_recent_frames(), 0);
       ExpectSameDescriptor(d, ref_expected[d.frame()], what);
     } else {
       ASSERT_EQ(d.source(), "queries");
@@ -94,6 +96,8 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
       EXPECT_EQ(d.top_k(), 3u);
       EXPECT_EQ(d.include_sources(), std::vector<std::string>{"refs"});
       EXPECT_EQ(d.exclude_sources(), std::vector<std::string>{"queries"});
+      EXPECT_EQ(d.exclude_recent_frames(), 4);
+      EXPECT_EQ(d.exclude_recent_ns(), 2500000000);
       ExpectSameDescriptor(d, query_expected[query_index.at(d.frame())], what);
     }
   }

@@ -73,6 +73,44 @@ TEST_F(MatcherServiceTest, AnswersQueriesWithTheOfflineTopK) {
   EXPECT_EQ(a.known_place, expected.front().score >= 0.5f);
 }
 
+TEST_F(MatcherServiceTest, LoopClosureQueriesLeaveOutTheRobotsOwnRecentFrames) {
+  StartMatcher({"--top-k", "4"});
+  auto c = Connect();
+  std::mt19937 rng(11);
+  // Robot r drives a route, one frame per second; robot o mapped part of it earlier.
+  constexpr int64_t kSecond = 1000000000, kStart = 1700000000 * kSecond;
+  for (int f = 0; f < 20; ++f) {
+    const VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+    const ReferenceId id = c->Enrol(d, "r", f, kStart + f * kSecond, "r/" + std::to_string(f), kTimeout);
+    references_[id] = d;
+    enrolled_[id] = {"r", f, "r/" + std::to_string(f)};
+  }
+  EnrolRandom(*c, 10, "o", rng);
+  // r at frame 19 queries with (nearly) the image it has just enrolled: without exclusion that
+  // frame is the best match.
+  const VladDescriptor q = Perturbed(references_.at(20), 0.02f, rng);
+  const client::ReferenceFields self{"r", 19, kStart + 19 * kSecond, ""};
+  EXPECT_EQ(c->Query(q, {}, kTimeout, self).matches.front().reference_id, 20u);
+
+  client::QueryOptions last5;
+  last5.exclude_recent_frames = 5;  // frames 15..19 of r
+  ExpectMatches(c->Query(q, last5, kTimeout, self), ExpectedTopK(q, references_, 4, [&](ReferenceId id) {
+                  return enrolled_.at(id).source != "r" || enrolled_.at(id).frame <= 14;
+                }),
+                enrolled_);
+  client::QueryOptions young;
+  young.exclude_recent_ns = 3 * kSecond + kSecond / 2;  // stamps after 15.5 s: frames 16..19
+  ExpectMatches(c->Query(q, young, kTimeout, self), ExpectedTopK(q, references_, 4, [&](ReferenceId id) {
+                  return enrolled_.at(id).source != "r" || enrolled_.at(id).frame <= 15;
+                }),
+                enrolled_);
+  // Another robot asking the same leaves all of r's frames in.
+  const client::ReferenceFields other{"o", 19, kStart + 19 * kSecond, ""};
+  EXPECT_EQ(c->Query(q, last5, kTimeout, other).matches.front().reference_id, 20u);
+  // Without a source the client refuses before sending.
+  EXPECT_VPR_ERROR(c->Query(q, last5, kTimeout), "needs the query's source");
+}
+
 TEST_F(MatcherServiceTest, StreamsAsynchronousRequestsAndCollectsThemBySequenceNumber) {
   StartMatcher();
   auto c = Connect();

@@ -100,6 +100,24 @@ TEST(RequestValidation, BoundsTopKOfQueriesOnly) {
   EXPECT_TRUE(ValidateDescriptor(r, kVocabulary).ok());
 }
 
+TEST(RequestValidation, RecentFrameExclusionsMustBeNonNegativeAndNameTheSource) {
+  vpr::msg::Descriptor q = Good(vpr::msg::ROLE_QUERY);
+  q.exclude_recent_frames(5);
+  q.exclude_recent_ns(2000000000);
+  EXPECT_TRUE(ValidateDescriptor(q, kVocabulary).ok());
+  q.exclude_recent_frames(-1);
+  EXPECT_EQ(Reason(q), "exclude_recent_frames -1 is negative (0 = off)");
+  q.exclude_recent_frames(0);
+  q.exclude_recent_ns(-7);
+  EXPECT_EQ(Reason(q), "exclude_recent_ns -7 is negative (0 = off)");
+  q.exclude_recent_ns(1);
+  q.source("");
+  EXPECT_EQ(Reason(q), "a query excluding its own recent frames must name its source");
+  vpr::msg::Descriptor r = Good();
+  r.exclude_recent_frames(-1);  // ignored for enrolments
+  EXPECT_TRUE(ValidateDescriptor(r, kVocabulary).ok());
+}
+
 TEST(RequestValidation, BoundsSourceAndMetadataAsTheDatabaseDoes) {
   vpr::msg::Descriptor m = Good();
   m.source(std::string(kMaxSourceLength, 's'));

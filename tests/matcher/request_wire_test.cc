@@ -43,6 +43,21 @@ TEST(RequestWire, QueryCarriesItsParameters) {
   EXPECT_EQ(m.top_k(), 7u);
   EXPECT_EQ(m.include_sources(), (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(m.exclude_sources(), (std::vector<std::string>{"c"}));
+  EXPECT_EQ(m.exclude_recent_frames(), 0);
+  EXPECT_EQ(m.exclude_recent_ns(), 0);
+  // Loop closure: the exclusions travel with the query's own source, frame and stamp.
+  o.exclude_recent_frames = 30;
+  o.exclude_recent_ns = 4000000000;
+  const vpr::msg::Descriptor loop = QueryMessage(Small(), "cafe0123", o, {"robot1", 99, 5000000000, ""});
+  EXPECT_EQ(loop.exclude_recent_frames(), 30);
+  EXPECT_EQ(loop.exclude_recent_ns(), 4000000000);
+  EXPECT_EQ(loop.source(), "robot1");
+  EXPECT_EQ(loop.frame(), 99);
+  EXPECT_EQ(loop.stamp().sec(), 5);
+  EXPECT_VPR_ERROR(QueryMessage(Small(), "cafe0123", o), "needs the query's source");
+  o.exclude_recent_frames = -2;
+  EXPECT_VPR_ERROR(QueryMessage(Small(), "cafe0123", o, {"robot1", 99, 0, ""}), "must be >= 0");
+  o.exclude_recent_frames = 0;
   o.k = -1;
   EXPECT_VPR_ERROR(QueryMessage(Small(), "cafe0123", o), "k must be >= 0");
   EXPECT_VPR_ERROR(EnrolmentMessage(Small(), "", {}), "vocabulary id");
