@@ -43,6 +43,7 @@ target_link_libraries(vpr_idl_types PUBLIC fastrtps fastcdr)
 set_target_properties(vpr_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(vpr_idl
+  dds/command_wire.cc
   dds/descriptor_wire.cc
   dds/participant.cc
   dds/qos.cc

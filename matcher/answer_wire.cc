@@ -51,4 +51,9 @@ void SetError(vpr::msg::Answer& answer, const std::string& reason) {
 
 void SetDone(vpr::msg::Answer& answer) { answer.kind(vpr::msg::ANSWER_DONE); }
 
+void SetRemoved(vpr::msg::Answer& answer, uint64_t removed) {
+  SetDone(answer);
+  answer.removed(removed);
+}
+
 }  // namespace vpr::matcher

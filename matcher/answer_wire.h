@@ -29,5 +29,7 @@ void SetMatches(vpr::msg::Answer& answer, const std::vector<Match>& matches, con
 
 void SetError(vpr::msg::Answer& answer, const std::string& reason);
 void SetDone(vpr::msg::Answer& answer);
+// ANSWER_DONE of a removal command.
+void SetRemoved(vpr::msg::Answer& answer, uint64_t removed);
 
 }  // namespace vpr::matcher

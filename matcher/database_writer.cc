@@ -10,14 +10,23 @@ DatabaseWriter::DatabaseWriter(ReferenceDatabase& database, std::string snapshot
 
 DatabaseWriter::DatabaseWriter(DurableDatabase& durable) : durable_(&durable), snapshot_path_(durable.snapshot_path()) {}
 
-ReferenceId DatabaseWriter::Apply(Mutation mutation) {
+Applied DatabaseWriter::Apply(Mutation mutation) {
+  Applied done;
+  // Durable: journalled first (DurableDatabase orders and syncs itself).
+  std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+  if (!durable_) lock.lock();
   switch (mutation.kind) {
     case Mutation::Kind::kAdd:
-      if (durable_) return durable_->Add(mutation.info, mutation.descriptor);  // journalled first
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        return database_->Add(mutation.info, mutation.descriptor);
-      }
+      done.id = durable_ ? durable_->Add(mutation.info, mutation.descriptor)
+                         : database_->Add(mutation.info, mutation.descriptor);
+      return done;
+    case Mutation::Kind::kRemove:
+      done.removed = (durable_ ? durable_->Remove(mutation.info.id) : database_->Remove(mutation.info.id)) ? 1 : 0;
+      return done;
+    case Mutation::Kind::kRemoveSource:
+      done.removed =
+          durable_ ? durable_->RemoveSource(mutation.info.source) : database_->RemoveSource(mutation.info.source);
+      return done;
   }
   Fail("unknown database mutation kind ", static_cast<int>(mutation.kind));
 }

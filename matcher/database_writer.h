@@ -9,14 +9,19 @@
 
 namespace vpr::matcher {
 
-// One change to the database. Only additions exist today; removals (by id, by source) will be more
-// kinds here, so that they too pass through DatabaseWriter::Apply (DurableDatabase::Remove and
-// RemoveSource journal them already).
+// One change to the database.
 struct Mutation {
-  enum class Kind { kAdd };
+  enum class Kind { kAdd, kRemove, kRemoveSource };
   Kind kind = Kind::kAdd;
-  ReferenceInfo info;         // for kAdd: everything but the id, which the database assigns
-  VladDescriptor descriptor;  // for kAdd
+  ReferenceInfo info;         // kAdd: everything but the id, which the database assigns; kRemove: the
+                              // id (the database's own); kRemoveSource: the source
+  VladDescriptor descriptor;  // kAdd only
+};
+
+// What a mutation did.
+struct Applied {
+  ReferenceId id = 0;  // kAdd: the new reference's id
+  size_t removed = 0;  // kRemove / kRemoveSource: references removed (0: no such id or source)
 };
 
 // Every mutation goes through Apply; nothing else in the matcher changes the database. Two modes:
@@ -36,9 +41,9 @@ class DatabaseWriter {
   // For searches; change it only through Apply.
   const ReferenceDatabase& database() const { return durable_ ? durable_->database() : *database_; }
 
-  // The id of the new reference, on disk on return in durable mode; throws vpr::Error (database
-  // unchanged) on an invalid descriptor, and when the journal cannot be written.
-  ReferenceId Apply(Mutation mutation);
+  // On disk on return in durable mode; throws vpr::Error (database unchanged) on an invalid
+  // descriptor, and when the journal cannot be written.
+  Applied Apply(Mutation mutation);
 
   // Writes the snapshot atomically (temp file + fsync + rename; durable mode then starts an empty
   // journal); throws vpr::Error naming the file on failure, leaving the previous snapshot in place.

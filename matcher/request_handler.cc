@@ -4,6 +4,7 @@
 
 #include "answer_wire.h"
 #include "client/decode_guard.h"
+#include "dds/command_wire.h"
 #include "util/check.h"
 
 namespace vpr::matcher {
@@ -71,7 +72,7 @@ void RequestHandler::Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answ
   m.info.stamp_ns = StampNs(request);
   m.info.metadata = request.metadata();
   m.descriptor = TakeDescriptor(request);
-  const ReferenceId id = writer_.Apply(std::move(m));
+  const ReferenceId id = writer_.Apply(std::move(m)).id;
   ++enrolments_;
   SetEnrolled(answer, options_.shard.GlobalId(id));
   answer.database_size(database_.size());
@@ -110,13 +111,51 @@ vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request,
       options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
       SetError(answer, e.what());
     }
+  } else if (request.command() == "remove" || request.command() == "remove_source") {
+    answer = Remove(request, std::move(answer), who);
   } else if (request.command() == client::kUndecodableCommand) {
     answer = Refuse(std::move(answer), "a command from client '" + request.client_id() + "'",
                     "the sample could not be decoded (truncated, or written with another version of Command.idl)");
   } else {
-    answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping)");
+    answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping, remove, remove_source)");
   }
   answer.match_ms(MillisecondsSince(received));
+  return answer;
+}
+
+vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::msg::Answer answer,
+                                        const std::string& who) {
+  Mutation m;
+  if (request.command() == "remove") {
+    const std::optional<ReferenceId> id = dds::ParseReferenceId(request.argument());
+    if (!id) return Refuse(std::move(answer), who, "'" + request.argument() + "' is not a reference id (a decimal number above 0)");
+    m.kind = Mutation::Kind::kRemove;
+    // Every shard hears the command; only the one whose id it is holds the reference.
+    if (!options_.shard.IsGlobalIdMine(*id)) {
+      SetRemoved(answer, 0);
+      return answer;
+    }
+    m.info.id = options_.shard.LocalId(*id);
+  } else {
+    if (request.argument().empty()) return Refuse(std::move(answer), who, "remove_source needs the source name as its argument");
+    if (request.argument().size() > kMaxSourceLength)
+      return Refuse(std::move(answer), who,
+                    "source name of " + std::to_string(request.argument().size()) + " bytes exceeds the limit of " +
+                        std::to_string(kMaxSourceLength));
+    m.kind = Mutation::Kind::kRemoveSource;
+    m.info.source = request.argument();
+  }
+  try {
+    const size_t removed = writer_.Apply(std::move(m)).removed;
+    SetRemoved(answer, removed);
+    answer.database_size(database_.size());
+    options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " '" + request.argument() + "' removed " +
+                 std::to_string(removed) + " references");
+  } catch (const Error& e) {
+    // The journal could not be written: not the request's fault; nothing was removed.
+    options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
+    SetError(answer, e.what());
+  }
   return answer;
 }
 

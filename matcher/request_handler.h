@@ -55,7 +55,10 @@ class RequestHandler {
   // unchanged. Only std::bad_alloc escapes. `request`'s words and values are moved out.
   vpr::msg::Answer HandleDescriptor(vpr::msg::Descriptor& request, Clock::time_point received);
 
-  // "save" (snapshot now) and "ping"; anything else is refused like a malformed descriptor.
+  // "save" (snapshot now), "ping", "remove" (a reference by its global id: the shard that holds it
+  // removes it, the others answer 0 removed) and "remove_source" (all references of a source, on
+  // every shard); anything else is refused like a malformed descriptor. A removal is journalled
+  // before it is answered, like an enrolment.
   vpr::msg::Answer HandleCommand(const vpr::msg::Command& request, Clock::time_point received);
 
   RequestCounters counters() const;
@@ -66,6 +69,7 @@ class RequestHandler {
   vpr::msg::Answer Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason);
   void Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answer);
   void Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answer);
+  vpr::msg::Answer Remove(const vpr::msg::Command& request, vpr::msg::Answer answer, const std::string& who);
   vpr::msg::Answer Begin(const std::string& client_id, uint64_t sequence_number) const;
 
   const VocabularyIdentity vocabulary_;

@@ -27,6 +27,9 @@ struct ShardIdentity {
   // The id clients see: local_id * count + index. Local ids are the database's own (from 1, never
   // reused, persisted), so global ids are unique across shards and stable across restarts.
   ReferenceId GlobalId(ReferenceId local_id) const { return local_id * count + index; }
+  // Whether global id `id` names a reference of this shard, and its local id then.
+  bool IsGlobalIdMine(ReferenceId id) const { return id % count == index && id / count > 0; }
+  ReferenceId LocalId(ReferenceId global_id) const { return global_id / count; }
   // "shard 1 of 3"
   std::string Describe() const;
   // Throws vpr::Error naming --shards / --shard-index.

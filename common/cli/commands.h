@@ -18,5 +18,6 @@ int RunEnrol(int argc, char** argv);
 int RunQuery(int argc, char** argv);
 int RunStatus(int argc, char** argv);
 int RunSave(int argc, char** argv);
+int RunRemove(int argc, char** argv);
 
 }  // namespace vpr::cli

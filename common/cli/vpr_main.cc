@@ -19,6 +19,7 @@ const vpr::cli::Command kCommands[] = {
     {"query", "ask a running vpr-matcher for the best references of images or descriptors", vpr::cli::RunQuery},
     {"status", "print the latest status of a running vpr-matcher", vpr::cli::RunStatus},
     {"save", "ask a running vpr-matcher to write its database file", vpr::cli::RunSave},
+    {"remove", "remove references (by id, or all of a source) from a running vpr-matcher", vpr::cli::RunRemove},
 };
 
 void PrintUsage() {

@@ -9,6 +9,7 @@
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
+#include "dds/command_wire.h"
 #include "io/descriptor_file.h"
 #include "io/image_folder.h"
 #include "matcher_client.h"
@@ -330,6 +331,44 @@ int RunSave(int argc, char** argv) {
     std::printf("matcher '%s' saved its database (%llu references)\n", a.matcher_id().c_str(),
                 static_cast<unsigned long long>(a.database_size()));
   return 0;
+}
+
+int RunRemove(int argc, char** argv) {
+  const Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("usage: vpr remove (--id N | --source NAME)... [flags]\n"
+                "  Removes references from a running vpr-matcher (every shard), journalled before it answers.\n"
+                "  --id N         the reference with this id (as enrolment and queries report it; repeatable)\n"
+                "  --source NAME  every reference of this source, e.g. a robot's outdated run (repeatable)\n"
+                "  Exit code 1 when some --id named no reference (the others are still removed).\n%s",
+                kDdsFlagsHelp);
+    return 0;
+  }
+  flags.AllowOnly(With(kDdsFlags, {"id", "source"}));
+  const std::vector<std::string> ids = flags.All("id"), sources = flags.All("source");
+  VPR_CHECK(!ids.empty() || !sources.empty(), "nothing to remove: give --id N or --source NAME (see --help)");
+  std::vector<ReferenceId> parsed;
+  for (const std::string& text : ids) {
+    const std::optional<uint64_t> id = dds::ParseReferenceId(text);
+    VPR_CHECK(id.has_value(), "--id '", text, "' is not a reference id (a decimal number above 0)");
+    parsed.push_back(*id);
+  }
+  for (const std::string& source : sources) VPR_CHECK(!source.empty(), "--source needs a name");
+  const client::Millis timeout = TimeoutFromFlags(flags);
+  auto c = Connect(flags, "");
+  int not_found = 0;
+  for (const ReferenceId id : parsed) {
+    const vpr::msg::Answer a = c->Command("remove", timeout, std::to_string(id));
+    if (a.removed() == 0) ++not_found;
+    std::printf("reference %llu: %s; database size %llu\n", static_cast<unsigned long long>(id),
+                a.removed() > 0 ? "removed" : "no such reference", static_cast<unsigned long long>(a.database_size()));
+  }
+  for (const std::string& source : sources) {
+    const vpr::msg::Answer a = c->Command("remove_source", timeout, source);
+    std::printf("source '%s': %llu references removed; database size %llu\n", source.c_str(),
+                static_cast<unsigned long long>(a.removed()), static_cast<unsigned long long>(a.database_size()));
+  }
+  return not_found > 0 ? 1 : 0;
 }
 
 }  // namespace vpr::cli

@@ -134,11 +134,21 @@ QueryAnswer MatcherClient::Query(const VladDescriptor& descriptor, const QueryOp
   return MergeQueryAnswers(Await(sequence_number, deadline, timeout), timeout);
 }
 
-void MatcherClient::Command(const std::string& command, Millis timeout, const std::string& argument) {
+vpr::msg::Answer MatcherClient::Command(const std::string& command, Millis timeout, const std::string& argument) {
   const Deadline deadline = std::chrono::steady_clock::now() + timeout;
   EnsureConnected(deadline, timeout);
   const uint64_t sequence_number = SendCommand(command, argument, Millis(0));
-  CheckCommandAnswers(Await(sequence_number, deadline, timeout), timeout);
+  return CheckCommandAnswers(Await(sequence_number, deadline, timeout), timeout);
+}
+
+bool MatcherClient::Remove(ReferenceId id, Millis timeout) {
+  VPR_CHECK(id > 0, "remove: reference ids start at 1, got 0");
+  return Command("remove", timeout, std::to_string(id)).removed() > 0;
+}
+
+size_t MatcherClient::RemoveSource(const std::string& source, Millis timeout) {
+  VPR_CHECK(!source.empty(), "remove: the source name is empty");
+  return static_cast<size_t>(Command("remove_source", timeout, source).removed());
 }
 
 uint64_t MatcherClient::SendEnrol(const VladDescriptor& descriptor, const ReferenceFields& fields,

@@ -91,7 +91,13 @@ class MatcherClient {
   QueryAnswer Query(const VladDescriptor& descriptor, const QueryOptions& options, Millis timeout,
                     const ReferenceFields& fields = {});
   // "save" (the matcher writes its database file) or "ping"; returns once every shard has done it.
-  void Command(const std::string& command, Millis timeout, const std::string& argument = "");
+  // Returns the merged ANSWER_DONE (CheckCommandAnswers).
+  vpr::msg::Answer Command(const std::string& command, Millis timeout, const std::string& argument = "");
+  // Removes one reference by the id its enrolment returned (false: no such reference), or every
+  // reference of `source` (the number removed, over all shards). Durable on return, like Enrol.
+  // Throws when some shard refused or did not answer (the removal may then be incomplete: repeat it).
+  bool Remove(ReferenceId id, Millis timeout);
+  size_t RemoveSource(const std::string& source, Millis timeout);
 
   // Asynchronous requests: send now (waiting up to `match_timeout` for a first shard's handshake
   // when none has completed it), return the sequence number; collect the answer later with the Wait* calls below. Many may be in

@@ -126,9 +126,13 @@ vpr::msg::Answer CheckCommandAnswers(const Collected& collected, Millis timeout)
   VPR_CHECK(coverage.problems.empty() && !done.empty(), "request ",
             collected.answers.empty() ? 0 : collected.answers.front().sequence_number(), ": ", coverage.Problems());
   vpr::msg::Answer a = *done.front();
-  uint64_t database_size = 0;
-  for (const vpr::msg::Answer* d : done) database_size += d->database_size();
+  uint64_t database_size = 0, removed = 0;
+  for (const vpr::msg::Answer* d : done) {
+    database_size += d->database_size();
+    removed += d->removed();
+  }
   a.database_size(database_size);
+  a.removed(removed);
   return a;
 }
 

@@ -25,7 +25,7 @@ namespace vpr::client {
 // answered with matches.
 QueryAnswer MergeQueryAnswers(const Collected& collected, std::chrono::milliseconds timeout);
 
-// A command answered by every shard: the lowest shard's ANSWER_DONE (database_size summed). Throws
+// A command answered by every shard: the lowest shard's ANSWER_DONE (database_size and removed summed). Throws
 // vpr::Error with the first refusal (CheckAnswer's message), or naming the shards that did not answer
 // within `timeout`.
 vpr::msg::Answer CheckCommandAnswers(const Collected& collected, std::chrono::milliseconds timeout);

@@ -111,6 +111,44 @@ TEST_F(MatcherServiceTest, LoopClosureQueriesLeaveOutTheRobotsOwnRecentFrames) {
   EXPECT_VPR_ERROR(c->Query(q, last5, kTimeout), "needs the query's source");
 }
 
+TEST_F(MatcherServiceTest, RemovesReferencesByIdAndBySourceOverDds) {
+  StartMatcher({"--top-k", "5"});
+  auto c = Connect();
+  std::mt19937 rng(12);
+  EnrolRandom(*c, 8, "old-run", rng);  // ids 1..8
+  EnrolRandom(*c, 8, "new-run", rng);  // ids 9..16
+  const VladDescriptor q = Perturbed(references_.at(12), 0.02f, rng);
+  EXPECT_EQ(c->Query(q, {}, kTimeout).matches.front().reference_id, 12u);
+
+  EXPECT_TRUE(c->Remove(12, kTimeout));
+  EXPECT_FALSE(c->Remove(12, kTimeout));  // already gone
+  EXPECT_FALSE(c->Remove(1000, kTimeout));
+  references_.erase(12);
+  ExpectMatches(c->Query(q, {}, kTimeout), ExpectedTopK(q, references_, 5), enrolled_);
+
+  EXPECT_EQ(c->RemoveSource("old-run", kTimeout), 8u);
+  EXPECT_EQ(c->RemoveSource("old-run", kTimeout), 0u);
+  for (ReferenceId id = 1; id <= 8; ++id) references_.erase(id);
+  const client::QueryAnswer after = c->Query(q, {}, kTimeout);
+  ExpectMatches(after, ExpectedTopK(q, references_, 5), enrolled_);
+  EXPECT_EQ(after.database_size, 7u);
+  // A malformed command argument is refused with the reason; nothing changes.
+  EXPECT_VPR_ERROR(c->Command("remove", kTimeout, "twelve"), "'twelve' is not a reference id");
+  EXPECT_EQ(c->Query(q, {}, kTimeout).database_size, 7u);
+  // Ids are never reused after a removal.
+  EXPECT_EQ(c->Enrol(q, "new-run", 99, 0, "", kTimeout), 17u);
+
+  // `vpr remove`: by id and by source, exit code 1 when an id names nothing.
+  ChildProcess cli(VPR_CLI_EXE, {"remove", "--domain", std::to_string(domain_), "--id", "9", "--id", "12", "--source",
+                                 "new-run"}, dir_.File("vpr_remove.log"));
+  EXPECT_EQ(cli.WaitExit(kTimeout * 2), std::optional<int>(1)) << cli.Log();
+  const std::string log = cli.Log();
+  EXPECT_NE(log.find("reference 9: removed; database size 7\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("reference 12: no such reference; database size 7\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("source 'new-run': 7 references removed; database size 0\n"), std::string::npos) << log;
+  EXPECT_EQ(c->Query(q, {}, kTimeout).database_size, 0u);
+}
+
 TEST_F(MatcherServiceTest, StreamsAsynchronousRequestsAndCollectsThemBySequenceNumber) {
   StartMatcher();
   auto c = Connect();

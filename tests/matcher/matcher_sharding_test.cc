@@ -221,6 +221,30 @@ TEST_F(MatcherShardingTest, ThreeShardsAnswerExactlyAsOneMatcher) {
     EXPECT_NE(text.find("shard_index " + std::to_string(i) + "\nshard_count 3\n"), std::string::npos) << text;
   }
   EXPECT_EQ(in_files, refs.size());
+
+  // Removal: by id on the owner shard only, by source on every shard; still exactly one matcher.
+  for (size_t i : {0u, 7u, 100u, 299u}) {
+    EXPECT_TRUE(sharded->Remove(sharded_ids[i], kTimeout)) << i;
+    EXPECT_TRUE(single->Remove(single_ids[i], kTimeout)) << i;
+    EXPECT_FALSE(sharded->Remove(sharded_ids[i], kTimeout)) << i;
+  }
+  const size_t left_remaining = static_cast<size_t>(
+      std::count_if(refs.begin(), refs.end(), [](const Reference& r) { return r.source == "left"; })) - 2;  // 7, 299
+  EXPECT_EQ(sharded->RemoveSource("left", kTimeout), left_remaining);
+  EXPECT_EQ(single->RemoveSource("left", kTimeout), left_remaining);
+  for (int q = 0; q < 10; ++q) {
+    const VladDescriptor query = Perturbed(refs[(q * 61) % refs.size()].descriptor, 0.05f, rng);
+    const client::QueryAnswer merged = sharded->Query(query, {}, kTimeout);
+    const client::QueryAnswer one = single->Query(query, {}, kTimeout);
+    EXPECT_EQ(merged.database_size, 300u - 4 - left_remaining);
+    EXPECT_EQ(one.database_size, merged.database_size);
+    ASSERT_EQ(merged.matches.size(), one.matches.size());
+    for (size_t r = 0; r < one.matches.size(); ++r) {
+      EXPECT_EQ(merged.matches[r].source, "right");
+      EXPECT_EQ(merged.matches[r].frame, one.matches[r].frame) << "rank " << r;
+      EXPECT_NEAR(merged.matches[r].score, one.matches[r].score, 1e-6) << "rank " << r;
+    }
+  }
 }
 
 TEST_F(MatcherShardingTest, AKilledShardGivesAPartialAnswerWithinTheDeadline) {

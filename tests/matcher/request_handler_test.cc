@@ -57,8 +57,8 @@ class RequestHandlerTest : public ::testing::Test {
     m.sequence_number(seq);
     return handler_->HandleDescriptor(m, Clock::now());
   }
-  vpr::msg::Answer Run(const std::string& command) {
-    vpr::msg::Command c = client::CommandMessage(command, "");
+  vpr::msg::Answer Run(const std::string& command, const std::string& argument = "") {
+    vpr::msg::Command c = client::CommandMessage(command, argument);
     c.client_id("op");
     c.sequence_number(77);
     return handler_->HandleCommand(c, Clock::now());
@@ -153,10 +153,65 @@ TEST_F(RequestHandlerTest, RunsCommands) {
   EXPECT_NE(save.error().find("--database"), std::string::npos) << save.error();
   const vpr::msg::Answer unknown = Run("reboot");
   EXPECT_EQ(unknown.kind(), vpr::msg::ANSWER_ERROR);
-  EXPECT_EQ(unknown.error(), "unknown command 'reboot' (known: save, ping)");
+  EXPECT_EQ(unknown.error(), "unknown command 'reboot' (known: save, ping, remove, remove_source)");
   EXPECT_EQ(unknown.client_id(), "op");
   EXPECT_EQ(unknown.sequence_number(), 77u);
   EXPECT_EQ(handler_->counters().rejected, 1u);  // the failed save was not the request's fault
+}
+
+TEST_F(RequestHandlerTest, RemovesById) {
+  std::mt19937 rng(6);
+  std::map<ReferenceId, VladDescriptor> refs;
+  for (int i = 0; i < 6; ++i) {
+    const VladDescriptor d = RandomDescriptor(kV, kK, 5, rng);
+    refs[Enrol(d, i < 3 ? "a" : "b", i).reference_id()] = d;
+  }
+  const vpr::msg::Answer gone = Run("remove", "2");
+  EXPECT_EQ(gone.kind(), vpr::msg::ANSWER_DONE) << gone.error();
+  EXPECT_EQ(gone.removed(), 1u);
+  EXPECT_EQ(gone.database_size(), 5u);
+  EXPECT_EQ(Run("remove", "2").removed(), 0u);   // already gone: done, nothing removed
+  EXPECT_EQ(Run("remove", "99").removed(), 0u);  // never enrolled
+  EXPECT_EQ(handler_->counters().rejected, 0u);
+  // The query that would find 2 now gets the best of the rest.
+  refs.erase(2);
+  const VladDescriptor q = Perturbed(refs.begin()->second, 0.0f, rng);
+  client::QueryOptions all;
+  all.k = 10;
+  const vpr::msg::Answer a = Query(q, all);
+  const auto expected = ExpectedTopK(q, refs, 10);
+  ASSERT_EQ(a.matches().size(), 5u);
+  for (size_t r = 0; r < expected.size(); ++r) EXPECT_EQ(a.matches()[r].reference_id(), expected[r].id);
+}
+
+TEST_F(RequestHandlerTest, RemovesASourceAndRefusesBadArguments) {
+  std::mt19937 rng(7);
+  for (int i = 0; i < 7; ++i) Enrol(RandomDescriptor(kV, kK, 5, rng), i < 4 ? "old-run" : "new-run", i);
+  const vpr::msg::Answer a = Run("remove_source", "old-run");
+  EXPECT_EQ(a.kind(), vpr::msg::ANSWER_DONE) << a.error();
+  EXPECT_EQ(a.removed(), 4u);
+  EXPECT_EQ(database_->size(), 3u);
+  EXPECT_EQ(Run("remove_source", "old-run").removed(), 0u);
+  EXPECT_EQ(Run("remove_source", "nobody").removed(), 0u);
+  const std::vector<std::pair<std::pair<std::string, std::string>, std::string>> bad = {
+      {{"remove", ""}, "'' is not a reference id"},
+      {{"remove", "abc"}, "'abc' is not a reference id"},
+      {{"remove", "-5"}, "'-5' is not a reference id"},
+      {{"remove", " 5"}, "' 5' is not a reference id"},
+      {{"remove", "0"}, "'0' is not a reference id"},
+      {{"remove", "18446744073709551616"}, "'18446744073709551616' is not a reference id"},  // 2^64
+      {{"remove_source", ""}, "remove_source needs the source name"},
+      {{"remove_source", std::string(kMaxSourceLength + 1, 's')}, "exceeds the limit of 4096"},
+  };
+  for (const auto& [command, reason] : bad) {
+    const vpr::msg::Answer r = Run(command.first, command.second);
+    EXPECT_EQ(r.kind(), vpr::msg::ANSWER_ERROR) << command.first << " " << command.second;
+    EXPECT_NE(r.error().find(reason), std::string::npos) << r.error();
+  }
+  EXPECT_EQ(database_->size(), 3u);
+  EXPECT_EQ(handler_->counters().rejected, bad.size());
+  // The largest id parses (and names no reference).
+  EXPECT_EQ(Run("remove", "18446744073709551615").kind(), vpr::msg::ANSWER_DONE);
 }
 
 class RequestHandlerSnapshotTest : public RequestHandlerTest {
@@ -280,6 +335,28 @@ TEST_F(RequestHandlerShardTest, TakesOnlyItsEnrolmentsAndAnswersWithGlobalIds) {
     EXPECT_EQ(a.matches()[r].frame(), frame_of.at(expected[r].id));
     EXPECT_NEAR(a.matches()[r].score(), expected[r].score, 1e-5);
   }
+}
+
+TEST_F(RequestHandlerShardTest, RemovesOnlyTheGlobalIdsOfThisShard) {
+  std::mt19937 rng(8);
+  std::vector<ReferenceId> mine;  // global ids
+  for (int64_t frame = 0; mine.size() < 3; ++frame)
+    if (const auto a = Offer(RandomDescriptor(kV, kK, 5, rng), "cam", frame)) mine.push_back(a->reference_id());
+  ASSERT_EQ(mine, (std::vector<ReferenceId>{4, 7, 10}));  // local 1, 2, 3 of shard 1 of 3
+  // Ids of shards 0 and 2 (9 = local 3 of shard 0, 8 = local 2 of shard 2) and 1 (local 0: no such
+  // reference anywhere) are answered done, nothing removed, so the client hears every shard.
+  for (const char* other : {"9", "8", "1"}) {
+    const vpr::msg::Answer a = Run("remove", other);
+    EXPECT_EQ(a.kind(), vpr::msg::ANSWER_DONE) << other << ": " << a.error();
+    EXPECT_EQ(a.removed(), 0u) << other;
+  }
+  EXPECT_EQ(database_->size(), 3u);
+  EXPECT_EQ(Run("remove", "7").removed(), 1u);
+  EXPECT_EQ(database_->size(), 2u);
+  ReferenceInfo info;
+  EXPECT_FALSE(database_->GetInfo(2, &info));  // local id 2 is gone
+  EXPECT_TRUE(database_->GetInfo(1, &info));
+  EXPECT_TRUE(database_->GetInfo(3, &info));
 }
 
 }  // namespace
