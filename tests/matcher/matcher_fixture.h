@@ -61,6 +61,17 @@ class MatcherFixture : public ::testing::Test {
 
   std::string MatcherLog() const { return matcher_ ? matcher_->Log() : ""; }
 
+  // A killed Fast DDS process leaves its shared-memory files behind; `fastdds shm clean` removes
+  // those no live process holds. Only once every participant of the test is gone: a live one that
+  // still maps a removed port would go on writing into it, unseen by a new participant that takes
+  // over the port number.
+  void CleanSharedMemoryOfTheDead() {
+#ifdef VPR_FASTDDS_TOOL
+    ChildProcess clean(VPR_FASTDDS_TOOL, {"shm", "clean"}, dir_.File("shm_clean.log"));
+    EXPECT_EQ(clean.WaitExit(kTimeout), std::optional<int>(0)) << clean.Log();
+#endif
+  }
+
   vpr::testing::TempDir dir_;
   TestVocabulary vocabulary_;
   int domain_ = 0;

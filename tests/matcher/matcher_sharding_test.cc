@@ -89,17 +89,6 @@ class MatcherShardingTest : public MatcherFixture {
     return ids;
   }
 
-  // A killed Fast DDS process leaves its shared-memory files behind; `fastdds shm clean` removes
-  // those no live process holds. Only once every participant of the test is gone: a live one that
-  // still maps a removed port would go on writing into it, unseen by a new participant that takes
-  // over the port number.
-  void CleanSharedMemoryOfTheDead() {
-#ifdef VPR_FASTDDS_TOOL
-    ChildProcess clean(VPR_FASTDDS_TOOL, {"shm", "clean"}, dir_.File("shm_clean.log"));
-    EXPECT_EQ(clean.WaitExit(kTimeout), std::optional<int>(0)) << clean.Log();
-#endif
-  }
-
   std::vector<std::unique_ptr<ChildProcess>> processes_;
   ChildProcess* shard_[kShards] = {};
 };
