@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "bench_stats.h"
 #include "db/inverted_word_store.h"
 #include "db_engines.h"
+#include "db_journal.h"
 #include "db_gardens_point.h"
 #include "db_synthetic.h"
 #include "io/descriptor_file.h"
@@ -34,7 +36,9 @@ const char* kHelp =
     "  --descriptors FILE  take the word statistics from this descriptor file (V=128)\n"
     "  --no-gardens-point  do not encode Gardens Point for the statistics (uniform 22 words)\n"
     "  --auc               also the float vs half AUC-PR on Gardens Point (encodes 3 traverses)\n"
-    "  --iterations I      k-means iterations for the vocabularies (default 30)\n";
+    "  --iterations I      k-means iterations for the vocabularies (default 30)\n"
+    "  --journal N         enrolments per row of the durable-enrolment table (default 3000; 0: skip)\n"
+    "  --journal-dir DIR   folder on the disk to measure (default: the system temp folder)\n";
 
 // Exact (double) dot product; `abs` (optional) receives sum |a_i b_i|, the scale of any rounding.
 double ExactScore(const VladDescriptor& a, const VladDescriptor& b, double* abs = nullptr) {
@@ -220,7 +224,7 @@ int Main(int argc, char** argv) {
     return 0;
   }
   flags.AllowOnly({"help", "auc", "no-gardens-point", "sizes", "queries", "dense-max", "graphblas-max",
-                   "descriptors", "iterations"});
+                   "descriptors", "iterations", "journal", "journal-dir"});
   const std::vector<size_t> sizes = ParseSizes(flags.String("sizes", "1000,10000,100000"));
   const int iterations = flags.Int("iterations", 30);
   const bool auc = flags.Has("auc");
@@ -256,8 +260,15 @@ int Main(int argc, char** argv) {
               probe1, probe2);
   std::printf("%-19s %7s %2s %10s %10s %10s %8s %7s  %s\n", "engine", "R", "th", "ms/query", "B/ref", "MB read",
               "GB/s", "%probe", "top-10 identical to store fp32");
-  Bench bench(SyntheticDescriptors(stats, kV, kK, 20261215), flags.Int("queries", 21), probe1, probe2);
+  const SyntheticDescriptors references(stats, kV, kK, 20261215);
+  Bench bench(references, flags.Int("queries", 21), probe1, probe2);
   for (size_t R : sizes) bench.RunSize(R, flags.Int("dense-max", 10000), flags.Int("graphblas-max", 10000));
+  const int journal = flags.Int("journal", 3000);
+  VPR_CHECK(journal >= 0, "--journal must be >= 0, got ", journal);
+  if (journal > 0) {
+    RunJournalBench(references, kV, kK, static_cast<size_t>(journal),
+                    flags.String("journal-dir", std::filesystem::temp_directory_path().string()));
+  }
   if (auc && !gp.night_right.empty()) PrintHalfPrecisionAuc(gp);
   return 0;
 }

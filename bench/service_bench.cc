@@ -58,6 +58,9 @@ const char* kHelp =
     "  --windows A,B       in-flight windows of the enrolment rows (default 64,256)\n"
     "  --descriptors FILE  real descriptors (from `vpr encode`) instead of synthetic ones\n"
     "  --matcher-threads T vpr-matcher --threads (default 2)\n"
+    "  --durable           the matcher runs with --database (every change journalled and fdatasynced\n"
+    "                      before its answer; target >= 2000 enrolments/s); the file goes in --db-dir\n"
+    "  --db-dir DIR        folder of the durable database (default: the system temp folder)\n"
     "  --matcher PATH      vpr-matcher executable (default: the build tree's)\n"
     "  --domain D          DDS domain (default: the first free one, by lock file)\n";
 
@@ -249,13 +252,13 @@ std::vector<size_t> ParseWindows(const std::string& text) {
 }
 
 int Run(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help"});
+  const Flags flags(argc, argv, 1, {"help", "durable"});
   if (flags.Has("help")) {
     std::printf("%s", kHelp);
     return 0;
   }
   flags.AllowOnly({"help", "references", "queries", "warmup", "query-window", "enrolments", "windows", "descriptors",
-                   "matcher-threads", "matcher", "domain"});
+                   "matcher-threads", "matcher", "domain", "durable", "db-dir"});
   const size_t references = flags.Int("references", 1000), queries = flags.Int("queries", 500);
   const size_t warmup = flags.Int("warmup", 50), query_window = std::max(1, flags.Int("query-window", 8));
   const size_t enrolments = flags.Int("enrolments", 5000);
@@ -302,11 +305,19 @@ int Run(int argc, char** argv) {
               static_cast<double>(words) / static_cast<double>(query_pool.size()),
               std::thread::hardware_concurrency(), LoadAverage().c_str());
 
+  const bool durable = flags.Has("durable");
+  const fs::path db_dir = flags.Has("db-dir") ? fs::path(flags.String("db-dir", "")) : tmp;
+  std::vector<std::string> matcher_args{"--vocab", (tmp / "bench.vocab").string(), "--domain", std::to_string(domain),
+                                        "--id", "bench-matcher", "--threads", threads};
+  if (durable) {
+    const fs::path db = db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb");
+    matcher_args.insert(matcher_args.end(), {"--database", db.string()});
+    std::printf("durable: --database %s (journal %s.journal, fdatasync before every answer)\n", db.string().c_str(),
+                db.string().c_str());
+  }
+  const double enrol_target = durable ? 2000 : 500;
   {
-    MatcherProcess matcher(matcher_exe,
-                           {"--vocab", (tmp / "bench.vocab").string(), "--domain", std::to_string(domain), "--id",
-                            "bench-matcher", "--threads", threads},
-                           (tmp / "matcher.log").string());
+    MatcherProcess matcher(matcher_exe, matcher_args, (tmp / "matcher.log").string());
     client::ClientOptions options;
     options.dds.domain = domain;
     options.vocabulary_id = vocabulary.id();
@@ -375,11 +386,11 @@ int Run(int argc, char** argv) {
     Row(detail::Concat("queries/s, ", query_window, " in flight (", pipelined, " queries)").c_str(),
         Fmt(queries_per_s, 0), "", "");
     for (size_t i = 0; i < windows.size(); ++i) {
-      const bool ok = streams[i].per_second() >= 500 && streams[i].failed == 0;
+      const bool ok = streams[i].per_second() >= enrol_target && streams[i].failed == 0;
       Row(detail::Concat("enrolments/s, window ", windows[i], " (", streams[i].acknowledged, " acked, ",
                          streams[i].failed, " failed)")
               .c_str(),
-          Fmt(streams[i].per_second(), 0), "", "", ">= 500/s", ok ? "ok" : "MISSED");
+          Fmt(streams[i].per_second(), 0), "", "", durable ? ">= 2000/s" : ">= 500/s", ok ? "ok" : "MISSED");
     }
     const int stopped = matcher.Stop();
     if (stopped != 0) {
@@ -389,6 +400,11 @@ int Run(int argc, char** argv) {
     }
   }
   std::printf("load average %s (end)\n", LoadAverage().c_str());
+  if (durable && db_dir != tmp) {
+    const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();
+    fs::remove(db);
+    fs::remove(db + ".journal");
+  }
   fs::remove_all(tmp);
   return 0;
 }

@@ -31,6 +31,23 @@ Applied DatabaseWriter::Apply(Mutation mutation) {
   Fail("unknown database mutation kind ", static_cast<int>(mutation.kind));
 }
 
+std::vector<ReferenceId> DatabaseWriter::AddAll(const std::vector<ReferenceInfo>& infos,
+                                                const std::vector<VladDescriptor>& descriptors) {
+  if (durable_) return durable_->AddAll(infos, descriptors);
+  VPR_CHECK(infos.size() == descriptors.size(), "add: ", infos.size(), " infos for ", descriptors.size(),
+            " descriptors");
+  std::lock_guard<std::mutex> lock(mutex_);
+  // All or nothing, as in durable mode: check every entry before adding any.
+  for (const VladDescriptor& d : descriptors) {
+    VPR_CHECK(d.V == database_->V() && d.K == database_->K(), "add: descriptor of shape V=", d.V, " K=", d.K,
+              ", the database holds V=", database_->V(), " K=", database_->K());
+    d.Validate();
+  }
+  std::vector<ReferenceId> ids;
+  for (size_t i = 0; i < infos.size(); ++i) ids.push_back(database_->Add(infos[i], descriptors[i]));
+  return ids;
+}
+
 void DatabaseWriter::Save() {
   VPR_CHECK(!snapshot_path_.empty(), "this matcher has no database file to save to (start it with --database FILE)");
   if (durable_) {

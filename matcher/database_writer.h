@@ -3,6 +3,7 @@
 
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "db/durable_database.h"
 #include "db/reference_database.h"
@@ -44,6 +45,10 @@ class DatabaseWriter {
   // On disk on return in durable mode; throws vpr::Error (database unchanged) on an invalid
   // descriptor, and when the journal cannot be written.
   Applied Apply(Mutation mutation);
+  // Several additions in order, with consecutive ids (returned); durable mode journals and syncs
+  // them together (DurableDatabase::AddAll). All or nothing on an invalid entry.
+  std::vector<ReferenceId> AddAll(const std::vector<ReferenceInfo>& infos,
+                                  const std::vector<VladDescriptor>& descriptors);
 
   // Writes the snapshot atomically (temp file + fsync + rename; durable mode then starts an empty
   // journal); throws vpr::Error naming the file on failure, leaving the previous snapshot in place.

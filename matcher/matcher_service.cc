@@ -25,6 +25,8 @@ namespace {
 
 // Queries waiting for a worker; beyond this the dispatcher stops taking samples (see util/bounded_queue.h).
 constexpr size_t kQueryQueueCapacity = 256;
+// Most enrolments applied together (about 40 KB each at V=128, K=384, 22 words).
+constexpr size_t kMaxEnrolmentBatch = 128;
 
 // Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, opened
 // (snapshot loaded, journal replayed, a torn tail cut and logged) by DurableDatabase, which refuses
@@ -180,27 +182,37 @@ void MatcherService::DrainCommands() {
 }
 
 void MatcherService::DrainDescriptors() {
+  // Enrolments (and unknown roles, which the handler refuses) in arrival order, here; the ones taken
+  // one after the other are applied together.
+  std::vector<ReceivedDescriptor> enrolments;
+  auto apply = [&] {
+    if (enrolments.empty()) return;
+    std::vector<vpr::msg::Answer> answers = handler_->HandleEnrolments(enrolments);
+    for (size_t i = 0; i < answers.size(); ++i) WriteAnswer(answers[i], enrolments[i].received, true);
+    enrolments.clear();
+  };
   fdds::SampleInfo info;
   while (!stopping_) {
-    QueuedQuery q;
+    ReceivedDescriptor q;
     if (descriptor_reader_->take_next_sample(&q.request, &info) != ReturnCode_t::RETCODE_OK) break;
     if (!info.valid_data) continue;
     q.received = Clock::now();
     // Every shard reads every enrolment; only its owner answers it (the rule in shard_identity.h).
     if (!handler_->IsMine(q.request)) continue;
     if (q.request.role() == vpr::msg::ROLE_QUERY) {
+      apply();  // a query sees every enrolment received before it
       if (!queries_.Push(std::move(q))) break;
       continue;
     }
-    // Enrolments (and unknown roles, which the handler refuses) in arrival order, here.
-    vpr::msg::Answer answer = handler_->HandleDescriptor(q.request, q.received);
-    WriteAnswer(answer, q.received, true);
+    enrolments.push_back(std::move(q));
+    if (enrolments.size() >= kMaxEnrolmentBatch) apply();
   }
+  apply();
 }
 
 void MatcherService::QueryLoop() {
   try {
-    while (std::optional<QueuedQuery> q = queries_.Pop()) {
+    while (std::optional<ReceivedDescriptor> q = queries_.Pop()) {
       vpr::msg::Answer answer = handler_->HandleDescriptor(q->request, q->received);
       WriteAnswer(answer, q->received, true);
     }

@@ -23,7 +23,9 @@ namespace vpr::matcher {
 
 // Threads: one dispatcher takes every sample off DDS (woken by SampleSignal) and handles enrolments
 // and commands itself, in arrival order; queries go to `threads` workers that search concurrently
-// (a query is queued only after every enrolment received before it is applied). One more thread
+// (a query is queued only after every enrolment received before it is applied). Enrolments already
+// waiting in the reader when the dispatcher gets to them are applied together (one journal sync for
+// all of them: RequestHandler::HandleEnrolments), so a stream is not held to one sync per enrolment. One more thread
 // publishes the status. run() blocks; stop() may be called from any thread.
 class MatcherService {
  public:
@@ -44,11 +46,6 @@ class MatcherService {
   const RequestHandler& handler() const { return *handler_; }
 
  private:
-  struct QueuedQuery {
-    vpr::msg::Descriptor request;
-    Clock::time_point received;
-  };
-
   void DispatchLoop();
   void QueryLoop();
   void StatusLoop();
@@ -66,7 +63,7 @@ class MatcherService {
   std::unique_ptr<DatabaseWriter> writer_;     // the one way to change either
   std::unique_ptr<RequestHandler> handler_;
   LatencyStats latency_;
-  BoundedQueue<QueuedQuery> queries_;
+  BoundedQueue<ReceivedDescriptor> queries_;
 
   // Declared before the participant so it outlives the readers it listens to.
   SampleSignal signal_;

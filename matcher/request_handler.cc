@@ -78,6 +78,52 @@ void RequestHandler::Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answ
   answer.database_size(database_.size());
 }
 
+std::vector<vpr::msg::Answer> RequestHandler::HandleEnrolments(std::vector<ReceivedDescriptor>& requests) {
+  std::vector<vpr::msg::Answer> answers(requests.size());
+  std::vector<size_t> accepted;  // indices into requests, in order
+  std::vector<ReferenceInfo> infos;
+  std::vector<VladDescriptor> descriptors;
+  for (size_t i = 0; i < requests.size(); ++i) {
+    vpr::msg::Descriptor& r = requests[i].request;
+    if (r.role() != vpr::msg::ROLE_REFERENCE || !ValidateDescriptor(r, vocabulary_).ok()) {
+      answers[i] = HandleDescriptor(r, requests[i].received);  // refused, with the reason
+      continue;
+    }
+    ReferenceInfo info;
+    info.source = r.source();
+    info.frame = r.frame();
+    info.stamp_ns = StampNs(r);
+    info.metadata = r.metadata();
+    infos.push_back(std::move(info));
+    descriptors.push_back(TakeDescriptor(r));
+    accepted.push_back(i);
+  }
+  if (!accepted.empty()) {
+    std::vector<ReferenceId> ids;
+    std::string failure;
+    try {
+      ids = writer_.AddAll(infos, descriptors);
+    } catch (const Error& e) {
+      failure = std::string("database refused it: ") + e.what();
+    }
+    const uint64_t size = database_.size();
+    for (size_t j = 0; j < accepted.size(); ++j) {
+      const size_t i = accepted[j];
+      vpr::msg::Answer& a = answers[i];
+      a = Begin(requests[i].request.client_id(), requests[i].request.sequence_number());
+      if (!failure.empty()) {
+        a = Refuse(std::move(a), DescribeRequest(requests[i].request), failure);
+      } else {
+        SetEnrolled(a, options_.shard.GlobalId(ids[j]));
+        a.database_size(size);
+        ++enrolments_;
+      }
+      a.match_ms(MillisecondsSince(requests[i].received));
+    }
+  }
+  return answers;
+}
+
 void RequestHandler::Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answer) {
   SearchParams params;
   params.k = request.top_k() == 0 ? options_.default_top_k : static_cast<int>(request.top_k());

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "Answer.h"
 #include "Command.h"
@@ -28,6 +29,12 @@ struct HandlerOptions {
   ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
   // Where refusals and failures are reported, one line each; default: stderr.
   std::function<void(const std::string& line)> log;
+};
+
+// A request as taken off DDS, with when.
+struct ReceivedDescriptor {
+  vpr::msg::Descriptor request;
+  Clock::time_point received;
 };
 
 // Counts since start-up, as published in MatcherStatus.
@@ -54,6 +61,11 @@ class RequestHandler {
   // the reason, a log line naming source, frame and client, and one more `rejected`; the database is
   // unchanged. Only std::bad_alloc escapes. `request`'s words and values are moved out.
   vpr::msg::Answer HandleDescriptor(vpr::msg::Descriptor& request, Clock::time_point received);
+
+  // Enrolments that arrived one after the other, handled as HandleDescriptor would one by one, but
+  // the accepted ones applied together (one journal write and sync in durable mode), in this order;
+  // the answers are in the same order. Words and values are moved out of the requests.
+  std::vector<vpr::msg::Answer> HandleEnrolments(std::vector<ReceivedDescriptor>& requests);
 
   // "save" (snapshot now), "ping", "remove" (a reference by its global id: the shard that holds it
   // removes it, the others answer 0 removed) and "remove_source" (all references of a source, on

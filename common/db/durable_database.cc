@@ -134,10 +134,17 @@ void DurableDatabase::CheckWritable() const {
 }
 
 size_t DurableDatabase::Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply) {
-  const uint64_t seq = journal_->Append(std::move(record));
-  ++journal_records_;
+  std::vector<std::vector<uint8_t>> one;
+  one.push_back(std::move(record));
+  return Commit(std::move(one), apply);
+}
+
+size_t DurableDatabase::Commit(std::vector<std::vector<uint8_t>> records, const std::function<size_t()>& apply) {
+  const uint64_t n = records.size();
+  const uint64_t seq = journal_->AppendAll(std::move(records));  // the last of [seq - n + 1, seq]
+  journal_records_ += n;
   std::unique_lock<std::mutex> lock(apply_mutex_);
-  turns_[seq % kTurns].wait(lock, [&] { return applied_ + 1 == seq; });
+  turns_[(seq - n + 1) % kTurns].wait(lock, [&] { return applied_ + n == seq; });
   lock.unlock();
   // Only this thread may apply now: sequence seq + 1 waits for it, even if apply throws.
   struct Done {
@@ -171,6 +178,40 @@ ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor
   }
   WakeCheckpointerIfDue();
   return id;
+}
+
+std::vector<ReferenceId> DurableDatabase::AddAll(const std::vector<ReferenceInfo>& infos,
+                                                 const std::vector<VladDescriptor>& descriptors) {
+  VPR_CHECK(infos.size() == descriptors.size(), "durable database: add: ", infos.size(), " infos for ",
+            descriptors.size(), " descriptors");
+  for (size_t i = 0; i < infos.size(); ++i) {
+    try {
+      CheckAddable(infos[i], descriptors[i], *database_);
+    } catch (const Error& e) {
+      Fail("entry ", i, " of ", infos.size(), ": ", e.what());
+    }
+  }
+  std::vector<ReferenceId> ids;
+  if (infos.empty()) return ids;
+  {
+    std::shared_lock<WriterPriorityMutex> hold(gate_);
+    CheckWritable();
+    const ReferenceId first = next_id_.fetch_add(infos.size());
+    std::vector<ReferenceInfo> with_ids = infos;
+    std::vector<std::vector<uint8_t>> records;
+    records.reserve(infos.size());
+    for (size_t i = 0; i < infos.size(); ++i) {
+      with_ids[i].id = first + i;
+      ids.push_back(first + i);
+      records.push_back(EncodeJournalAdd(with_ids[i], descriptors[i]));
+    }
+    Commit(std::move(records), [&] {
+      for (size_t i = 0; i < with_ids.size(); ++i) database_->Restore(with_ids[i], descriptors[i]);
+      return with_ids.size();
+    });
+  }
+  WakeCheckpointerIfDue();
+  return ids;
 }
 
 bool DurableDatabase::Remove(ReferenceId id) {

@@ -82,6 +82,12 @@ class DurableDatabase {
   // As ReferenceDatabase::Add, durable on return. Throws vpr::Error (nothing journalled or changed)
   // on an invalid descriptor or info, and when the journal cannot be written.
   ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor);
+  // Several at once, with consecutive ids in the given order (the returned ids), durable on return:
+  // one journal write and sync for all of them, which is what lets one stream of enrolments (the
+  // matcher's dispatcher) go faster than one sync per enrolment. All or nothing: throws vpr::Error
+  // naming the first invalid entry before anything is journalled.
+  std::vector<ReferenceId> AddAll(const std::vector<ReferenceInfo>& infos,
+                                  const std::vector<VladDescriptor>& descriptors);
   // false when no such id (nothing journalled).
   bool Remove(ReferenceId id);
   // Number removed.
@@ -105,8 +111,9 @@ class DurableDatabase {
  private:
   void Recover();
   void Log(const std::string& line);
-  // Appends `record` and, once durable, runs `apply` in journal order; returns what it returns.
-  // Caller holds gate_ shared.
+  // Appends `records` (consecutive) and, once durable, runs `apply` in journal order; returns what
+  // it returns. Caller holds gate_ shared.
+  size_t Commit(std::vector<std::vector<uint8_t>> records, const std::function<size_t()>& apply);
   size_t Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply);
   void CheckWritable() const;  // gate_ held
   bool DueLocked() const;      // gate_ held

@@ -110,10 +110,18 @@ void JournalWriter::Poison(const std::string& reason) {
 }
 
 uint64_t JournalWriter::Append(std::vector<uint8_t> framed_record) {
+  std::vector<std::vector<uint8_t>> one;
+  one.push_back(std::move(framed_record));
+  return AppendAll(std::move(one));
+}
+
+uint64_t JournalWriter::AppendAll(std::vector<std::vector<uint8_t>> framed_records) {
+  VPR_CHECK(!framed_records.empty(), "journal '", path_, "': nothing to append");
   std::unique_lock<std::mutex> lock(mutex_);
   VPR_CHECK(failure_.empty(), failure_);
-  const uint64_t seq = ++queued_;
-  queue_.push_back(std::move(framed_record));
+  queued_ += framed_records.size();
+  const uint64_t seq = queued_;
+  for (std::vector<uint8_t>& record : framed_records) queue_.push_back(std::move(record));
   for (;;) {
     if (durable_ >= seq) return seq;
     if (!failure_.empty()) Fail(failure_);

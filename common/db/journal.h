@@ -48,6 +48,9 @@ class JournalWriter {
   // Appends one framed record (EncodeJournalRecord) and returns its sequence number once it is on
   // disk.
   uint64_t Append(std::vector<uint8_t> framed_record);
+  // Appends several records, consecutive in the file, and returns the sequence number of the last
+  // (the first is that minus records.size() - 1) once all are on disk. At least one record.
+  uint64_t AppendAll(std::vector<std::vector<uint8_t>> framed_records);
 
   // Bytes in the file, header included, and records appended through this writer (durable or not).
   uint64_t size_bytes() const;

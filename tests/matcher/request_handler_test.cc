@@ -146,6 +146,46 @@ TEST_F(RequestHandlerTest, RefusesWithoutTouchingTheDatabase) {
   EXPECT_EQ(handler_->counters().enrolments, 1u);
 }
 
+TEST_F(RequestHandlerTest, EnrolmentsHandledTogetherAnswerInOrderAndRefuseOnlyTheBadOnes) {
+  std::mt19937 rng(9);
+  std::vector<ReceivedDescriptor> batch;
+  std::vector<VladDescriptor> sent;
+  for (int i = 0; i < 5; ++i) {
+    sent.push_back(RandomDescriptor(kV, kK, 4, rng));
+    ReceivedDescriptor r;
+    r.request = client::EnrolmentMessage(sent.back(), "1234abcd", {"cam", i, 0, "m" + std::to_string(i)});
+    r.request.client_id("c1");
+    r.request.sequence_number(10 + i);
+    r.received = Clock::now();
+    batch.push_back(std::move(r));
+  }
+  batch[1].request.values()[2] = std::nanf("");
+  batch[3].request.role(7);
+  const std::vector<vpr::msg::Answer> answers = handler_->HandleEnrolments(batch);
+  ASSERT_EQ(answers.size(), 5u);
+  const std::vector<std::pair<size_t, ReferenceId>> enrolled = {{0, 1}, {2, 2}, {4, 3}};
+  for (const auto& [i, id] : enrolled) {
+    EXPECT_EQ(answers[i].kind(), vpr::msg::ANSWER_ENROLLED) << i << ": " << answers[i].error();
+    EXPECT_EQ(answers[i].reference_id(), id);
+    EXPECT_EQ(answers[i].sequence_number(), 10u + i);
+    EXPECT_EQ(answers[i].database_size(), 3u);
+    VladDescriptor stored;
+    ASSERT_TRUE(database_->GetDescriptor(id, &stored));
+    EXPECT_EQ(stored.values, sent[i].values);
+    ReferenceInfo info;
+    ASSERT_TRUE(database_->GetInfo(id, &info));
+    EXPECT_EQ(info.frame, static_cast<int64_t>(i));
+  }
+  EXPECT_EQ(answers[1].kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(answers[1].error(), "non-finite value nan at index 2");
+  EXPECT_EQ(answers[1].sequence_number(), 11u);
+  EXPECT_EQ(answers[3].kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_NE(answers[3].error().find("unknown role 7"), std::string::npos) << answers[3].error();
+  EXPECT_EQ(database_->size(), 3u);
+  EXPECT_EQ(handler_->counters().enrolments, 3u);
+  EXPECT_EQ(handler_->counters().rejected, 2u);
+}
+
 TEST_F(RequestHandlerTest, RunsCommands) {
   EXPECT_EQ(Run("ping").kind(), vpr::msg::ANSWER_DONE);
   const vpr::msg::Answer save = Run("save");  // no snapshot path

@@ -207,6 +207,83 @@ TEST(DurableDatabase, MemoryIsWhatReplayRebuildsUnderRacingRemovals) {
   }
 }
 
+TEST(DurableDatabase, AddAllJournalsABatchWithConsecutiveIdsInOrder) {
+  TempDir dir;
+  Enrolled enrolled;
+  {
+    DurableDatabase db(Options(dir.path()));
+    AddSeeded(db, 100, &enrolled);  // id 1
+    std::vector<ReferenceInfo> infos;
+    std::vector<VladDescriptor> descriptors;
+    for (uint64_t seed = 200; seed < 240; ++seed) {
+      infos.push_back(SeededInfo(seed));
+      descriptors.push_back(DescriptorOf(seed));
+    }
+    const std::vector<ReferenceId> ids = db.AddAll(infos, descriptors);
+    ASSERT_EQ(ids.size(), 40u);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      EXPECT_EQ(ids[i], 2 + i);
+      enrolled[ids[i]] = 200 + i;
+    }
+    EXPECT_EQ(db.journal_records(), 41u);
+    EXPECT_EQ(AddSeeded(db, 300, &enrolled), 42u);  // single adds go on after the batch
+    EXPECT_TRUE(db.AddAll({}, {}).empty());
+    ExpectExactly(db.database(), enrolled);
+    // One invalid entry refuses the whole batch, naming it, before anything is journalled.
+    const uint64_t bytes = db.journal_bytes();
+    VladDescriptor unsorted = DescriptorOf(7);
+    std::swap(unsorted.words.front(), unsorted.words.back());
+    EXPECT_VPR_ERROR(db.AddAll({SeededInfo(5), SeededInfo(7)}, {DescriptorOf(5), unsorted}), "entry 1 of 2",
+                     "invalid descriptor");
+    EXPECT_VPR_ERROR(db.AddAll({SeededInfo(5)}, {}), "1 infos for 0 descriptors");
+    EXPECT_EQ(db.journal_bytes(), bytes);
+    EXPECT_EQ(db.database().size(), 42u);
+  }
+  DurableDatabase db(Options(dir.path()));
+  EXPECT_EQ(db.recovery().replay.adds, 42u);
+  ExpectExactly(db.database(), enrolled);
+  EXPECT_EQ(db.database().next_id(), 43u);
+}
+
+TEST(DurableDatabase, BatchesAndSingleChangesFromManyThreadsAreAllDurable) {
+  TempDir dir;
+  constexpr int kThreads = 6, kBatches = 6, kBatch = 5;
+  std::vector<Enrolled> per_thread(kThreads);
+  {
+    DurableDatabase db(Options(dir.path()));
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&, t] {
+        for (int b = 0; b < kBatches; ++b) {
+          const uint64_t first = 5000 + static_cast<uint64_t>((t * kBatches + b) * kBatch);
+          if (t % 2 == 0) {  // singles
+            for (int i = 0; i < kBatch; ++i) AddSeeded(db, first + i, &per_thread[t]);
+            continue;
+          }
+          std::vector<ReferenceInfo> infos;
+          std::vector<VladDescriptor> descriptors;
+          for (int i = 0; i < kBatch; ++i) {
+            infos.push_back(SeededInfo(first + i));
+            descriptors.push_back(DescriptorOf(first + i));
+          }
+          const std::vector<ReferenceId> ids = db.AddAll(infos, descriptors);
+          for (int i = 0; i < kBatch; ++i) {
+            EXPECT_EQ(ids[i], ids[0] + i);  // a batch's ids are consecutive even under contention
+            per_thread[t][ids[i]] = first + i;
+          }
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+  }
+  Enrolled all;
+  for (const Enrolled& e : per_thread) all.insert(e.begin(), e.end());
+  ASSERT_EQ(all.size(), static_cast<size_t>(kThreads * kBatches * kBatch));
+  EXPECT_EQ(all.rbegin()->first, all.size());
+  DurableDatabase db(Options(dir.path()));
+  ExpectExactly(db.database(), all);
+}
+
 TEST(DurableDatabase, InvalidChangesAreRefusedBeforeTheJournal) {
   TempDir dir;
   DurableDatabase db(Options(dir.path()));

@@ -127,7 +127,10 @@ TEST(JournalWriter, AppendsAreReadBackInOrderWithTheirBytes) {
   records.push_back(EncodeJournalRemoveSource("robot-1"));
   {
     JournalWriter writer(path, 2);
-    for (size_t i = 0; i < records.size(); ++i) EXPECT_EQ(writer.Append(records[i]), i + 1);
+    // Singles, then the rest as one batch: its sequence numbers continue, the last is returned.
+    for (size_t i = 0; i < 3; ++i) EXPECT_EQ(writer.Append(records[i]), i + 1);
+    EXPECT_EQ(writer.AppendAll({records.begin() + 3, records.end()}), records.size());
+    EXPECT_VPR_ERROR(writer.AppendAll({}), "nothing to append");
     EXPECT_EQ(writer.records(), records.size());
     EXPECT_EQ(writer.size_bytes(), std::filesystem::file_size(path));
   }
