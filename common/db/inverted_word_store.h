@@ -67,8 +67,8 @@ class InvertedWordStore final : public ReferenceDatabase {
   void MarkDead(SlotIndex slot);
   void CompactIfNeeded();
   VladDescriptor DescriptorOf(SlotIndex slot) const;
-  // Dense dot product of the query with every slot (dead ones too), indexed by slot.
-  std::vector<float> ScoreAllSlots(const VladDescriptor& query) const;
+  // Adds the query's dot product with every slot in [first, last) (dead ones too) to scores[slot].
+  void ScoreSlots(const VladDescriptor& query, SlotIndex first, SlotIndex last, float* scores) const;
 
   const DatabaseOptions options_;
   const int threads_;  // resolved: >= 1

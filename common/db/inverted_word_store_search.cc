@@ -17,67 +17,63 @@ constexpr size_t kMinFloatsPerThread = size_t{1} << 17;
 
 }  // namespace
 
-std::vector<float> InvertedWordStore::ScoreAllSlots(const VladDescriptor& query) const {
-  const size_t n_words = query.words.size();
+void InvertedWordStore::ScoreSlots(const VladDescriptor& query, SlotIndex first, SlotIndex last,
+                                   float* scores) const {
   const size_t K = static_cast<size_t>(options_.K);
-  // The query's rows to score, concatenated over its words: word i's rows are [first[i], first[i+1]).
-  std::vector<size_t> first(n_words + 1, 0);
-  for (size_t i = 0; i < n_words; ++i) first[i + 1] = first[i] + blocks_[query.words[i]].rows();
-  const size_t total_rows = first[n_words];
-
-  // Pass 1, parallel: one dot product per row into row_scores. Threads own disjoint row ranges, so
-  // they write disjoint memory, and each row's result does not depend on how the rows were split.
-  std::vector<float> row_scores(total_rows);
-  auto score_rows = [&](size_t begin, size_t end) {
-    size_t i = static_cast<size_t>(std::upper_bound(first.begin(), first.end(), begin) - first.begin()) - 1;
-    for (; begin < end; ++i) {
-      const size_t stop = std::min(end, first[i + 1]);
-      blocks_[query.words[i]].Dot(&query.values[i * K], begin - first[i], stop - first[i], &row_scores[begin]);
-      begin = stop;
-    }
-  };
-  const size_t useful = std::max<size_t>(1, total_rows * K / kMinFloatsPerThread);
-  const int threads = static_cast<int>(std::min<size_t>(threads_, useful));
-  if (threads <= 1) {
-    score_rows(0, total_rows);
-  } else {
-    cv::parallel_for_(
-        cv::Range(0, threads),
-        [&](const cv::Range& range) {
-          for (int t = range.start; t < range.end; ++t)
-            score_rows(total_rows * t / threads, total_rows * (t + 1) / threads);
-        },
-        threads);
-  }
-
-  // Pass 2, serial and cheap (one add per row): sum per reference in ascending word order, the
-  // same order whatever the thread count.
-  std::vector<float> scores(slots_.size(), 0.f);
-  for (size_t i = 0; i < n_words; ++i) {
+  for (size_t i = 0; i < query.words.size(); ++i) {
     const WordBlock& block = blocks_[query.words[i]];
-    for (size_t r = 0; r < block.rows(); ++r) scores[block.slot(r)] += row_scores[first[i] + r];
+    const size_t begin = first == 0 ? 0 : block.LowerRow(first);
+    const size_t end = last == slots_.size() ? block.rows() : block.LowerRow(last);
+    block.AddDots(&query.values[i * K], begin, end, scores);
   }
-  return scores;
 }
 
 std::vector<Match> InvertedWordStore::Search(const VladDescriptor& query, const SearchParams& params) const {
   params.Check();
   CheckDescriptor(query, "query");
   std::shared_lock<WriterPriorityMutex> lock(mutex_);
-  const std::vector<float> scores = ScoreAllSlots(query);
   const std::vector<char> allowed = sources_.Allowed(params);
   const SourceIndex own = params.recent.active() ? sources_.Find(params.recent.source) : SourceIndex{-1};
-  // Every eligible reference is a candidate, those sharing no word with the query too (score 0
-  // still outranks a negative dot product).
-  std::vector<Match> candidates;
-  candidates.reserve(slot_of_id_.size());
-  for (SlotIndex s = 0; s < slots_.size(); ++s) {
-    const SourceIndex source = slot_source_[s];
-    if (source == kDeadSource || !allowed[source]) continue;
-    if (source == own && params.recent.Excludes(slots_[s].info.frame, slots_[s].info.stamp_ns)) continue;
-    candidates.push_back(Match{slots_[s].info.id, scores[s]});
+  size_t total_rows = 0;
+  for (WordId u : query.words) total_rows += blocks_[u].rows();
+
+  // Threads own disjoint slot ranges: each scores its slots over every query word (rows are in
+  // slot order, so a range is found in each block by binary search) and keeps its own top k of the
+  // eligible ones; the ranges' top-k lists merge exactly. Every slot sums its words in ascending
+  // word order whatever the split, so results are identical with 1 or N threads. Every eligible
+  // reference is a candidate, those sharing no word with the query too (score 0 still outranks a
+  // negative dot product).
+  std::vector<float> scores(slots_.size(), 0.f);
+  auto search_range = [&](SlotIndex first, SlotIndex last, TopKCollector* top) {
+    ScoreSlots(query, first, last, scores.data());
+    for (SlotIndex s = first; s < last; ++s) {
+      const SourceIndex source = slot_source_[s];
+      if (source == kDeadSource || !allowed[source]) continue;
+      if (source == own && params.recent.Excludes(slots_[s].info.frame, slots_[s].info.stamp_ns)) continue;
+      top->Offer(Match{slots_[s].info.id, scores[s]});
+    }
+  };
+  const size_t useful = std::max<size_t>(1, total_rows * options_.K / kMinFloatsPerThread);
+  const int threads = static_cast<int>(std::min<size_t>(threads_, useful));
+  const auto slots = static_cast<SlotIndex>(slots_.size());
+  if (threads <= 1) {
+    TopKCollector top(params.k);
+    search_range(0, slots, &top);
+    return top.Take();
   }
-  return SelectTopK(std::move(candidates), params.k);
+  std::vector<TopKCollector> parts(static_cast<size_t>(threads), TopKCollector(params.k));
+  cv::parallel_for_(
+      cv::Range(0, threads),
+      [&](const cv::Range& range) {
+        for (int t = range.start; t < range.end; ++t)
+          search_range(static_cast<SlotIndex>(uint64_t{slots} * t / threads),
+                       static_cast<SlotIndex>(uint64_t{slots} * (t + 1) / threads), &parts[t]);
+      },
+      threads);
+  TopKCollector top(params.k);
+  for (TopKCollector& part : parts)
+    for (const Match& m : part.Take()) top.Offer(m);
+  return top.Take();
 }
 
 }  // namespace vpr

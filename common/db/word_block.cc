@@ -49,27 +49,20 @@ void WordBlock::ReserveOneMore() {
     const size_t rows = std::max<size_t>(8, 2 * slot_of_row_.capacity());
     slot_of_row_.reserve(rows);
   }
-  if (half_) {
-    const size_t need = halves_.size() + static_cast<size_t>(K_);
-    if (need > halves_.capacity()) halves_.reserve(std::max(need, 2 * halves_.capacity()));
-  } else {
-    const size_t need = values_.size() + static_cast<size_t>(K_);
-    if (need > values_.capacity()) values_.reserve(std::max(need, 2 * values_.capacity()));
-  }
+  if (half_)
+    halves_.ReserveOneMore();
+  else
+    floats_.ReserveOneMore();
 }
 
 void WordBlock::Append(SlotIndex slot, const float* values) {
   assert(slot_of_row_.empty() || slot_of_row_.back() < slot);
   assert(slot_of_row_.size() < slot_of_row_.capacity());
-  if (half_) {
-    assert(halves_.size() + K_ <= halves_.capacity());
-    const size_t at = halves_.size();
-    halves_.resize(at + static_cast<size_t>(K_));  // within capacity: no allocation
-    FloatsToHalves(values, static_cast<size_t>(K_), halves_.data() + at);
-  } else {
-    assert(values_.size() + K_ <= values_.capacity());
-    values_.insert(values_.end(), values, values + K_);
-  }
+  const size_t K = static_cast<size_t>(K_);
+  if (half_)
+    halves_.Append([&](Half* out) { FloatsToHalves(values, K, out); });
+  else
+    floats_.Append([&](float* out) { std::copy_n(values, K, out); });
   slot_of_row_.push_back(slot);
 }
 
@@ -79,47 +72,69 @@ size_t WordBlock::FindRow(SlotIndex slot) const {
   return static_cast<size_t>(it - slot_of_row_.begin());
 }
 
+size_t WordBlock::LowerRow(SlotIndex slot) const {
+  return static_cast<size_t>(std::lower_bound(slot_of_row_.begin(), slot_of_row_.end(), slot) - slot_of_row_.begin());
+}
+
 void WordBlock::CopyRow(size_t r, float* out) const {
   const size_t K = static_cast<size_t>(K_);
   if (half_)
-    HalvesToFloats(halves_.data() + r * K, K, out);
+    HalvesToFloats(halves_.Row(r), K, out);
   else
-    std::copy_n(values_.data() + r * K, K, out);
+    std::copy_n(floats_.Row(r), K, out);
 }
 
-void WordBlock::Dot(const float* query, size_t begin, size_t end, float* out) const {
-  const size_t K = static_cast<size_t>(K_);
-  if (half_) {
-    for (size_t r = begin; r < end; ++r) out[r - begin] = RowDotHalf(halves_.data() + r * K, query, K_);
-  } else {
-    for (size_t r = begin; r < end; ++r) out[r - begin] = RowDot(values_.data() + r * K, query, K_);
+namespace {
+
+// scores[slot_of_row[r]] += dot(row r, query) over [begin, end): the dot products of up to kRun
+// contiguous rows into a local buffer first (no store into `scores` can then alias the rows or the
+// query inside the kernel), then added to their slots.
+template <typename T, typename RowDotFn>
+void AddChunkedDots(const RowChunks<T>& chunks, const std::vector<SlotIndex>& slot_of_row, const float* query,
+                    int K, size_t begin, size_t end, float* scores, RowDotFn dot) {
+  constexpr size_t kRun = 64;
+  float run[kRun];
+  const size_t stride = static_cast<size_t>(K);
+  while (begin < end) {
+    const size_t stop = std::min({end, chunks.ChunkEnd(begin), begin + kRun});
+    const T* rows = chunks.Row(begin);
+    const size_t n = stop - begin;
+    for (size_t i = 0; i < n; ++i) run[i] = dot(rows + i * stride, query, K);
+    for (size_t i = 0; i < n; ++i) scores[slot_of_row[begin + i]] += run[i];
+    begin = stop;
   }
 }
 
+}  // namespace
+
+void WordBlock::AddDots(const float* query, size_t begin, size_t end, float* scores) const {
+  if (half_)
+    AddChunkedDots(halves_, slot_of_row_, query, K_, begin, end, scores,
+                   [](const Half* a, const float* b, int K) { return RowDotHalf(a, b, K); });
+  else
+    AddChunkedDots(floats_, slot_of_row_, query, K_, begin, end, scores,
+                   [](const float* a, const float* b, int K) { return RowDot(a, b, K); });
+}
+
 void WordBlock::Compact(const std::vector<SlotIndex>& new_slot) {
-  const size_t K = static_cast<size_t>(K_);
   size_t kept = 0;
   for (size_t r = 0; r < rows(); ++r) {
     const SlotIndex renamed = new_slot[slot_of_row_[r]];
     if (renamed == kDeadSlot) continue;
     if (kept != r) {
       if (half_)
-        std::copy_n(halves_.begin() + r * K, K, halves_.begin() + kept * K);
+        halves_.MoveRowDown(r, kept);
       else
-        std::copy_n(values_.begin() + r * K, K, values_.begin() + kept * K);
+        floats_.MoveRowDown(r, kept);
     }
     slot_of_row_[kept++] = renamed;
   }
   if (half_)
-    halves_.resize(kept * K);
+    halves_.Truncate(kept);
   else
-    values_.resize(kept * K);
+    floats_.Truncate(kept);
   slot_of_row_.resize(kept);
-  if (2 * slot_of_row_.size() < slot_of_row_.capacity()) {
-    values_.shrink_to_fit();  // non-binding and non-throwing in libstdc++
-    halves_.shrink_to_fit();
-    slot_of_row_.shrink_to_fit();
-  }
+  if (2 * slot_of_row_.size() < slot_of_row_.capacity()) slot_of_row_.shrink_to_fit();  // non-binding, non-throwing
 }
 
 }  // namespace vpr

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "db/half_float.h"
+#include "db/row_chunks.h"
 
 namespace vpr {
 
@@ -17,12 +18,14 @@ namespace vpr {
 using SlotIndex = uint32_t;
 constexpr SlotIndex kDeadSlot = UINT32_MAX;
 
-// Layout: row r is values[r*K, (r+1)*K) (or halves[...] in half precision), owned by slot_of_row[r]; rows in strictly ascending slot
-// order (appends come in slot order and compaction keeps it), which makes FindRow a binary search.
+// Layout: row r (K floats, or K halves in half precision, in chunks: db/row_chunks.h) is owned by
+// slot_of_row[r]; rows in strictly ascending slot order (appends come in slot order and compaction
+// keeps it), which makes FindRow a binary search.
 // Thread-safety: none of its own; the owning store's lock makes const calls concurrent-safe.
 class WordBlock {
  public:
-  WordBlock(int K, bool half_precision) : K_(K), half_(half_precision) {}
+  WordBlock(int K, bool half_precision)
+      : K_(K), half_(half_precision), floats_(static_cast<size_t>(K)), halves_(static_cast<size_t>(K)) {}
 
   size_t rows() const { return slot_of_row_.size(); }
   SlotIndex slot(size_t row) const { return slot_of_row_[row]; }
@@ -40,25 +43,27 @@ class WordBlock {
   // Row of `slot`, or rows() when the slot has no row here.
   size_t FindRow(SlotIndex slot) const;
 
-  // out[i] = <row(begin + i), query> for rows [begin, end), each in a fixed summation order that
-  // depends only on the two vectors (not on the row's position or address), so equal descriptors
-  // always score bit-identically and results do not change with threads or compaction.
-  void Dot(const float* query, size_t begin, size_t end, float* out) const;
+  // First row whose slot is >= `slot` (rows() when none): where a slot range starts in this block.
+  size_t LowerRow(SlotIndex slot) const;
+
+  // scores[slot(r)] += <row r, query> for rows [begin, end). Each dot product is summed in a fixed
+  // order that depends only on the two vectors (not on the row's position or address), so equal
+  // descriptors always score bit-identically and results do not change with threads or compaction.
+  void AddDots(const float* query, size_t begin, size_t end, float* scores) const;
 
   // Drops the rows of slots mapped to kDeadSlot and renumbers the rest (`new_slot[old]`), keeping
   // the order; frees memory when the block shrank to less than half its capacity.
   void Compact(const std::vector<SlotIndex>& new_slot);
 
   size_t memory_bytes() const {
-    return values_.capacity() * sizeof(float) + halves_.capacity() * sizeof(Half) +
-           slot_of_row_.capacity() * sizeof(SlotIndex);
+    return floats_.memory_bytes() + halves_.memory_bytes() + slot_of_row_.capacity() * sizeof(SlotIndex);
   }
 
  private:
   int K_;
   bool half_;
-  std::vector<float> values_;  // float32 rows (empty in half precision)
-  std::vector<Half> halves_;   // binary16 rows (empty in float precision)
+  RowChunks<float> floats_;  // float32 rows (empty in half precision)
+  RowChunks<Half> halves_;   // binary16 rows (empty in float precision)
   std::vector<SlotIndex> slot_of_row_;
 };
 
