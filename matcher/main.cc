@@ -34,6 +34,8 @@ const char* kUsage =
     "  --status-period-ms MS   status publication period (default 1000)\n"
     "  --threads N             query worker threads (default 2)\n"
     "  --search-threads N      threads one search may use, 0 = all cores (default 1)\n"
+    "  --half-precision        store the references' values as binary16: half the memory and the bytes\n"
+    "                          a query reads; scores change by the rounding only (docs/scoring.md)\n"
     "  --latency-window N      requests the status latency percentiles cover (default 1000)\n"
     "  --shards N              the references are split over N matchers (default 1: unsharded)\n"
     "  --shard-index I         this matcher's shard, in [0, N) (default 0); each shard needs its own\n"
@@ -41,7 +43,8 @@ const char* kUsage =
 
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "id", "top-k", "threshold",
-                   "status-period-ms", "threads", "search-threads", "latency-window", "shards", "shard-index"});
+                   "status-period-ms", "threads", "search-threads", "half-precision", "latency-window", "shards",
+                   "shard-index"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
@@ -55,6 +58,7 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   o.status_period_ms = flags.Int("status-period-ms", o.status_period_ms);
   o.threads = flags.Int("threads", o.threads);
   o.search_threads = flags.Int("search-threads", o.search_threads);
+  o.half_precision = flags.Bool("half-precision");
   o.latency_window = flags.Int("latency-window", o.latency_window);
   const int shards = flags.Int("shards", static_cast<int>(o.shard.count));
   const int shard_index = flags.Int("shard-index", static_cast<int>(o.shard.index));
@@ -70,7 +74,7 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
 int main(int argc, char** argv) {
   vpr::matcher::MatcherOptions options;
   try {
-    const vpr::Flags flags(argc, argv, 1, {"help"});
+    const vpr::Flags flags(argc, argv, 1, {"help", "half-precision"});
     if (flags.Has("help")) {
       std::printf("%s", kUsage);
       return 0;

@@ -22,6 +22,7 @@ struct MatcherOptions {
   int status_period_ms = 1000;      // --status-period-ms: MatcherStatus publication period
   int threads = 2;                  // --threads: query worker threads (enrolments are serialised apart)
   int search_threads = 1;           // --search-threads: threads one search may use (0 = all cores)
+  bool half_precision = false;      // --half-precision: rows stored in binary16 (half the memory; docs/scoring.md)
   int latency_window = 1000;        // --latency-window: requests the status percentiles are taken over
   ShardIdentity shard;              // --shards, --shard-index: which part of the references this matcher holds
 

@@ -38,6 +38,7 @@ void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::uni
   d.V = v.V;
   d.K = v.K;
   d.threads = o.search_threads;
+  d.half_precision = o.half_precision;
   if (o.database_path.empty()) {
     *origin = "new in-memory database (no --database: nothing is saved)";
     *memory = CreateDatabase(d);
@@ -99,7 +100,8 @@ MatcherService::MatcherService(const MatcherOptions& options)
 
   Log("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
       std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
-      " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : ""));
+      " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
+      (options_.half_precision ? ", values stored in half precision" : ""));
 }
 
 MatcherService::~MatcherService() {

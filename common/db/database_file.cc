@@ -57,7 +57,7 @@ void WriteDatabase(const std::string& path, const ReferenceDatabase& database) {
 }
 
 std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
-                                                int threads) {
+                                                int threads, bool half_precision) {
   const std::vector<uint8_t> bytes = ReadFileBytes(path);
   const std::string what = "reference database snapshot '" + path + "'";
   VPR_CHECK(!bytes.empty(), what, ": empty file");
@@ -87,6 +87,7 @@ std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const s
   options.V = static_cast<int>(r.U32());
   options.K = static_cast<int>(r.U32());
   options.threads = threads;
+  options.half_precision = half_precision;
   VPR_CHECK(options.V > 0 && options.K > 0 && options.V <= (1 << 16) && options.K <= (1 << 16), what,
             ": implausible shape V=", options.V, " K=", options.K, " (corrupt file?)");
   const uint64_t next_id = r.U64();

@@ -14,11 +14,13 @@ namespace vpr {
 // go on meanwhile; adds and removals wait while the references are copied out.
 void WriteDatabase(const std::string& path, const ReferenceDatabase& database);
 
-// Reads a snapshot into a new database (CreateDatabase) searching with `threads` (0 = all cores).
+// Reads a snapshot into a new database (CreateDatabase) searching with `threads` (0 = all cores),
+// storing its rows in binary16 when `half_precision` (the file does not record how the database that
+// wrote it stored them: docs/formats.md).
 // Throws vpr::Error naming the file when it is missing, truncated, corrupt (checksum), of another
 // format version, holds invalid descriptors, or was made with a vocabulary other than
 // `expected_vocabulary_id` (both ids named; empty accepts any).
 std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
-                                                int threads);
+                                                int threads, bool half_precision = false);
 
 }  // namespace vpr

@@ -98,7 +98,7 @@ void DurableDatabase::Recover() {
   RemoveLeftover(journal + ".tmp");
 
   if (fs::exists(snapshot)) {
-    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads);  // refuses another vocabulary id
+    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads, o.half_precision);  // refuses another vocabulary id
     VPR_CHECK(database_->V() == o.V && database_->K() == o.K, "snapshot '", snapshot, "' has shape V=",
               database_->V(), " K=", database_->K(), ", but the vocabulary in use has V=", o.V, " K=", o.K);
     recovery_.snapshot_loaded = true;

@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "db/half_float.h"
 #include "matcher_fixture.h"
 
 namespace vpr::matcher_testing {
@@ -147,6 +148,29 @@ TEST_F(MatcherServiceTest, RemovesReferencesByIdAndBySourceOverDds) {
   EXPECT_NE(log.find("reference 12: no such reference; database size 7\n"), std::string::npos) << log;
   EXPECT_NE(log.find("source 'new-run': 7 references removed; database size 0\n"), std::string::npos) << log;
   EXPECT_EQ(c->Query(q, {}, kTimeout).database_size, 0u);
+}
+
+TEST_F(MatcherServiceTest, HalfPrecisionMatcherScoresTheRoundedValues) {
+  StartMatcher({"--half-precision", "--top-k", "3"});
+  auto c = Connect();
+  std::mt19937 rng(13);
+  EnrolRandom(*c, 12, "cam", rng);
+  EXPECT_NE(MatcherLog().find("values stored in half precision"), std::string::npos) << MatcherLog();
+  // The offline top-k over the references as binary16 holds them.
+  std::map<ReferenceId, VladDescriptor> rounded = references_;
+  for (auto& [id, d] : rounded)
+    for (float& v : d.values) v = HalfToFloatScalar(FloatToHalfScalar(v));
+  for (ReferenceId target : {2u, 9u}) {
+    const VladDescriptor q = Perturbed(references_.at(target), 0.02f, rng);
+    const client::QueryAnswer a = c->Query(q, {}, kTimeout);
+    const std::vector<ExpectedMatch> expected = ExpectedTopK(q, rounded, 3);
+    ASSERT_EQ(a.matches.size(), 3u);
+    EXPECT_EQ(a.matches.front().reference_id, target);
+    for (size_t r = 0; r < 3; ++r) {
+      EXPECT_EQ(a.matches[r].reference_id, expected[r].id);
+      EXPECT_NEAR(a.matches[r].score, expected[r].score, 1e-5);
+    }
+  }
 }
 
 TEST_F(MatcherServiceTest, StreamsAsynchronousRequestsAndCollectsThemBySequenceNumber) {

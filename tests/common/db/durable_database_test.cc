@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "db/durable_test_support.h"
+#include "db/half_float.h"
+#include "db/inverted_word_store.h"
 #include "testing/test_support.h"
 
 namespace vpr {
@@ -282,6 +284,51 @@ TEST(DurableDatabase, BatchesAndSingleChangesFromManyThreadsAreAllDurable) {
   EXPECT_EQ(all.rbegin()->first, all.size());
   DurableDatabase db(Options(dir.path()));
   ExpectExactly(db.database(), all);
+}
+
+// The snapshot holds values as f32; the precision is the opener's: a half database checkpointed and
+// reopened half holds exactly the rounded values, in half the memory of the same file opened float.
+TEST(DurableDatabase, HalfPrecisionIsKeptAcrossCheckpointAndReopen) {
+  TempDir dir;
+  DurableDatabaseOptions half = Options(dir.path());
+  half.database.K = 384;  // rows big enough for the storage to dominate memory
+  std::vector<VladDescriptor> rounded;
+  {
+    DurableDatabase db(half);
+    for (uint64_t seed = 0; seed < 40; ++seed) {
+      VladDescriptor d = SeededDescriptor(seed, kV, 384, 3);
+      db.Add(SeededInfo(seed), d);  // half: not yet
+    }
+  }
+  half.database.half_precision = true;
+  size_t half_bytes = 0;
+  {
+    DurableDatabase db(half);  // journal replayed into a half store
+    for (ReferenceId id = 1; id <= 40; ++id) {
+      VladDescriptor d;
+      ASSERT_TRUE(db.database().GetDescriptor(id, &d));
+      const VladDescriptor original = SeededDescriptor(id - 1, kV, 384, 3);
+      for (size_t i = 0; i < d.values.size(); ++i)
+        ASSERT_EQ(d.values[i], HalfToFloatScalar(FloatToHalfScalar(original.values[i]))) << "id " << id;
+      rounded.push_back(d);
+    }
+    db.Checkpoint();
+    half_bytes = dynamic_cast<const InvertedWordStore&>(db.database()).memory_bytes();
+  }
+  {
+    DurableDatabase reopened(half);  // from the snapshot
+    EXPECT_TRUE(reopened.recovery().snapshot_loaded);
+    EXPECT_EQ(dynamic_cast<const InvertedWordStore&>(reopened.database()).memory_bytes(), half_bytes);
+    for (ReferenceId id = 1; id <= 40; ++id) {
+      VladDescriptor d;
+      ASSERT_TRUE(reopened.database().GetDescriptor(id, &d));
+      EXPECT_EQ(d.values, rounded[id - 1].values) << "id " << id;
+    }
+  }
+  DurableDatabaseOptions as_float = half;
+  as_float.database.half_precision = false;
+  DurableDatabase float_db(as_float);
+  EXPECT_GT(dynamic_cast<const InvertedWordStore&>(float_db.database()).memory_bytes(), 3 * half_bytes / 2);
 }
 
 TEST(DurableDatabase, InvalidChangesAreRefusedBeforeTheJournal) {
