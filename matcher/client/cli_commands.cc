@@ -259,7 +259,9 @@ int RunStatus(int argc, char** argv) {
   const Flags flags(argc, argv, 1, {"help"});
   if (flags.Has("help")) {
     std::printf("usage: vpr status [flags]\n  Prints the latest status of every vpr-matcher (every shard) on the domain,\n"
-                "  one line each, waiting up to --timeout-ms for all shards to report.\n%s",
+                "  one line each, waiting up to --timeout-ms for all shards to report. A matcher publishes its\n"
+                "  status every --status-period-ms (default 1000): the counts may be that much behind (uptime_ms\n"
+                "  says when the status was taken).\n%s",
                 kDdsFlagsHelp);
     return 0;
   }

@@ -1,4 +1,9 @@
 # Whole-system tests over loopback DDS: the real executables as separate processes.
-# Not registered with CTest yet: two_extractors_test.sh passes in a long-lived build tree but fails in
-# a fresh clone's build (the matcher reports 0 enrolments while both extractors report every frame
-# acknowledged); run it by hand: tests/integration/two_extractors_test.sh BUILD_DIR
+add_test(NAME integration.TwoExtractorsEnrolAtOnce
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_extractors_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(integration.TwoExtractorsEnrolAtOnce PROPERTIES
+  ENVIRONMENT "VPR_SHARED_DIR=${VPR_SHARED_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 240
+  # After matcher.shm_clean: cleaning Fast DDS shared memory while this test's processes run breaks them.
+  FIXTURES_REQUIRED matcher_dds)

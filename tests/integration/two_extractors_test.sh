@@ -37,7 +37,8 @@ for i in 100 110 130 140 150 170 190; do cp "$gp/night_right/Image$i.jpg" "$work
 "$vpr" vocab train --model squeezenet1.1_places365 --blob fire6/concat --regions 100 --words 16 \
   --images "$work/train" --out "$work/v.vocab" > /dev/null 2>&1
 
-"$bin/matcher/vpr-matcher" --vocab "$work/v.vocab" --domain "$domain" --id two-extractors > "$work/matcher.log" 2>&1 &
+"$bin/matcher/vpr-matcher" --vocab "$work/v.vocab" --domain "$domain" --id two-extractors --status-period-ms 100 \
+  > "$work/matcher.log" 2>&1 &
 pids+=($!)
 "$bin/extractor/vpr-extractor" --vocab "$work/v.vocab" --domain "$domain" --workers 1 --images "$work/robot_a" \
   --source robot_a --role reference --exit-when-done --stats-interval-ms 0 > "$work/a.log" 2>&1 &
@@ -53,9 +54,16 @@ wait $b || { echo "extractor robot_b failed:"; cat "$work/b.log"; fail=1; }
 grep -q "robot_a (folder, reference): received 6, encoded 6, published 6" "$work/a.log" || { cat "$work/a.log"; exit 1; }
 grep -q "robot_b (folder, reference): received 7, encoded 7, published 7" "$work/b.log" || { cat "$work/b.log"; exit 1; }
 
-status=$("$vpr" status --domain "$domain")
+# The status is periodic (every 100 ms here): the first one a new `vpr status` hears may predate the
+# last enrolments, so ask again until it is current (the extractors' exit already proves every frame
+# was acknowledged by the matcher).
+for attempt in $(seq 1 50); do
+  status=$("$vpr" status --domain "$domain")
+  echo "$status" | grep -q "database_size 13," && break
+  sleep 0.1
+done
 echo "$status"
-echo "$status" | grep -q "database_size 13," || { echo "expected 13 references"; exit 1; }
+echo "$status" | grep -q "database_size 13," || { echo "expected 13 references"; cat "$work/matcher.log"; exit 1; }
 
 # Each folder's images, queried, find their own frame of their own source (identical images).
 for robot in robot_a robot_b; do
