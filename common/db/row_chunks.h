@@ -38,12 +38,18 @@ class RowChunks {
       chunks_[chunk].reserve(std::min(std::max(need, 2 * chunks_[chunk].capacity()), rows_per_chunk_ * K_));
     }
   }
-  // Appends a row of K values made by `fill(destination)`; requires ReserveOneMore() first.
+  // Appends a copy of K values; requires ReserveOneMore() first (within capacity: no allocation).
+  void Append(const T* values) {
+    std::vector<T>& chunk = chunks_[rows_ / rows_per_chunk_];
+    chunk.insert(chunk.end(), values, values + K_);
+    ++rows_;
+  }
+  // Appends a row of K values made by `fill(destination)` (zeroed first); requires ReserveOneMore().
   template <typename Fill>
-  void Append(Fill fill) {
+  void AppendFilled(Fill fill) {
     std::vector<T>& chunk = chunks_[rows_ / rows_per_chunk_];
     const size_t at = chunk.size();
-    chunk.resize(at + K_);  // within capacity: no allocation
+    chunk.resize(at + K_);
     fill(chunk.data() + at);
     ++rows_;
   }

@@ -60,9 +60,9 @@ void WordBlock::Append(SlotIndex slot, const float* values) {
   assert(slot_of_row_.size() < slot_of_row_.capacity());
   const size_t K = static_cast<size_t>(K_);
   if (half_)
-    halves_.Append([&](Half* out) { FloatsToHalves(values, K, out); });
+    halves_.AppendFilled([&](Half* out) { FloatsToHalves(values, K, out); });
   else
-    floats_.Append([&](float* out) { std::copy_n(values, K, out); });
+    floats_.Append(values);
   slot_of_row_.push_back(slot);
 }
 
