@@ -65,13 +65,13 @@ void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
     if (v.size() == v.capacity()) v.reserve(std::max<size_t>(64, 2 * v.capacity()));
   };
   make_room(slots_);
-  make_room(slot_source_);
+  make_room(slot_keys_);
   const auto index = static_cast<SlotIndex>(slots_.size());
   slot_of_id_.emplace(id, index);
   // No allocation from here on.
   for (size_t i = 0; i < d.words.size(); ++i) blocks_[d.words[i]].Append(index, &d.values[i * K()]);
   slots_.push_back(std::move(slot));
-  slot_source_.push_back(source);
+  slot_keys_.push_back(SlotKey{id, source});
 }
 
 ReferenceId InvertedWordStore::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {
@@ -104,7 +104,7 @@ void InvertedWordStore::RaiseNextId(ReferenceId id) {
 void InvertedWordStore::MarkDead(SlotIndex slot) {
   slot_of_id_.erase(slots_[slot].info.id);
   slots_[slot] = Slot{};  // free its strings now; its rows go at the next compaction
-  slot_source_[slot] = kDeadSource;
+  slot_keys_[slot].source = kDeadSource;
   ++dead_;
 }
 
@@ -113,17 +113,17 @@ void InvertedWordStore::CompactIfNeeded() {
   std::vector<SlotIndex> new_slot(slots_.size(), kDeadSlot);
   SlotIndex kept = 0;
   for (SlotIndex s = 0; s < slots_.size(); ++s) {
-    if (slot_source_[s] == kDeadSource) continue;
+    if (slot_keys_[s].source == kDeadSource) continue;
     new_slot[s] = kept;
     if (kept != s) {
       slots_[kept] = std::move(slots_[s]);
-      slot_source_[kept] = slot_source_[s];
+      slot_keys_[kept] = slot_keys_[s];
     }
     slot_of_id_[slots_[kept].info.id] = kept;
     ++kept;
   }
   slots_.resize(kept);
-  slot_source_.resize(kept);
+  slot_keys_.resize(kept);
   for (WordBlock& block : blocks_) block.Compact(new_slot);
   dead_ = 0;
 }
@@ -143,7 +143,7 @@ size_t InvertedWordStore::RemoveSource(const std::string& source) {
   if (index < 0) return 0;
   size_t removed = 0;
   for (SlotIndex s = 0; s < slots_.size(); ++s) {
-    if (slot_source_[s] != index) continue;
+    if (slot_keys_[s].source != index) continue;
     MarkDead(s);
     ++removed;
   }
@@ -212,7 +212,7 @@ size_t InvertedWordStore::memory_bytes() const {
   std::shared_lock<WriterPriorityMutex> lock(mutex_);
   size_t bytes = sizeof(*this) + blocks_.capacity() * sizeof(WordBlock);
   for (const WordBlock& block : blocks_) bytes += block.memory_bytes();
-  bytes += slots_.capacity() * sizeof(Slot) + slot_source_.capacity() * sizeof(SourceIndex);
+  bytes += slots_.capacity() * sizeof(Slot) + slot_keys_.capacity() * sizeof(SlotKey);
   for (const Slot& slot : slots_)
     bytes += slot.words.capacity() * sizeof(WordId) + HeapBytes(slot.info.source) + HeapBytes(slot.info.metadata);
   // unordered_map: one node (key, value, next pointer, cached hash) per entry plus the bucket array.

@@ -76,7 +76,13 @@ class InvertedWordStore final : public ReferenceDatabase {
   mutable WriterPriorityMutex mutex_;
   std::vector<WordBlock> blocks_;            // V blocks, indexed by word
   std::vector<Slot> slots_;                  // insertion order; renumbered by compaction
-  std::vector<SourceIndex> slot_source_;     // per slot; kDeadSource for a tombstone (hot in search)
+  // What a search reads of every slot, kept apart from `slots_` (strings, words) so that the pass
+  // over all slots streams 16 bytes each: the id, and the source (kDeadSource for a tombstone).
+  struct SlotKey {
+    ReferenceId id;
+    SourceIndex source;
+  };
+  std::vector<SlotKey> slot_keys_;
   std::unordered_map<ReferenceId, SlotIndex> slot_of_id_;  // live references only
   SourceTable sources_;
   size_t dead_ = 0;

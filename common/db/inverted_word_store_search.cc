@@ -47,10 +47,10 @@ std::vector<Match> InvertedWordStore::Search(const VladDescriptor& query, const 
   auto search_range = [&](SlotIndex first, SlotIndex last, TopKCollector* top) {
     ScoreSlots(query, first, last, scores.data());
     for (SlotIndex s = first; s < last; ++s) {
-      const SourceIndex source = slot_source_[s];
+      const SourceIndex source = slot_keys_[s].source;
       if (source == kDeadSource || !allowed[source]) continue;
       if (source == own && params.recent.Excludes(slots_[s].info.frame, slots_[s].info.stamp_ns)) continue;
-      top->Offer(Match{slots_[s].info.id, scores[s]});
+      top->Offer(Match{slot_keys_[s].id, scores[s]});
     }
   };
   const size_t useful = std::max<size_t>(1, total_rows * options_.K / kMinFloatsPerThread);

@@ -26,7 +26,8 @@ class TopKCollector {
     if (heap_.size() < k_) {
       heap_.push_back(m);
       std::push_heap(heap_.begin(), heap_.end(), RanksBefore);  // front: the worst kept
-    } else if (k_ > 0 && RanksBefore(m, heap_.front())) {
+    } else if (k_ > 0 && !(m.score < heap_.front().score) && RanksBefore(m, heap_.front())) {
+      // The score test rejects most offers in one comparison (a NaN on either side falls through).
       std::pop_heap(heap_.begin(), heap_.end(), RanksBefore);
       heap_.back() = m;
       std::push_heap(heap_.begin(), heap_.end(), RanksBefore);
