@@ -399,6 +399,12 @@ int Run(int argc, char** argv) {
       return 1;
     }
   }
+  // What the matcher's checkpoints cost (durable mode): its own log lines.
+  {
+    std::ifstream log(tmp / "matcher.log");
+    for (std::string line; std::getline(log, line);)
+      if (line.find("checkpoint") != std::string::npos) std::printf("matcher: %s\n", line.c_str());
+  }
   std::printf("load average %s (end)\n", LoadAverage().c_str());
   if (durable && db_dir != tmp) {
     const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();

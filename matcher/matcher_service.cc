@@ -58,7 +58,11 @@ void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::uni
   if (r.snapshot_loaded) CheckSnapshotShard(o.database_path, o.shard, (*durable)->database());
   *origin = std::to_string((*durable)->database().size()) + " references loaded from " + o.database_path + " (" +
             (r.snapshot_loaded ? std::to_string(r.snapshot_references) + " in the snapshot" : "no snapshot yet") +
-            ", " + std::to_string(r.replay.records) + " records replayed from journal " + options.journal_file + ")";
+            ", " + std::to_string(r.replay.records) + " records replayed from journal " + options.journal_file +
+            (r.previous_journal_found ? " and " + std::to_string(r.previous.records) + " from " +
+                                            options.journal_file + ".prev"
+                                      : "") +
+            ")";
 }
 
 }  // namespace

@@ -27,6 +27,10 @@ void PatchU64(std::vector<uint8_t>& bytes, size_t offset, uint64_t v) {
 }  // namespace
 
 void WriteDatabase(const std::string& path, const ReferenceDatabase& database) {
+  WriteFileAtomically(path, EncodeDatabase(database));
+}
+
+std::vector<uint8_t> EncodeDatabase(const ReferenceDatabase& database) {
   ByteWriter w;
   w.Bytes(kMagic, sizeof kMagic);
   w.U32(kVersion);
@@ -53,7 +57,7 @@ void WriteDatabase(const std::string& path, const ReferenceDatabase& database) {
   PatchU64(w.bytes(), next_id_offset + 8, count);
   PatchU64(w.bytes(), kFileSizeOffset, w.bytes().size() + 4);
   w.U32(Crc32(w.bytes().data(), w.bytes().size()));
-  WriteFileAtomically(path, w.bytes());
+  return std::move(w.bytes());
 }
 
 std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,

@@ -2,8 +2,10 @@
 // snapshot"): what a matcher writes to survive a restart and reads back at start-up.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "db/reference_database.h"
 
@@ -13,6 +15,9 @@ namespace vpr {
 // `path`.tmp then renamed over `path`, so a crash never leaves half a snapshot. Concurrent searches
 // go on meanwhile; adds and removals wait while the references are copied out.
 void WriteDatabase(const std::string& path, const ReferenceDatabase& database);
+// The bytes WriteDatabase writes (for a caller that takes the view now and writes the file later,
+// e.g. a checkpoint that lets changes go on during the write).
+std::vector<uint8_t> EncodeDatabase(const ReferenceDatabase& database);
 
 // Reads a snapshot into a new database (CreateDatabase) searching with `threads` (0 = all cores),
 // storing its rows in binary16 when `half_precision` (the file does not record how the database that

@@ -1,9 +1,11 @@
 #include "db/durable_database.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "db/database_file.h"
+#include "io/byte_io.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -106,8 +108,33 @@ void DurableDatabase::Recover() {
   } else {
     database_ = CreateDatabase(o);
   }
+  // A checkpoint interrupted between rotating the journal and deleting <journal>.prev: the older
+  // journal goes first. Stale (its records are in the snapshot the checkpoint wrote) it is deleted;
+  // otherwise the snapshot is the older one, and the next checkpoint will cover both journals.
+  const std::string previous = previous_journal_path();
+  recovery_.previous_journal_found = fs::exists(previous);
+  bool previous_replayed = false;
+  if (recovery_.previous_journal_found) {
+    recovery_.previous = ReplayJournal(previous, *database_);
+    const JournalReplay& p = recovery_.previous;
+    if (p.damage) recovery_.messages.push_back(p.damage->message);
+    if (p.stale) {
+      recovery_.messages.push_back("previous journal '" + previous + "' is already in snapshot '" + snapshot +
+                                   "' (a checkpoint was interrupted after writing it); removed");
+      fs::remove(previous);
+      SyncDirectory(ParentOf(previous));
+    } else {
+      recovery_.messages.push_back("replayed " + std::to_string(p.records) + " records of previous journal '" +
+                                   previous + "' (a checkpoint was interrupted before its snapshot was written)");
+      previous_replayed = true;
+      previous_pending_ = true;
+    }
+  }
   recovery_.journal_found = fs::exists(journal);
   if (recovery_.journal_found) {
+    // Started at the rotation, the journal continues every id of the previous one (ids spent by
+    // failed appends included).
+    if (previous_replayed) database_->RaiseNextId(JournalReader(journal).header().base_next_id);
     recovery_.replay = ReplayJournal(journal, *database_);
     const JournalReplay& r = recovery_.replay;
     if (r.damage) recovery_.messages.push_back(r.damage->message);
@@ -242,32 +269,99 @@ size_t DurableDatabase::RemoveSource(const std::string& source) {
   return removed;
 }
 
+void DurableDatabase::StartJournal(ReferenceId base_next_id) {
+  const DatabaseOptions& o = options_.database;
+  CreateJournalFile(journal_path(), JournalHeader{o.vocabulary_id, o.V, o.K, base_next_id});
+  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight);
+}
+
+void DurableDatabase::ResetCheckpointPolicy() {
+  applied_ = 0;  // the new writer numbers its records from 1
+  journal_records_ = 0;
+  due_records_ = options_.checkpoint_every_records;
+  due_bytes_ = options_.checkpoint_every_bytes;
+}
+
 void DurableDatabase::Checkpoint() {
   std::lock_guard<std::mutex> one(checkpoint_mutex_);
-  std::unique_lock<WriterPriorityMutex> hold(gate_);
-  // No change is in flight: memory is the snapshot plus every record of the journal, applied.
-  const DatabaseOptions& o = options_.database;
-  database_->RaiseNextId(next_id_);  // ids taken by changes whose append failed stay spent
-  const ReferenceId next = database_->next_id();
-  // Step 1: the snapshot, durable and in place. Until the rename the old snapshot + journal stand.
-  WriteDatabase(snapshot_path(), *database_);
+  const std::string journal = journal_path(), previous = previous_journal_path();
+  std::vector<uint8_t> snapshot;
+  const auto start = std::chrono::steady_clock::now();
+  auto ms_since = [](std::chrono::steady_clock::time_point t) {
+    return std::to_string(
+        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t).count());
+  };
+  std::string held;
+  size_t references = 0;
+  {
+    std::unique_lock<WriterPriorityMutex> hold(gate_);
+    // No change is in flight: memory is the snapshot plus every record of the journal(s), applied.
+    database_->RaiseNextId(next_id_);  // ids taken by changes whose append failed stay spent
+    const ReferenceId next = database_->next_id();
+    snapshot = EncodeDatabase(*database_);
+    references = database_->size();
+    if (previous_pending_ || !journal_) {
+      BlockingCheckpoint(snapshot, next);
+      Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot.size() >> 20) +
+          " MiB) written to '" + snapshot_path() + "' in " + ms_since(start) +
+          " ms, changes held back throughout (a journal.prev to cover)");
+      return;
+    }
+    // Rotate: the journal becomes <journal>.prev (kept until the new snapshot is durable), and an
+    // empty journal continuing `next` takes its place.
+    journal_.reset();
+    std::error_code ec;
+    fs::rename(journal, previous, ec);
+    if (ec) {
+      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);  // nothing changed
+      Fail("durable database: cannot rename journal '", journal, "' to '", previous, "': ", ec.message());
+    }
+    previous_pending_ = true;
+    refusal_ = "durable database '" + snapshot_path() + "': a checkpoint rotated journal '" + journal +
+               "' but could not start a new one; changes are refused until a checkpoint succeeds";
+    SyncDirectory(ParentOf(journal));
+    StartJournal(next);
+    refusal_.clear();
+    ResetCheckpointPolicy();
+    held = ms_since(start);
+  }
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalRotated);
+  // Changes go on into the new journal meanwhile; until the rename the old snapshot stands, with
+  // <journal>.prev and the new journal replayed over it.
+  WriteFileAtomically(snapshot_path(), snapshot);
   SyncDirectory(ParentOf(snapshot_path()));
-  // From here the old journal is stale (its base next id is below the snapshot's whenever it holds
-  // an ADD): appending to it would put acknowledged changes where open discards them.
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kSnapshotWritten);
+  std::error_code ec;
+  fs::remove(previous, ec);
+  VPR_CHECK(!ec, "durable database: cannot delete the previous journal '", previous, "': ", ec.message(),
+            " (the next checkpoint tries again)");
+  previous_pending_ = false;
+  SyncDirectory(ParentOf(previous));
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kPreviousJournalRemoved);
+  Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot.size() >> 20) +
+      " MiB) written to '" + snapshot_path() + "' in " + ms_since(start) + " ms; changes held back for " + held +
+      " ms (the view in memory and the journal rotation)");
+}
+
+void DurableDatabase::BlockingCheckpoint(const std::vector<uint8_t>& snapshot, ReferenceId next) {
+  // Step 1: the snapshot, durable and in place. Until the rename the old snapshot + journal(s) stand.
+  WriteFileAtomically(snapshot_path(), snapshot);
+  SyncDirectory(ParentOf(snapshot_path()));
+  // From here the journals are stale (the live one's base next id is below the snapshot's whenever
+  // it holds an ADD): appending to it would put acknowledged changes where open discards them.
   journal_.reset();
   refusal_ = "durable database '" + snapshot_path() +
              "': a checkpoint wrote the snapshot but could not start a new journal; changes are refused until a "
              "checkpoint succeeds";
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kSnapshotWritten);
+  std::error_code ec;
+  fs::remove(previous_journal_path(), ec);
+  if (!ec) previous_pending_ = false;
   // Step 2: the empty journal continuing this snapshot, durable and in place.
-  CreateJournalFile(journal_path(), JournalHeader{o.vocabulary_id, o.V, o.K, next});
-  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight);
+  StartJournal(next);
   refusal_.clear();
-  applied_ = 0;  // the new writer numbers its records from 1
-  journal_records_ = 0;
-  due_records_ = options_.checkpoint_every_records;
-  due_bytes_ = options_.checkpoint_every_bytes;
-  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalReplaced);
+  ResetCheckpointPolicy();
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kPreviousJournalRemoved);
 }
 
 uint64_t DurableDatabase::journal_bytes() const {

@@ -24,8 +24,9 @@ namespace vpr {
 
 // The points of Checkpoint() between which a crash leaves a distinct state on disk (test seam).
 enum class CheckpointStep {
-  kSnapshotWritten,  // new snapshot renamed into place and the folder synced; old journal still there
-  kJournalReplaced,  // new empty journal renamed into place and the folder synced
+  kJournalRotated,          // journal renamed to <journal>.prev, a new empty one in place; old snapshot
+  kSnapshotWritten,         // new snapshot renamed into place and the folder synced; <journal>.prev still there
+  kPreviousJournalRemoved,  // <journal>.prev deleted: the checkpoint is complete
 };
 
 struct DurableDatabaseOptions {
@@ -42,7 +43,8 @@ struct DurableDatabaseOptions {
   // Where recovery notes (damage cut off, stale journal) and background checkpoint failures go,
   // one line each; default: stderr.
   std::function<void(const std::string& line)> log;
-  // Test seam: called (with changes held back) after each step of Checkpoint; may throw to stop it there.
+  // Test seam: called after each step of Checkpoint (changes flow meanwhile in a rotating checkpoint,
+  // are held back in a blocking one); may throw to stop it there.
   std::function<void(CheckpointStep step)> on_checkpoint_step;
   // Throws vpr::Error unless the files are named (a directory, or both files) and the rest is valid.
   void Check() const;
@@ -54,6 +56,10 @@ struct RecoveryReport {
   size_t snapshot_references = 0;
   bool journal_found = false;
   JournalReplay replay;               // over the snapshot (replay.stale: discarded, already in it)
+  // A checkpoint interrupted after rotating the journal leaves <journal>.prev: replayed before the
+  // journal (or discarded as stale when the new snapshot made it).
+  bool previous_journal_found = false;
+  JournalReplay previous;
   std::vector<std::string> messages;  // also sent to options.log
 };
 
@@ -93,9 +99,13 @@ class DurableDatabase {
   // Number removed.
   size_t RemoveSource(const std::string& source);
 
-  // Writes a new snapshot and starts an empty journal (steps and crash safety: docs/formats.md).
-  // Throws vpr::Error naming the file on failure; if the snapshot was replaced but the new journal
-  // could not be started, changes are refused until a later Checkpoint succeeds.
+  // Writes a new snapshot and drops the journal it makes obsolete (steps and crash safety:
+  // docs/formats.md). Changes are held back only while the point-in-time view is taken in memory
+  // and the journal is rotated (<journal> -> <journal>.prev, a new empty <journal>); they go on into
+  // the new journal while the snapshot is written and synced, after which <journal>.prev is deleted.
+  // When a previous checkpoint left <journal>.prev behind, this one holds changes back throughout
+  // (its snapshot must cover both journals). Throws vpr::Error naming the file on failure; if no
+  // journal could be started, changes are refused until a later Checkpoint succeeds.
   void Checkpoint();
   // Whether the journal has reached the checkpoint policy's size.
   bool CheckpointDue() const;
@@ -103,6 +113,7 @@ class DurableDatabase {
   const RecoveryReport& recovery() const { return recovery_; }
   std::string snapshot_path() const;
   std::string journal_path() const;
+  std::string previous_journal_path() const { return journal_path() + ".prev"; }
   uint64_t journal_records() const { return journal_records_.load(); }  // since the last checkpoint
   uint64_t journal_bytes() const;                                       // header included
   // The last background checkpoint failure ("" when the last one succeeded or none ran).
@@ -116,6 +127,10 @@ class DurableDatabase {
   size_t Commit(std::vector<std::vector<uint8_t>> records, const std::function<size_t()>& apply);
   size_t Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply);
   void CheckWritable() const;  // gate_ held
+  // The parts of Checkpoint (gate_ held exclusively by the caller where noted).
+  void StartJournal(ReferenceId base_next_id);  // a new empty journal in place, writer open (gate_)
+  void ResetCheckpointPolicy();                  // counters for a fresh journal (gate_)
+  void BlockingCheckpoint(const std::vector<uint8_t>& snapshot, ReferenceId next);  // gate_
   bool DueLocked() const;      // gate_ held
   void WakeCheckpointerIfDue();
   void CheckpointLoop();
@@ -133,6 +148,9 @@ class DurableDatabase {
   std::atomic<uint64_t> journal_records_{0};
   // Journal records / bytes at which a checkpoint is due (0: never); moved on after a failed one.
   std::atomic<uint64_t> due_records_{0}, due_bytes_{0};
+  // <journal>.prev is on disk (a checkpoint was interrupted before deleting it): the next checkpoint
+  // covers both journals, holding changes back throughout. Changed only by Checkpoint and Recover.
+  std::atomic<bool> previous_pending_{false};
 
   // Changes reach memory in their journal order: sequence n waits for n - 1, on condition variable
   // n % kTurns, so finishing one wakes only the next (waking every waiter at every step costs a

@@ -47,7 +47,17 @@ void ByteWriter::String(const std::string& s) {
   U32(static_cast<uint32_t>(s.size()));
   Bytes(s.data(), s.size());
 }
+namespace {
+// The files are little-endian IEEE 754; on a little-endian host a float array is already its bytes
+// (one copy instead of four byte pushes per value: snapshots of gigabytes are mostly floats).
+constexpr bool kLittleEndianHost = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+}  // namespace
+
 void ByteWriter::Floats(const float* v, size_t n) {
+  if (kLittleEndianHost) {
+    Bytes(v, n * sizeof(float));
+    return;
+  }
   for (size_t i = 0; i < n; ++i) F32(v[i]);
 }
 void ByteWriter::Bytes(const void* data, size_t n) {
@@ -94,6 +104,10 @@ std::string ByteReader::String(size_t max_length) {
 }
 void ByteReader::Floats(float* out, size_t n) {
   VPR_CHECK(n <= remaining() / 4, what_, ": truncated (needed ", n, " floats, ", remaining(), " bytes left)");
+  if (kLittleEndianHost) {
+    Bytes(out, n * sizeof(float));
+    return;
+  }
   for (size_t i = 0; i < n; ++i) out[i] = F32();
 }
 void ByteReader::Bytes(void* out, size_t n) {

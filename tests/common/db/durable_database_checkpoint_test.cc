@@ -80,25 +80,37 @@ TEST(DurableDatabase, ACrashBetweenCheckpointStepsLosesNothingAndAppliesNothingT
     crash.at.clear();
     db.Checkpoint();
   }
-  ASSERT_EQ(crash.at.size(), 2u);
-  // After step 1: new snapshot + the old journal (base 7 < next id 11): discarded as stale.
-  {
-    DurableDatabase db(Options(crash.at[CheckpointStep::kSnapshotWritten]));
-    EXPECT_TRUE(db.recovery().replay.stale);
-    EXPECT_EQ(db.recovery().replay.adds, 0u);
-    ASSERT_EQ(db.recovery().messages.size(), 1u);
-    EXPECT_TRUE(Contains(db.recovery().messages[0], "checkpoint was interrupted")) << db.recovery().messages[0];
+  ASSERT_EQ(crash.at.size(), 3u);
+  // After the rotation: the old snapshot (next id 7), journal.log.prev (base 7) and an empty journal
+  // (base 11): both journals replayed, the older first.
+  for (int open = 0; open < 2; ++open) {  // and again: the previous journal stays until a checkpoint
+    DurableDatabase db(Options(crash.at[CheckpointStep::kJournalRotated]));
+    EXPECT_TRUE(db.recovery().previous_journal_found);
+    EXPECT_FALSE(db.recovery().previous.stale);
+    EXPECT_EQ(db.recovery().previous.records, 5u);  // 3 adds, a source removal, 1 add
+    EXPECT_EQ(db.recovery().replay.records, 0u);
     ExpectExactly(db.database(), enrolled);
+    EXPECT_EQ(db.database().next_id(), 11u);
   }
-  // Reopened, the stale journal was replaced: a second open replays nothing and still has it all.
+  // After the snapshot: the new one (next id 11) makes journal.log.prev (base 7) stale: removed.
   {
     DurableDatabase db(Options(crash.at[CheckpointStep::kSnapshotWritten]));
-    EXPECT_FALSE(db.recovery().replay.stale);
+    EXPECT_TRUE(db.recovery().previous_journal_found);
+    EXPECT_TRUE(db.recovery().previous.stale);
+    EXPECT_EQ(db.recovery().previous.adds, 0u);
+    ASSERT_EQ(db.recovery().messages.size(), 1u);
+    EXPECT_TRUE(Contains(db.recovery().messages[0], "already in snapshot")) << db.recovery().messages[0];
+    ExpectExactly(db.database(), enrolled);
+    EXPECT_FALSE(fs::exists(db.previous_journal_path()));
+  }
+  {
+    DurableDatabase db(Options(crash.at[CheckpointStep::kSnapshotWritten]));
+    EXPECT_FALSE(db.recovery().previous_journal_found);
     EXPECT_EQ(db.recovery().replay.records, 0u);
     ExpectExactly(db.database(), enrolled);
   }
-  // After step 2, and the folder itself: the new snapshot and an empty journal.
-  for (const std::string& folder : {crash.at[CheckpointStep::kJournalReplaced], dir}) {
+  // Complete, and the folder itself: the new snapshot and an empty journal.
+  for (const std::string& folder : {crash.at[CheckpointStep::kPreviousJournalRemoved], dir}) {
     DurableDatabase db(Options(folder));
     EXPECT_EQ(db.recovery().replay.records, 0u);
     ExpectExactly(db.database(), enrolled);
@@ -132,28 +144,106 @@ TEST(DurableDatabase, ACrashAfterARemovalOnlyCheckpointReplaysThemHarmlessly) {
     for (ReferenceId id : {1, 2, 4}) enrolled.erase(id);
     db.Checkpoint();
   }
+  // journal.log.prev has the snapshot's next id as its base (no ADD), so it is not stale: replayed,
+  // removing nothing the new snapshot still holds.
   DurableDatabase db(Options(crash.at[CheckpointStep::kSnapshotWritten]));
-  EXPECT_FALSE(db.recovery().replay.stale);
-  EXPECT_EQ(db.recovery().replay.records, 2u);
-  EXPECT_EQ(db.recovery().replay.removals + db.recovery().replay.source_removals, 0u);
+  EXPECT_FALSE(db.recovery().previous.stale);
+  EXPECT_EQ(db.recovery().previous.records, 2u);
+  EXPECT_EQ(db.recovery().previous.removals + db.recovery().previous.source_removals, 0u);
+  EXPECT_EQ(db.recovery().replay.records, 0u);
   ExpectExactly(db.database(), enrolled);
 }
 
+// Changes go on while a checkpoint writes its snapshot: added from inside the step seam (after the
+// rotation, before the snapshot), they land in the new journal, and every crash state has them.
+TEST(DurableDatabase, ChangesGoOnWhileTheSnapshotIsWritten) {
+  TempDir root;
+  const std::string dir = root.File("db");
+  Enrolled enrolled;
+  CrashCopies crash{dir, {}, root.File("crash")};
+  DurableDatabaseOptions o = Options(dir);
+  DurableDatabase* live = nullptr;
+  o.on_checkpoint_step = [&](CheckpointStep step) {
+    if (step == CheckpointStep::kJournalRotated) {
+      for (uint64_t seed = 50; seed < 53; ++seed) AddSeeded(*live, seed, &enrolled);  // would deadlock if held back
+      EXPECT_TRUE(live->Remove(2));
+      enrolled.erase(2);
+    }
+    crash(step);
+  };
+  {
+    DurableDatabase db(o);
+    live = &db;
+    for (uint64_t seed = 0; seed < 5; ++seed) AddSeeded(db, seed, &enrolled);
+    db.Checkpoint();
+    EXPECT_EQ(db.journal_records(), 4u);  // the changes made during the checkpoint, in the new journal
+  }
+  ASSERT_EQ(crash.at.size(), 3u);
+  for (const auto& [step, folder] : crash.at) {
+    DurableDatabase db(Options(folder));
+    ExpectExactly(db.database(), enrolled);
+  }
+  DurableDatabase db(Options(dir));
+  EXPECT_EQ(db.recovery().snapshot_references, 5u);  // the view taken before the rotation
+  EXPECT_EQ(db.recovery().replay.records, 4u);
+  ExpectExactly(db.database(), enrolled);
+}
+
+// A snapshot write that fails after the rotation leaves changes flowing into the new journal and
+// journal.log.prev on disk; the next checkpoint covers both (holding changes back) and removes it.
+TEST(DurableDatabase, AFailedSnapshotIsCoveredByTheNextCheckpoint) {
+  TempDir root;
+  const std::string dir = root.File("db");
+  Enrolled enrolled;
+  DurableDatabaseOptions o = Options(dir);
+  int fail = 1;
+  o.on_checkpoint_step = [&](CheckpointStep step) {
+    if (step == CheckpointStep::kJournalRotated && fail-- > 0) throw Error("injected: disk full");
+  };
+  DurableDatabase db(o);
+  for (uint64_t seed = 0; seed < 3; ++seed) AddSeeded(db, seed, &enrolled);
+  EXPECT_VPR_ERROR(db.Checkpoint(), "injected");
+  EXPECT_EQ(AddSeeded(db, 3, &enrolled), 4u);  // not refused
+  EXPECT_TRUE(fs::exists(db.previous_journal_path()));
+  EXPECT_FALSE(fs::exists(db.snapshot_path()));
+  {
+    const std::string copy = root.File("crash");
+    fs::copy(dir, copy, fs::copy_options::recursive);  // a crash now
+    DurableDatabase reopened(Options(copy));
+    EXPECT_EQ(reopened.recovery().previous.records, 3u);
+    EXPECT_EQ(reopened.recovery().replay.records, 1u);
+    ExpectExactly(reopened.database(), enrolled);
+  }
+  db.Checkpoint();
+  EXPECT_FALSE(fs::exists(db.previous_journal_path()));
+  EXPECT_EQ(db.journal_records(), 0u);
+  EXPECT_EQ(AddSeeded(db, 4, &enrolled), 5u);
+  DurableDatabase reopened(Options(dir));
+  EXPECT_FALSE(reopened.recovery().previous_journal_found);
+  EXPECT_EQ(reopened.recovery().snapshot_references, 4u);
+  ExpectExactly(reopened.database(), enrolled);
+}
+
+// A blocking checkpoint (one with journal.log.prev to cover) that stops between its snapshot and its
+// new journal refuses changes until a checkpoint succeeds.
 TEST(DurableDatabase, HalfFailedCheckpointRefusesChangesUntilOneSucceeds) {
   TempDir dir;
   Enrolled enrolled;
   DurableDatabaseOptions o = Options(dir.path());
-  bool fail_once = true;
+  int rotations = 0;
+  bool fail_blocking = true;
   o.on_checkpoint_step = [&](CheckpointStep step) {
-    if (step == CheckpointStep::kSnapshotWritten && fail_once) {
-      fail_once = false;
+    if (step == CheckpointStep::kJournalRotated && rotations++ == 0) throw Error("injected: first snapshot fails");
+    if (step == CheckpointStep::kSnapshotWritten && rotations == 1 && fail_blocking) {
+      fail_blocking = false;
       throw Error("injected: disk gone");
     }
   };
   {
     DurableDatabase db(o);
     for (uint64_t seed = 0; seed < 3; ++seed) AddSeeded(db, seed, &enrolled);
-    EXPECT_VPR_ERROR(db.Checkpoint(), "injected");
+    EXPECT_VPR_ERROR(db.Checkpoint(), "first snapshot fails");  // leaves journal.log.prev
+    EXPECT_VPR_ERROR(db.Checkpoint(), "disk gone");             // blocking: snapshot written, no journal
     EXPECT_TRUE(db.CheckpointDue());
     EXPECT_VPR_ERROR(db.Add(SeededInfo(3), DescriptorOf(3)), "refused until a checkpoint succeeds");
     EXPECT_VPR_ERROR(db.RemoveSource("robot-0"), "refused");
@@ -198,7 +288,7 @@ TEST(DurableDatabase, BackgroundCheckpointRunsOnceDue) {
   o.checkpoint_every_records = 3;
   bool signalled = false;
   o.on_checkpoint_step = [&](CheckpointStep step) {
-    if (step == CheckpointStep::kJournalReplaced && !signalled) {
+    if (step == CheckpointStep::kPreviousJournalRemoved && !signalled) {
       signalled = true;
       replaced.set_value();
     }
