@@ -19,6 +19,7 @@ add_library(vpr_common
   eval/pr_curve.cc
   eval/report.cc
   io/answers_csv.cc
+  io/atomic_file.cc
   io/byte_io.cc
   io/descriptor_file.cc
   io/image_folder.cc

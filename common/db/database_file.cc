@@ -16,48 +16,65 @@ constexpr size_t kMaxVocabularyId = 4096;
 // magic, version, file size: readable before the checksum is, so a wrong file or version is named
 // as such instead of as corruption.
 constexpr size_t kPreambleBytes = sizeof kMagic + 4 + 8;
-constexpr size_t kFileSizeOffset = sizeof kMagic + 4;
 // Smallest record: id, source length, frame, stamp, metadata length, word count.
 constexpr size_t kMinRecordBytes = 8 + 4 + 8 + 8 + 4 + 4;
-
-void PatchU64(std::vector<uint8_t>& bytes, size_t offset, uint64_t v) {
-  for (int i = 0; i < 8; ++i) bytes[offset + i] = static_cast<uint8_t>(v >> (8 * i));
-}
 
 }  // namespace
 
 void WriteDatabase(const std::string& path, const ReferenceDatabase& database) {
-  WriteFileAtomically(path, EncodeDatabase(database));
+  AtomicFileWriter file(path);
+  StreamDatabase(database, file);
+  file.Commit();
 }
 
-std::vector<uint8_t> EncodeDatabase(const ReferenceDatabase& database) {
-  ByteWriter w;
-  w.Bytes(kMagic, sizeof kMagic);
-  w.U32(kVersion);
-  w.U64(0);  // file size, patched below
-  w.String(database.vocabulary_id());
-  w.U32(static_cast<uint32_t>(database.V()));
-  w.U32(static_cast<uint32_t>(database.K()));
-  const size_t next_id_offset = w.bytes().size();
-  w.U64(0);  // next_id and count come from the same view as the records, patched below
-  w.U64(0);
-  uint64_t count = 0;
+void StreamDatabase(const ReferenceDatabase& database, AtomicFileWriter& file) {
+  // The header's size, next id and count are known only at the end: written as zeros, patched, and
+  // the CRC of the whole file combined from the header's and the records' (streamed) CRCs.
+  auto header = [&](uint64_t file_size, ReferenceId next_id, uint64_t count) {
+    ByteWriter w;
+    w.Bytes(kMagic, sizeof kMagic);
+    w.U32(kVersion);
+    w.U64(file_size);
+    w.String(database.vocabulary_id());
+    w.U32(static_cast<uint32_t>(database.V()));
+    w.U32(static_cast<uint32_t>(database.K()));
+    w.U64(next_id);
+    w.U64(count);
+    return std::move(w.bytes());
+  };
+  const std::vector<uint8_t> placeholder = header(0, 0, 0);
+  file.Write(placeholder.data(), placeholder.size());
+  constexpr size_t kFlushBytes = size_t{4} << 20;  // one buffer, reused: no fresh memory per record
+  ByteWriter records;
+  records.bytes().reserve(2 * kFlushBytes);
+  uint32_t records_crc = 0;
+  uint64_t records_bytes = 0, count = 0;
+  auto flush = [&] {
+    std::vector<uint8_t>& b = records.bytes();
+    records_crc = Crc32(b.data(), b.size(), records_crc);
+    records_bytes += b.size();
+    file.Write(b.data(), b.size());
+    b.clear();
+  };
   const ReferenceId next_id = database.VisitAll([&](const ReferenceInfo& info, const VladDescriptor& d) {
-    w.U64(info.id);
-    w.String(info.source);
-    w.U64(static_cast<uint64_t>(info.frame));
-    w.U64(static_cast<uint64_t>(info.stamp_ns));
-    w.String(info.metadata);
-    w.U32(static_cast<uint32_t>(d.words.size()));
-    for (WordId u : d.words) w.I32(u);
-    w.Floats(d.values.data(), d.values.size());
+    records.U64(info.id);
+    records.String(info.source);
+    records.U64(static_cast<uint64_t>(info.frame));
+    records.U64(static_cast<uint64_t>(info.stamp_ns));
+    records.String(info.metadata);
+    records.U32(static_cast<uint32_t>(d.words.size()));
+    for (WordId u : d.words) records.I32(u);
+    records.Floats(d.values.data(), d.values.size());
     ++count;
+    if (records.bytes().size() >= kFlushBytes) flush();
   });
-  PatchU64(w.bytes(), next_id_offset, next_id);
-  PatchU64(w.bytes(), next_id_offset + 8, count);
-  PatchU64(w.bytes(), kFileSizeOffset, w.bytes().size() + 4);
-  w.U32(Crc32(w.bytes().data(), w.bytes().size()));
-  return std::move(w.bytes());
+  flush();
+  const uint64_t file_size = placeholder.size() + records_bytes + 4;
+  const std::vector<uint8_t> final_header = header(file_size, next_id, count);
+  file.WriteAt(0, final_header.data(), final_header.size());
+  ByteWriter crc;
+  crc.U32(Crc32Combine(Crc32(final_header.data(), final_header.size()), records_crc, records_bytes));
+  file.Write(crc.bytes().data(), crc.bytes().size());
 }
 
 std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "db/reference_database.h"
+#include "io/atomic_file.h"
 
 namespace vpr {
 
@@ -15,9 +16,10 @@ namespace vpr {
 // `path`.tmp then renamed over `path`, so a crash never leaves half a snapshot. Concurrent searches
 // go on meanwhile; adds and removals wait while the references are copied out.
 void WriteDatabase(const std::string& path, const ReferenceDatabase& database);
-// The bytes WriteDatabase writes (for a caller that takes the view now and writes the file later,
-// e.g. a checkpoint that lets changes go on during the write).
-std::vector<uint8_t> EncodeDatabase(const ReferenceDatabase& database);
+// The first half of WriteDatabase: the point-in-time view streamed into `file` (page cache only, so
+// cheap next to Commit, which waits for the disk). A checkpoint does this with changes held back and
+// commits after letting them go on.
+void StreamDatabase(const ReferenceDatabase& database, AtomicFileWriter& file);
 
 // Reads a snapshot into a new database (CreateDatabase) searching with `threads` (0 = all cores),
 // storing its rows in binary16 when `half_precision` (the file does not record how the database that

@@ -285,7 +285,7 @@ void DurableDatabase::ResetCheckpointPolicy() {
 void DurableDatabase::Checkpoint() {
   std::lock_guard<std::mutex> one(checkpoint_mutex_);
   const std::string journal = journal_path(), previous = previous_journal_path();
-  std::vector<uint8_t> snapshot;
+  std::unique_ptr<AtomicFileWriter> snapshot;
   const auto start = std::chrono::steady_clock::now();
   auto ms_since = [](std::chrono::steady_clock::time_point t) {
     return std::to_string(
@@ -298,11 +298,13 @@ void DurableDatabase::Checkpoint() {
     // No change is in flight: memory is the snapshot plus every record of the journal(s), applied.
     database_->RaiseNextId(next_id_);  // ids taken by changes whose append failed stay spent
     const ReferenceId next = database_->next_id();
-    snapshot = EncodeDatabase(*database_);
+    // The view: streamed to <snapshot>.tmp through the page cache; the disk is waited for later.
+    snapshot = std::make_unique<AtomicFileWriter>(snapshot_path());
+    StreamDatabase(*database_, *snapshot);
     references = database_->size();
     if (previous_pending_ || !journal_) {
-      BlockingCheckpoint(snapshot, next);
-      Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot.size() >> 20) +
+      BlockingCheckpoint(*snapshot, next);
+      Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot->size() >> 20) +
           " MiB) written to '" + snapshot_path() + "' in " + ms_since(start) +
           " ms, changes held back throughout (a journal.prev to cover)");
       return;
@@ -328,7 +330,7 @@ void DurableDatabase::Checkpoint() {
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalRotated);
   // Changes go on into the new journal meanwhile; until the rename the old snapshot stands, with
   // <journal>.prev and the new journal replayed over it.
-  WriteFileAtomically(snapshot_path(), snapshot);
+  snapshot->Commit();
   SyncDirectory(ParentOf(snapshot_path()));
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kSnapshotWritten);
   std::error_code ec;
@@ -338,14 +340,14 @@ void DurableDatabase::Checkpoint() {
   previous_pending_ = false;
   SyncDirectory(ParentOf(previous));
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kPreviousJournalRemoved);
-  Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot.size() >> 20) +
+  Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot->size() >> 20) +
       " MiB) written to '" + snapshot_path() + "' in " + ms_since(start) + " ms; changes held back for " + held +
-      " ms (the view in memory and the journal rotation)");
+      " ms (the view and the journal rotation)");
 }
 
-void DurableDatabase::BlockingCheckpoint(const std::vector<uint8_t>& snapshot, ReferenceId next) {
+void DurableDatabase::BlockingCheckpoint(AtomicFileWriter& snapshot, ReferenceId next) {
   // Step 1: the snapshot, durable and in place. Until the rename the old snapshot + journal(s) stand.
-  WriteFileAtomically(snapshot_path(), snapshot);
+  snapshot.Commit();
   SyncDirectory(ParentOf(snapshot_path()));
   // From here the journals are stale (the live one's base next id is below the snapshot's whenever
   // it holds an ADD): appending to it would put acknowledged changes where open discards them.

@@ -19,6 +19,7 @@
 #include "db/journal_reader.h"
 #include "db/reference_database.h"
 #include "db/writer_priority_mutex.h"
+#include "io/atomic_file.h"
 
 namespace vpr {
 
@@ -130,7 +131,7 @@ class DurableDatabase {
   // The parts of Checkpoint (gate_ held exclusively by the caller where noted).
   void StartJournal(ReferenceId base_next_id);  // a new empty journal in place, writer open (gate_)
   void ResetCheckpointPolicy();                  // counters for a fresh journal (gate_)
-  void BlockingCheckpoint(const std::vector<uint8_t>& snapshot, ReferenceId next);  // gate_
+  void BlockingCheckpoint(AtomicFileWriter& snapshot, ReferenceId next);  // gate_
   bool DueLocked() const;      // gate_ held
   void WakeCheckpointerIfDue();
   void CheckpointLoop();

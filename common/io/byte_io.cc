@@ -15,6 +15,10 @@
 
 namespace vpr {
 
+uint32_t Crc32Combine(uint32_t first, uint32_t second, uint64_t second_length) {
+  return static_cast<uint32_t>(crc32_combine(first, second, static_cast<z_off_t>(second_length)));
+}
+
 uint32_t Crc32(const void* data, size_t size, uint32_t previous) {
   uLong crc = previous;
   const auto* p = static_cast<const Bytef*>(data);
@@ -123,36 +127,6 @@ std::vector<uint8_t> ReadFileBytes(const std::string& path) {
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   VPR_CHECK(!in.bad(), "error while reading '", path, "'");
   return bytes;
-}
-
-void WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  VPR_CHECK(fd >= 0, "cannot create '", tmp, "': ", std::strerror(errno));
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      const int e = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      Fail("cannot write '", tmp, "': ", std::strerror(e));
-    }
-    done += static_cast<size_t>(w);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  const int e = errno;
-  ::close(fd);
-  if (!synced) {
-    ::unlink(tmp.c_str());
-    Fail("cannot flush '", tmp, "' to disk: ", std::strerror(e));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e2 = errno;
-    ::unlink(tmp.c_str());
-    Fail("cannot rename '", tmp, "' to '", path, "': ", std::strerror(e2));
-  }
 }
 
 }  // namespace vpr

@@ -7,10 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.h"  // WriteFileAtomically, for the users of the whole-file helpers
+
 namespace vpr {
 
 // CRC-32 (zlib's polynomial) of a byte range.
 uint32_t Crc32(const void* data, size_t size, uint32_t previous = 0);
+// The CRC-32 of A followed by B, from CRC(A), CRC(B) and B's length (zlib's crc32_combine).
+uint32_t Crc32Combine(uint32_t first, uint32_t second, uint64_t second_length);
 
 class ByteWriter {
  public:
@@ -52,7 +56,5 @@ class ByteReader {
 
 // Whole-file helpers; errors name the path and the OS reason.
 std::vector<uint8_t> ReadFileBytes(const std::string& path);
-// Writes to `path`.tmp, flushes to disk, then renames over `path`: a reader never sees half a file.
-void WriteFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
 }  // namespace vpr
