@@ -4,9 +4,6 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "testing/dds_domain.h"
 #include "db/reference_database.h"
 #include "io/vocabulary_file.h"
 #include "vlad/vlad_descriptor.h"
@@ -110,32 +108,7 @@ inline uint32_t ExpectedShard(const std::string& source, int64_t frame, uint32_t
   return BitwiseCrc32(source + "\n" + std::to_string(frame)) % shard_count;
 }
 
-// A DDS domain id in [0, 232] of this test's own: starting from a hash of the test's name and the
-// process id, the first domain whose lock file (/tmp/vpr_dds_domain_N.lock) this process can lock
-// exclusively; the lock lasts until the process exits (or crashes), so tests running at the same
-// time (ctest -j) never share a domain and see each other's matchers. $VPR_TEST_DOMAIN overrides it
-// (to reproduce a run, or to make two tests share a domain on purpose).
-inline int TestDomain() {
-  if (const char* forced = std::getenv("VPR_TEST_DOMAIN")) return std::atoi(forced);
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
-  name += "/" + std::to_string(::getpid());
-  static std::map<int, int> held;  // domain -> open, locked file descriptor (never closed)
-  const int start = static_cast<int>(std::hash<std::string>{}(name) % 233);
-  for (int i = 0; i < 233; ++i) {
-    const int domain = (start + i) % 233;
-    if (held.count(domain)) continue;
-    const std::string path = "/tmp/vpr_dds_domain_" + std::to_string(domain) + ".lock";
-    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
-      held[domain] = fd;
-      return domain;
-    }
-    ::close(fd);
-  }
-  ADD_FAILURE() << "every DDS domain 0..232 is locked by another test process";
-  return start;
-}
+// This test's own DDS domain (tests/common/testing/dds_domain.h).
+inline int TestDomain() { return vpr::testing::ClaimTestDomain(); }
 
 }  // namespace vpr::matcher_testing

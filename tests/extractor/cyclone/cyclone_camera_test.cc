@@ -3,9 +3,7 @@
 // other over UDP loopback (Cyclone: deploy/dds/cyclonedds-loopback.xml; Fast DDS:
 // deploy/dds/loopback.xml), every 960x540 Gardens Point frame arrives, and each descriptor is the
 // library's offline encoding of the same file, with the camera's frame order and header stamps.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/file.h>
 
 #include <algorithm>
 #include <chrono>
@@ -38,24 +36,8 @@ std::vector<uint64_t> SummaryCounts(const std::string& output, const std::string
   return {c[0], c[1], c[2], c[3], c[4], c[5]};
 }
 
-// A DDS domain of this test's own, by the convention of tests/matcher (docs/dds.md, "Tests"): from
-// the fixture's hash, the first domain whose /tmp/vpr_dds_domain_N.lock this process can flock; the
-// lock lasts as long as the process. Two tests on one domain would see each other's descriptors.
-// $VPR_TEST_DOMAIN forces a domain.
-int ClaimDomain() {
-  if (const char* forced = std::getenv("VPR_TEST_DOMAIN")) return std::atoi(forced);
-  const int start = TestDomain();
-  for (int i = 0; i < 233; ++i) {
-    const int domain = (start + i) % 233;
-    const std::string path = "/tmp/vpr_dds_domain_" + std::to_string(domain) + ".lock";
-    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;  // fd stays open: the lock is held
-    ::close(fd);
-  }
-  ADD_FAILURE() << "every DDS domain 0..232 is locked by another test process";
-  return start;
-}
+// This test's own DDS domain (tests/common/testing/dds_domain.h).
+int ClaimDomain() { return vpr::testing::ClaimTestDomain(); }
 
 double MsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();

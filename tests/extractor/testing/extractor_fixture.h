@@ -4,12 +4,6 @@
 // test.
 #pragma once
 
-#include <map>
-
-#include <sys/file.h>
-
-#include <fcntl.h>
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,10 +11,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "testing/dds_domain.h"
 #include "Descriptor.h"
 #include "cnn/feature_network.h"
 #include "cnn/model_spec.h"
@@ -118,29 +114,7 @@ inline void ExpectSameDescriptor(const vpr::msg::Descriptor& msg, const VladDesc
   EXPECT_EQ(bad, 0u);
 }
 
-// A DDS domain id in [1, 232] of this test's own, by the convention of tests/matcher (docs/dds.md,
-// "Tests"): from a hash of the test's name and the process id, the first domain whose
-// /tmp/vpr_dds_domain_N.lock this process can flock; the lock lasts as long as the process, so
-// concurrent tests (ctest -j), the matcher's included, never share a domain.
-inline int TestDomain() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string name = std::string(info ? info->name() : "none") + "/" + std::to_string(::getpid());
-  static std::map<int, int> held;  // domain -> open, locked file descriptor (never closed)
-  const int start = static_cast<int>(std::hash<std::string>{}(name) % 232);
-  for (int i = 0; i < 232; ++i) {
-    const int domain = 1 + (start + i) % 232;
-    if (held.count(domain)) return domain;  // the same test asks again: its own domain
-    const std::string path = "/tmp/vpr_dds_domain_" + std::to_string(domain) + ".lock";
-    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
-      held[domain] = fd;
-      return domain;
-    }
-    ::close(fd);
-  }
-  ADD_FAILURE() << "every DDS domain 1..232 is locked by another test process";
-  return 1 + start;
-}
+// This test's own DDS domain (tests/common/testing/dds_domain.h).
+inline int TestDomain() { return vpr::testing::ClaimTestDomain(); }
 
 }  // namespace vpr::extractor_testing
