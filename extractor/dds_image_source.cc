@@ -48,41 +48,16 @@ class ListenerBase : public fdds::DataReaderListener {
 
 }  // namespace
 
-class DdsImageSource::RawListener : public ListenerBase {
+template <typename Message>
+class DdsImageSource::Listener : public ListenerBase {
  public:
-  RawListener(DdsImageSource& owner, const std::string& topic)
-      : ListenerBase(owner.camera_, topic, owner.matched_raw_, owner.stats_.at(owner.source_)), owner_(owner) {}
+  Listener(DdsImageSource& owner, const std::string& topic, std::atomic<int>& matched)
+      : ListenerBase(owner.camera_, topic, matched, owner.stats_.at(owner.source_)), owner_(owner) {}
   void on_data_available(fdds::DataReader* reader) override {
     try {
       fdds::SampleInfo info;
       for (;;) {
-        sensor_msgs::msg::Image image;
-        if (reader->take_next_sample(&image, &info) != ReturnCode_t::RETCODE_OK) break;
-        if (!info.valid_data) continue;
-        const int64_t stamp = StampNs(image.header());
-        Frame f;
-        f.payload = std::move(image);
-        owner_.Deliver(std::move(f), stamp);
-      }
-    } catch (const std::exception& e) {
-      Log("dds camera '", camera_, "': error reading ", topic_, ": ", e.what());
-    }
-  }
-
- private:
-  DdsImageSource& owner_;
-};
-
-class DdsImageSource::CompressedListener : public ListenerBase {
- public:
-  CompressedListener(DdsImageSource& owner, const std::string& topic)
-      : ListenerBase(owner.camera_, topic, owner.matched_compressed_, owner.stats_.at(owner.source_)),
-        owner_(owner) {}
-  void on_data_available(fdds::DataReader* reader) override {
-    try {
-      fdds::SampleInfo info;
-      for (;;) {
-        sensor_msgs::msg::CompressedImage image;
+        Message image;
         if (reader->take_next_sample(&image, &info) != ReturnCode_t::RETCODE_OK) break;
         if (!info.valid_data) continue;
         const int64_t stamp = StampNs(image.header());
@@ -108,8 +83,9 @@ DdsImageSource::~DdsImageSource() { Stop(); }
 void DdsImageSource::Start() {
   if (raw_reader_ != nullptr) return;
   const std::string raw_topic = dds::ImageTopic(camera_), compressed_topic = dds::CompressedImageTopic(camera_);
-  raw_listener_ = std::make_unique<RawListener>(*this, raw_topic);
-  compressed_listener_ = std::make_unique<CompressedListener>(*this, compressed_topic);
+  raw_listener_ = std::make_unique<Listener<sensor_msgs::msg::Image>>(*this, raw_topic, matched_raw_);
+  compressed_listener_ =
+      std::make_unique<Listener<sensor_msgs::msg::CompressedImage>>(*this, compressed_topic, matched_compressed_);
   fdds::Topic* raw = participant_.GetTopic(raw_topic, fdds::TypeSupport(new sensor_msgs::msg::ImagePubSubType()));
   fdds::Topic* compressed = participant_.GetTopic(
       compressed_topic, fdds::TypeSupport(new sensor_msgs::msg::CompressedImagePubSubType()));

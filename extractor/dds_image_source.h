@@ -31,8 +31,10 @@ class DdsImageSource : public FrameSource {
   int matched_compressed() const { return matched_compressed_; }
 
  private:
-  class RawListener;
-  class CompressedListener;
+  // One listener class for both topics: it takes every sample of its reader as `Message` (Image or
+  // CompressedImage) and delivers it.
+  template <typename Message>
+  class Listener;
   // Called from the listeners for each valid sample (any thread).
   void Deliver(Frame&& frame, int64_t stamp_ns);
   int64_t NextFrame() { return next_frame_++; }
@@ -42,8 +44,8 @@ class DdsImageSource : public FrameSource {
   int source_;
   FrameQueue& queue_;
   SourceStats& stats_;
-  std::unique_ptr<RawListener> raw_listener_;
-  std::unique_ptr<CompressedListener> compressed_listener_;
+  std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> raw_listener_;
+  std::unique_ptr<eprosima::fastdds::dds::DataReaderListener> compressed_listener_;
   eprosima::fastdds::dds::DataReader* raw_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* compressed_reader_ = nullptr;
   std::atomic<int64_t> next_frame_{0};
