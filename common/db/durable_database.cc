@@ -315,7 +315,9 @@ void DurableDatabase::Checkpoint() {
     std::error_code ec;
     fs::rename(journal, previous, ec);
     if (ec) {
-      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);  // nothing changed
+      // Nothing changed on disk: go on appending to the same journal (a new writer numbers from 1).
+      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);
+      applied_ = 0;
       Fail("durable database: cannot rename journal '", journal, "' to '", previous, "': ", ec.message());
     }
     previous_pending_ = true;
