@@ -166,15 +166,20 @@ bool InvertedWordStore::GetInfo(ReferenceId id, ReferenceInfo* info) const {
 
 VladDescriptor InvertedWordStore::DescriptorOf(SlotIndex slot) const {
   VladDescriptor d;
-  d.V = V();
-  d.K = K();
-  d.words = slots_[slot].words;
-  d.values.reserve(d.words.size() * K());
-  for (WordId u : d.words) {
-    d.values.resize(d.values.size() + K());
-    blocks_[u].CopyRow(blocks_[u].FindRow(slot), d.values.data() + d.values.size() - K());
-  }
+  DescriptorOf(slot, &d);
   return d;
+}
+
+void InvertedWordStore::DescriptorOf(SlotIndex slot, VladDescriptor* d) const {
+  d->V = V();
+  d->K = K();
+  d->words = slots_[slot].words;  // assign: reuses d's capacity
+  const size_t K = static_cast<size_t>(this->K());
+  d->values.resize(d->words.size() * K);
+  for (size_t i = 0; i < d->words.size(); ++i) {
+    const WordBlock& block = blocks_[d->words[i]];
+    block.CopyRow(block.FindRow(slot), d->values.data() + i * K);
+  }
 }
 
 bool InvertedWordStore::GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const {
@@ -204,7 +209,11 @@ ReferenceId InvertedWordStore::VisitAll(const Visitor& visit) const {
   // Slot order is id order unless entries were restored out of order; sort to be canonical.
   std::vector<std::pair<ReferenceId, SlotIndex>> order(slot_of_id_.begin(), slot_of_id_.end());
   std::sort(order.begin(), order.end());
-  for (const auto& [id, slot] : order) visit(slots_[slot].info, DescriptorOf(slot));
+  VladDescriptor d;  // one buffer for every visit: no allocation per reference
+  for (const auto& [id, slot] : order) {
+    DescriptorOf(slot, &d);
+    visit(slots_[slot].info, d);
+  }
   return next_id_;
 }
 
