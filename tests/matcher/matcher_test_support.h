@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "testing/dds_domain.h"
+#include "db/db_test_support.h"
 #include "db/reference_database.h"
 #include "io/vocabulary_file.h"
 #include "vlad/vlad_descriptor.h"
@@ -45,21 +46,9 @@ inline TestVocabulary WriteTestVocabulary(const std::string& path, int V, int K,
 // `n_words` distinct random words with Gaussian values, scaled to unit L2 norm (like a globally
 // normalised Region-VLAD descriptor).
 inline VladDescriptor RandomDescriptor(int V, int K, int n_words, std::mt19937& rng) {
-  std::vector<WordId> all(V);
-  std::iota(all.begin(), all.end(), 0);
-  std::shuffle(all.begin(), all.end(), rng);
-  VladDescriptor d;
-  d.V = V;
-  d.K = K;
-  d.words.assign(all.begin(), all.begin() + n_words);
-  std::sort(d.words.begin(), d.words.end());
-  std::normal_distribution<float> normal;
-  d.values.resize(static_cast<size_t>(n_words) * K);
+  VladDescriptor d = vpr::testing::RandomDescriptor(rng, V, K, n_words);  // tests/common/db
   double sq = 0;
-  for (float& v : d.values) {
-    v = normal(rng);
-    sq += double{v} * v;
-  }
+  for (float v : d.values) sq += double{v} * v;
   for (float& v : d.values) v = static_cast<float>(v / std::sqrt(sq));
   return d;
 }
