@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "db/db_test_support.h"
+#include "db/journal_test_support.h"
 #include "io/byte_io.h"
 #include "io/descriptor_file.h"
 #include "testing/test_support.h"
@@ -40,24 +41,8 @@ std::unique_ptr<ReferenceDatabase> Sample(std::mt19937& rng, int n = 25) {
   return db;
 }
 
-// Little-endian writer for hand-built files, independent of io/byte_io.
-struct Bytes {
-  std::vector<uint8_t> b;
-  void U32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void U64(uint64_t v) {
-    for (int i = 0; i < 8; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void F32(float f) {
-    uint32_t u;
-    std::memcpy(&u, &f, 4);
-    U32(u);
-  }
-  void Str(const std::string& s) {
-    U32(static_cast<uint32_t>(s.size()));
-    b.insert(b.end(), s.begin(), s.end());
-  }
+// Little-endian writer for hand-built files, independent of io/byte_io (db/journal_test_support.h).
+struct Bytes : testing::HandBytes {
   // Fills in the file size (bytes 12..19) and appends the CRC-32 of everything before it.
   void Seal() {
     const uint64_t size = b.size() + 4;
@@ -157,6 +142,10 @@ TEST(DatabaseFile, ReadsAFileBuiltFromTheFormatDescription) {
   f.U64(9), f.Str(""), f.U64(0), f.U64(0), f.Str(""), f.U32(0);  // an empty descriptor
   f.Seal();
   auto db = ReadDatabase(Save(dir, f.b), "hand", 1);
+  // And the writer produces exactly these bytes (header patched at the end, CRC combined from the
+  // header's and the streamed records': checked here against zlib over the hand-built whole).
+  WriteDatabase(dir.File("rewritten.snap"), *db);
+  EXPECT_EQ(ReadFileBytes(dir.File("rewritten.snap")), f.b);
   EXPECT_EQ(db->V(), 3);
   EXPECT_EQ(db->K(), 2);
   EXPECT_EQ(db->next_id(), 10u);
@@ -196,6 +185,34 @@ TEST(DatabaseFile, MissingEmptyForeignAndFutureFilesAreNamed) {
   future.b[8] = 2;  // version 2
   future.Seal();
   EXPECT_VPR_ERROR(ReadDatabase(Save(dir, future.b), "", 1), "format version 2 is not supported");
+}
+
+// Bigger than the writer's 4 MiB buffer: records flushed in several pieces, CRC combined across them.
+TEST(DatabaseFile, ASnapshotOfManyBuffersRoundTrips) {
+  TempDir dir;
+  std::mt19937 rng(8);
+  DatabaseOptions options;
+  options.vocabulary_id = "vocab-big";
+  options.V = 64;
+  options.K = 1024;
+  options.threads = 1;
+  auto db = CreateDatabase(options);
+  for (int i = 0; i < 250; ++i) db->Add(ReferenceInfo{0, "s", i, i, ""}, RandomDescriptor(rng, 64, 1024, 10));
+  WriteDatabase(dir.File("big.snap"), *db);
+  EXPECT_GT(std::filesystem::file_size(dir.File("big.snap")), size_t{8} << 20);
+  const auto back = ReadDatabase(dir.File("big.snap"), "vocab-big", 1);  // checks size and CRC
+  ASSERT_EQ(back->Ids(), db->Ids());
+  for (ReferenceId id : db->Ids()) {
+    VladDescriptor a, b;
+    ASSERT_TRUE(db->GetDescriptor(id, &a));
+    ASSERT_TRUE(back->GetDescriptor(id, &b));
+    ASSERT_EQ(a.words, b.words) << id;
+    ASSERT_EQ(a.values, b.values) << id;
+  }
+  // One flipped byte deep in the records (in a later buffer) fails the combined CRC.
+  std::vector<uint8_t> bytes = ReadFileBytes(dir.File("big.snap"));
+  bytes[bytes.size() - 1000] ^= 0x40;
+  EXPECT_VPR_ERROR(ReadDatabase(Save(dir, bytes, "flipped.snap"), "", 1), "checksum mismatch");
 }
 
 TEST(DatabaseFile, TruncationIsReported) {
