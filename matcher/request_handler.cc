@@ -195,8 +195,10 @@ vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::m
     const size_t removed = writer_.Apply(std::move(m)).removed;
     SetRemoved(answer, removed);
     answer.database_size(database_.size());
-    options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " '" + request.argument() + "' removed " +
-                 std::to_string(removed) + " references");
+    options_.log("vpr-matcher " + options_.matcher_id + ": " + request.command() + " '" + request.argument() +
+                 "': " + std::to_string(removed) + " removed, database size " + std::to_string(database_.size()) +
+                 " (client '" + request.client_id() + "', sequence " + std::to_string(request.sequence_number()) +
+                 ")");
   } catch (const Error& e) {
     // The journal could not be written: not the request's fault; nothing was removed.
     options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());

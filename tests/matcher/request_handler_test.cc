@@ -210,6 +210,8 @@ TEST_F(RequestHandlerTest, RemovesById) {
   EXPECT_EQ(gone.kind(), vpr::msg::ANSWER_DONE) << gone.error();
   EXPECT_EQ(gone.removed(), 1u);
   EXPECT_EQ(gone.database_size(), 5u);
+  ASSERT_FALSE(log_.empty());
+  EXPECT_EQ(log_.back(), "vpr-matcher unit: remove '2': 1 removed, database size 5 (client 'op', sequence 77)");
   EXPECT_EQ(Run("remove", "2").removed(), 0u);   // already gone: done, nothing removed
   EXPECT_EQ(Run("remove", "99").removed(), 0u);  // never enrolled
   EXPECT_EQ(handler_->counters().rejected, 0u);
