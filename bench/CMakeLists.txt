@@ -15,7 +15,7 @@ target_link_libraries(vpr_bench_extractor PRIVATE vpr_bench_support vpr_extracto
 # vpr-matcher as a service (started as a child process) from a MatcherClient over loopback DDS: query
 # round trip, queries/s, enrolment throughput (synthetic descriptors, or --descriptors FILE).
 add_executable(vpr_bench_service service_bench.cc)
-target_link_libraries(vpr_bench_service PRIVATE vpr_matcher_client vpr_common vpr_warnings)
+target_link_libraries(vpr_bench_service PRIVATE vpr_bench_support vpr_matcher_client vpr_common vpr_warnings)
 target_compile_definitions(vpr_bench_service PRIVATE VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>")
 add_dependencies(vpr_bench_service vpr-matcher)
 

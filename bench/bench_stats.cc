@@ -12,6 +12,11 @@ namespace vpr::bench {
 
 namespace {
 constexpr int kLabelWidth = 46;
+
+double NearestRank(const std::vector<double>& sorted, double q) {
+  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+  return sorted[std::max<size_t>(rank, 1) - 1];
+}
 }  // namespace
 
 ClockKind ParseClockKind(const std::string& name) {
@@ -37,11 +42,16 @@ Stats Summarize(std::vector<double> samples) {
   Stats s;
   s.count = n;
   s.median = n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
-  const size_t rank = static_cast<size_t>(std::ceil(0.9 * static_cast<double>(n)));
-  s.p90 = samples[std::max<size_t>(rank, 1) - 1];
+  s.p90 = NearestRank(samples, 0.9);
   s.mean = std::accumulate(samples.begin(), samples.end(), 0.0) / static_cast<double>(n);
   s.min = samples.front();
   return s;
+}
+
+double Percentile(std::vector<double> samples, double q) {
+  VPR_CHECK(!samples.empty(), "bench: no timing samples for a percentile");
+  std::sort(samples.begin(), samples.end());
+  return NearestRank(samples, q);
 }
 
 void PrintStatsHeader(const std::string& unit) {

@@ -41,6 +41,8 @@ struct Stats {
 
 // Throws vpr::Error when `samples` is empty.
 Stats Summarize(std::vector<double> samples);
+// Nearest rank: the ceil(q n)-th smallest sample (q in (0, 1]); throws when `samples` is empty.
+double Percentile(std::vector<double> samples, double q);
 
 // Table of per-stage rows: "label  median  p90  mean  min", values multiplied by `scale` and printed
 // with `decimals` digits after the point, then an optional note.

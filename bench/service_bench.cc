@@ -37,6 +37,7 @@
 
 #include "io/descriptor_file.h"
 #include "io/vocabulary_file.h"
+#include "bench_stats.h"
 #include "matcher_client.h"
 #include "util/check.h"
 #include "util/flags.h"
@@ -65,17 +66,6 @@ const char* kHelp =
     "  --domain D          DDS domain (default: the first free one, by lock file)\n";
 
 constexpr Millis kTimeout{15000};
-
-// Wall-clock milliseconds since construction (steady clock).
-class Stopwatch {
- public:
-  double ElapsedMs() const {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // The first DDS domain whose lock file this process can flock (held until exit), from a pid-derived
 // start, so that concurrent tests and benchmarks never share a domain.
@@ -179,14 +169,6 @@ VladDescriptor RandomDescriptor(int V, int K, std::mt19937& rng) {
   const float inv = static_cast<float>(1.0 / std::sqrt(sq));
   for (float& v : d.values) v *= inv;
   return d;
-}
-
-// Nearest rank: the ceil(q n)-th smallest.
-double Percentile(std::vector<double> samples, double q) {
-  VPR_CHECK(!samples.empty(), "no samples");
-  std::sort(samples.begin(), samples.end());
-  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(samples.size())));
-  return samples[std::max<size_t>(rank, 1) - 1];
 }
 
 struct Stream {
@@ -307,13 +289,13 @@ int Run(int argc, char** argv) {
 
   const bool durable = flags.Has("durable");
   const fs::path db_dir = flags.Has("db-dir") ? fs::path(flags.String("db-dir", "")) : tmp;
+  const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();
   std::vector<std::string> matcher_args{"--vocab", (tmp / "bench.vocab").string(), "--domain", std::to_string(domain),
                                         "--id", "bench-matcher", "--threads", threads};
   if (durable) {
-    const fs::path db = db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb");
-    matcher_args.insert(matcher_args.end(), {"--database", db.string()});
-    std::printf("durable: --database %s (journal %s.journal, fdatasync before every answer)\n", db.string().c_str(),
-                db.string().c_str());
+    matcher_args.insert(matcher_args.end(), {"--database", db});
+    std::printf("durable: --database %s (journal %s.journal, fdatasync before every answer)\n", db.c_str(),
+                db.c_str());
   }
   const double enrol_target = durable ? 2000 : 500;
   {
@@ -407,9 +389,8 @@ int Run(int argc, char** argv) {
   }
   std::printf("load average %s (end)\n", LoadAverage().c_str());
   if (durable && db_dir != tmp) {
-    const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();
-    fs::remove(db);
-    fs::remove(db + ".journal");
+    for (const std::string& file : {db, db + ".journal", db + ".journal.prev", db + ".tmp", db + ".journal.tmp"})
+      fs::remove(file);
   }
   fs::remove_all(tmp);
   return 0;
