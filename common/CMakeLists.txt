@@ -10,6 +10,7 @@ add_library(vpr_common
   db/journal_format.cc
   db/journal_reader.cc
   db/reference_database.cc
+  db/reference_record.cc
   db/source_table.cc
   db/top_k.cc
   db/word_block.cc

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "db/reference_record.h"
 #include "io/byte_io.h"
 #include "util/check.h"
 
@@ -57,14 +58,7 @@ void StreamDatabase(const ReferenceDatabase& database, AtomicFileWriter& file) {
     b.clear();
   };
   const ReferenceId next_id = database.VisitAll([&](const ReferenceInfo& info, const VladDescriptor& d) {
-    records.U64(info.id);
-    records.String(info.source);
-    records.U64(static_cast<uint64_t>(info.frame));
-    records.U64(static_cast<uint64_t>(info.stamp_ns));
-    records.String(info.metadata);
-    records.U32(static_cast<uint32_t>(d.words.size()));
-    for (WordId u : d.words) records.I32(u);
-    records.Floats(d.values.data(), d.values.size());
+    WriteReferenceRecord(records, info, d);
     ++count;
     if (records.bytes().size() >= kFlushBytes) flush();
   });
@@ -119,24 +113,8 @@ std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const s
   std::unique_ptr<ReferenceDatabase> database = CreateDatabase(options);
   for (uint64_t i = 0; i < count; ++i) {
     ReferenceInfo info;
-    info.id = r.U64();
-    info.source = r.String(kMaxSourceLength);
-    info.frame = static_cast<int64_t>(r.U64());
-    info.stamp_ns = static_cast<int64_t>(r.U64());
-    info.metadata = r.String(kMaxMetadataLength);
     VladDescriptor d;
-    d.V = options.V;
-    d.K = options.K;
-    const uint32_t n_words = r.U32();
-    VPR_CHECK(n_words <= static_cast<uint32_t>(options.V), what, ": reference ", info.id, " claims ", n_words,
-              " words of V=", options.V);
-    d.words.resize(n_words);
-    for (WordId& u : d.words) u = r.I32();
-    const size_t n_values = static_cast<size_t>(n_words) * options.K;
-    VPR_CHECK(n_values <= r.remaining() / 4, what, ": truncated in reference ", info.id, " (", n_values,
-              " values, ", r.remaining(), " bytes left)");
-    d.values.resize(n_values);
-    r.Floats(d.values.data(), n_values);
+    ReadReferenceRecord(r, options.V, options.K, what + ": ", &info, &d);
     try {
       database->Restore(info, d);
     } catch (const Error& e) {

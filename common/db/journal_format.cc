@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "db/reference_record.h"
 #include "io/byte_io.h"
 #include "util/check.h"
 
@@ -15,19 +16,6 @@ constexpr int kMaxShape = 1 << 16;
 
 void PatchU32(std::vector<uint8_t>& bytes, size_t offset, uint32_t v) {
   for (int i = 0; i < 4; ++i) bytes[offset + i] = static_cast<uint8_t>(v >> (8 * i));
-}
-
-// The descriptor's values, little-endian f32: one copy on a little-endian host (a record is ~34 KB
-// of them, and every enrolment encodes one while holding up nobody but itself).
-void PutFloats(ByteWriter& w, const std::vector<float>& values) {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  std::vector<uint8_t>& bytes = w.bytes();
-  const size_t at = bytes.size();
-  bytes.resize(at + 4 * values.size());
-  if (!values.empty()) std::memcpy(bytes.data() + at, values.data(), 4 * values.size());
-#else
-  w.Floats(values.data(), values.size());
-#endif
 }
 
 }  // namespace
@@ -141,14 +129,7 @@ std::vector<uint8_t> Seal(ByteWriter& w, JournalRecordType type) {
 std::vector<uint8_t> EncodeJournalAdd(const ReferenceInfo& info, const VladDescriptor& d) {
   ByteWriter w = BeginRecord(JournalRecordType::kAdd, 48 + info.source.size() + info.metadata.size() +
                                                           4 * d.words.size() + 4 * d.values.size());
-  w.U64(info.id);
-  w.String(info.source);
-  w.U64(static_cast<uint64_t>(info.frame));
-  w.U64(static_cast<uint64_t>(info.stamp_ns));
-  w.String(info.metadata);
-  w.U32(static_cast<uint32_t>(d.words.size()));
-  for (WordId u : d.words) w.I32(u);
-  PutFloats(w, d.values);
+  WriteReferenceRecord(w, info, d);  // laid out as in the snapshot
   return Seal(w, JournalRecordType::kAdd);
 }
 
@@ -182,24 +163,9 @@ JournalRecord DecodeJournalPayload(uint8_t type, const uint8_t* payload, size_t 
   switch (static_cast<JournalRecordType>(type)) {
     case JournalRecordType::kAdd: {
       record.type = JournalRecordType::kAdd;
-      ReferenceInfo& info = record.info;
-      info.id = r.U64();
-      info.source = r.String(kMaxSourceLength);
-      info.frame = static_cast<int64_t>(r.U64());
-      info.stamp_ns = static_cast<int64_t>(r.U64());
-      info.metadata = r.String(kMaxMetadataLength);
+      const ReferenceInfo& info = record.info;
       VladDescriptor& d = record.descriptor;
-      d.V = V;
-      d.K = K;
-      const uint32_t n_words = r.U32();
-      VPR_CHECK(n_words <= static_cast<uint32_t>(V), "ADD of reference ", info.id, " claims ", n_words,
-                " words of V=", V);
-      VPR_CHECK(static_cast<uint64_t>(n_words) * (4 + 4 * static_cast<uint64_t>(K)) <= r.remaining(), "ADD of reference ",
-                info.id, ": ", n_words, " words of K=", K, " do not fit in the ", r.remaining(), " bytes left");
-      d.words.resize(n_words);
-      for (WordId& u : d.words) u = r.I32();
-      d.values.resize(static_cast<size_t>(n_words) * K);
-      r.Floats(d.values.data(), d.values.size());
+      ReadReferenceRecord(r, V, K, "ADD: ", &record.info, &d);
       VPR_CHECK(info.id != 0 && info.id != UINT64_MAX, "ADD with invalid reference id ", info.id);
       try {
         d.Validate();
