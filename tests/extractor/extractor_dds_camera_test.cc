@@ -143,18 +143,6 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
       << out;
 }
 
-// The numbers of the summary line that starts with `label`: received, encoded, published, dropped,
-// lost, failed.
-std::vector<uint64_t> SummaryCounts(const std::string& output, const std::string& label) {
-  const size_t at = output.rfind(label + ": received ");
-  if (at == std::string::npos) return {};
-  unsigned long long c[6];
-  if (std::sscanf(output.c_str() + at + label.size(),
-                  ": received %llu, encoded %llu, published %llu, dropped %llu, lost %llu, failed %llu", &c[0], &c[1],
-                  &c[2], &c[3], &c[4], &c[5]) != 6)
-    return {};
-  return {c[0], c[1], c[2], c[3], c[4], c[5]};
-}
 
 TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
   const int domain = TestDomain();

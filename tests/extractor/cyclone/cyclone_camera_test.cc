@@ -24,21 +24,6 @@ namespace {
 const Millis kTimeout(60000);
 constexpr int kImages = 8;
 
-// received, encoded, published, dropped, lost, failed of the summary line that starts with `label`.
-std::vector<uint64_t> SummaryCounts(const std::string& output, const std::string& label) {
-  const size_t at = output.rfind(label + ": received ");
-  if (at == std::string::npos) return {};
-  unsigned long long c[6];
-  if (std::sscanf(output.c_str() + at + label.size(),
-                  ": received %llu, encoded %llu, published %llu, dropped %llu, lost %llu, failed %llu", &c[0], &c[1],
-                  &c[2], &c[3], &c[4], &c[5]) != 6)
-    return {};
-  return {c[0], c[1], c[2], c[3], c[4], c[5]};
-}
-
-// This test's own DDS domain (tests/common/testing/dds_domain.h).
-int ClaimDomain() { return vpr::testing::ClaimTestDomain(); }
-
 double MsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
@@ -116,7 +101,7 @@ std::vector<std::string> ExtractorArgs(const std::string& vocab, const std::stri
 
 // The extractor is up first, then a camera with ROS 2's sensor-data QoS (best effort, keep last 5).
 TEST_F(ExtractorCycloneCamera, BestEffortCameraStartedLastGivesTheOfflineQueries) {
-  const int domain = ClaimDomain();
+  const int domain = TestDomain();
   DescriptorSink sink(domain);
   ASSERT_TRUE(sink.UsesProfileTransportsOnly());
   const auto extractor_start = std::chrono::steady_clock::now();
@@ -141,7 +126,7 @@ TEST_F(ExtractorCycloneCamera, BestEffortCameraStartedLastGivesTheOfflineQueries
 // The camera is up first (it takes the lowest participant index), reliable, then the extractor
 // enrols its frames: discovery works whichever side starts first.
 TEST_F(ExtractorCycloneCamera, ReliableCameraStartedFirstGivesTheOfflineReferences) {
-  const int domain = ClaimDomain();
+  const int domain = TestDomain();
   ChildProcess camera(VPR_CYCLONE_CAMERA_EXE, CameraArgs("cyc_rear", domain, true));
   DescriptorSink sink(domain);
   const auto start = std::chrono::steady_clock::now();

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -116,5 +117,18 @@ inline void ExpectSameDescriptor(const vpr::msg::Descriptor& msg, const VladDesc
 
 // This test's own DDS domain (tests/common/testing/dds_domain.h).
 inline int TestDomain() { return vpr::testing::ClaimTestDomain(); }
+
+// The numbers of vpr-extractor's summary line that starts with `label`: received, encoded, published,
+// dropped, lost, failed (empty when there is no such line).
+inline std::vector<uint64_t> SummaryCounts(const std::string& output, const std::string& label) {
+  const size_t at = output.rfind(label + ": received ");
+  if (at == std::string::npos) return {};
+  unsigned long long c[6];
+  if (std::sscanf(output.c_str() + at + label.size(),
+                  ": received %llu, encoded %llu, published %llu, dropped %llu, lost %llu, failed %llu", &c[0], &c[1],
+                  &c[2], &c[3], &c[4], &c[5]) != 6)
+    return {};
+  return {c[0], c[1], c[2], c[3], c[4], c[5]};
+}
 
 }  // namespace vpr::extractor_testing
