@@ -67,10 +67,7 @@ vpr::msg::Answer RequestHandler::HandleDescriptor(vpr::msg::Descriptor& request,
 void RequestHandler::Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answer) {
   Mutation m;
   m.kind = Mutation::Kind::kAdd;
-  m.info.source = request.source();
-  m.info.frame = request.frame();
-  m.info.stamp_ns = StampNs(request);
-  m.info.metadata = request.metadata();
+  m.info = ReferenceInfoOf(request);
   m.descriptor = TakeDescriptor(request);
   const ReferenceId id = writer_.Apply(std::move(m)).id;
   ++enrolments_;
@@ -89,12 +86,7 @@ std::vector<vpr::msg::Answer> RequestHandler::HandleEnrolments(std::vector<Recei
       answers[i] = HandleDescriptor(r, requests[i].received);  // refused, with the reason
       continue;
     }
-    ReferenceInfo info;
-    info.source = r.source();
-    info.frame = r.frame();
-    info.stamp_ns = StampNs(r);
-    info.metadata = r.metadata();
-    infos.push_back(std::move(info));
+    infos.push_back(ReferenceInfoOf(r));
     descriptors.push_back(TakeDescriptor(r));
     accepted.push_back(i);
   }

@@ -73,6 +73,15 @@ VladDescriptor TakeDescriptor(vpr::msg::Descriptor& msg) {
   return d;
 }
 
+ReferenceInfo ReferenceInfoOf(const vpr::msg::Descriptor& msg) {
+  ReferenceInfo info;
+  info.source = msg.source();
+  info.frame = msg.frame();
+  info.stamp_ns = StampNs(msg);
+  info.metadata = msg.metadata();
+  return info;
+}
+
 int64_t StampNs(const vpr::msg::Descriptor& msg) {
   return static_cast<int64_t>(msg.stamp().sec()) * 1000000000 + static_cast<int64_t>(msg.stamp().nanosec());
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "Descriptor.h"
+#include "db/reference_database.h"
 #include "vlad/vlad_descriptor.h"
 
 namespace vpr::matcher {
@@ -37,6 +38,9 @@ RequestStatus ValidateDescriptor(const vpr::msg::Descriptor& msg, const Vocabula
 
 // The descriptor of a message ValidateDescriptor accepted; words and values are moved out of `msg`.
 VladDescriptor TakeDescriptor(vpr::msg::Descriptor& msg);
+
+// What a reference descriptor says of itself: source, frame, stamp, metadata (the id is the database's).
+ReferenceInfo ReferenceInfoOf(const vpr::msg::Descriptor& msg);
 
 // Capture time of the message in ns since the epoch (builtin_interfaces/Time: sec + nanosec).
 int64_t StampNs(const vpr::msg::Descriptor& msg);

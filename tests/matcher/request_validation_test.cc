@@ -148,6 +148,13 @@ TEST(RequestValidation, StampAndDescription) {
   m.stamp().nanosec(999999999);
   EXPECT_EQ(StampNs(m), -1);
   EXPECT_EQ(DescribeRequest(m), "source 'cam0' frame 12 from client 'host-1-abc' (sequence 9)");
+  m.metadata("{\"x\":1}");
+  const ReferenceInfo info = ReferenceInfoOf(m);
+  EXPECT_EQ(info.id, 0u);
+  EXPECT_EQ(info.source, "cam0");
+  EXPECT_EQ(info.frame, 12);
+  EXPECT_EQ(info.stamp_ns, -1);
+  EXPECT_EQ(info.metadata, "{\"x\":1}");
 }
 
 }  // namespace
