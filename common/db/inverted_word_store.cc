@@ -164,12 +164,6 @@ bool InvertedWordStore::GetInfo(ReferenceId id, ReferenceInfo* info) const {
   return true;
 }
 
-VladDescriptor InvertedWordStore::DescriptorOf(SlotIndex slot) const {
-  VladDescriptor d;
-  DescriptorOf(slot, &d);
-  return d;
-}
-
 void InvertedWordStore::DescriptorOf(SlotIndex slot, VladDescriptor* d) const {
   d->V = V();
   d->K = K();
@@ -186,7 +180,7 @@ bool InvertedWordStore::GetDescriptor(ReferenceId id, VladDescriptor* descriptor
   std::shared_lock<WriterPriorityMutex> lock(mutex_);
   const auto it = slot_of_id_.find(id);
   if (it == slot_of_id_.end()) return false;
-  *descriptor = DescriptorOf(it->second);
+  DescriptorOf(it->second, descriptor);
   return true;
 }
 

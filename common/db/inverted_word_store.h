@@ -66,7 +66,6 @@ class InvertedWordStore final : public ReferenceDatabase {
   void Insert(ReferenceInfo info, const VladDescriptor& descriptor);
   void MarkDead(SlotIndex slot);
   void CompactIfNeeded();
-  VladDescriptor DescriptorOf(SlotIndex slot) const;
   void DescriptorOf(SlotIndex slot, VladDescriptor* into) const;  // reusing `into`'s memory
   // Adds the query's dot product with every slot in [first, last) (dead ones too) to scores[slot].
   void ScoreSlots(const VladDescriptor& query, SlotIndex first, SlotIndex last, float* scores) const;

@@ -1,4 +1,5 @@
-// Top-k selection (common/db/top_k.h): order, ties to the lower id, k beyond the candidates, NaN.
+// Top-k selection (common/db/top_k.h): order, ties to the lower id, k beyond the candidates, NaN;
+// TopKCollector against SelectTopK, and its exact merge over disjoint parts (how a search splits).
 #include "db/top_k.h"
 
 #include <gtest/gtest.h>
@@ -61,6 +62,30 @@ TEST(TopK, SelectionMatchesFullSortOnManyCandidates) {
     if (m.score == 15.f) ids15.push_back(m.id);
   std::sort(ids15.begin(), ids15.end());
   for (size_t i = with16; i < top.size(); ++i) EXPECT_EQ(top[i].id, ids15[i - with16]) << i;
+}
+
+TEST(TopK, CollectorsOfDisjointPartsMergeToTheSelectedTopK) {
+  std::vector<Match> candidates;
+  for (ReferenceId i = 0; i < 300; ++i) candidates.push_back({(i * 7919) % 300 + 1, static_cast<float>(i % 13)});
+  candidates.push_back({301, std::numeric_limits<float>::quiet_NaN()});
+  const std::vector<Match> whole = SelectTopK(candidates, 25);
+  for (size_t parts : {1u, 2u, 3u, 7u}) {
+    TopKCollector merged(25);
+    for (size_t p = 0; p < parts; ++p) {
+      TopKCollector part(25);
+      for (size_t i = candidates.size() * p / parts; i < candidates.size() * (p + 1) / parts; ++i)
+        part.Offer(candidates[i]);
+      for (const Match& m : part.Take()) merged.Offer(m);
+    }
+    EXPECT_EQ(IdsOf(merged.Take()), IdsOf(whole)) << parts << " parts";
+  }
+  TopKCollector none(0);
+  none.Offer({1, 1.f});
+  EXPECT_TRUE(none.Take().empty());
+  // NaN ranks last in the collector too.
+  TopKCollector all(400);
+  for (const Match& m : candidates) all.Offer(m);
+  EXPECT_EQ(all.Take().back().id, 301u);
 }
 
 }  // namespace
