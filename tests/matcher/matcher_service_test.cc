@@ -148,6 +148,15 @@ TEST_F(MatcherServiceTest, RemovesReferencesByIdAndBySourceOverDds) {
   EXPECT_NE(log.find("reference 12: no such reference; database size 7\n"), std::string::npos) << log;
   EXPECT_NE(log.find("source 'new-run': 7 references removed; database size 0\n"), std::string::npos) << log;
   EXPECT_EQ(c->Query(q, {}, kTimeout).database_size, 0u);
+
+  // Bad usage is refused before anything is sent.
+  ChildProcess bad_id(VPR_CLI_EXE, {"remove", "--domain", std::to_string(domain_), "--id", "12x"},
+                      dir_.File("vpr_remove_bad.log"));
+  EXPECT_EQ(bad_id.WaitExit(kTimeout), std::optional<int>(1)) << bad_id.Log();
+  EXPECT_NE(bad_id.Log().find("--id '12x' is not a reference id"), std::string::npos) << bad_id.Log();
+  ChildProcess nothing(VPR_CLI_EXE, {"remove", "--domain", std::to_string(domain_)}, dir_.File("vpr_remove_none.log"));
+  EXPECT_EQ(nothing.WaitExit(kTimeout), std::optional<int>(1)) << nothing.Log();
+  EXPECT_NE(nothing.Log().find("nothing to remove"), std::string::npos) << nothing.Log();
 }
 
 TEST_F(MatcherServiceTest, HalfPrecisionMatcherScoresTheRoundedValues) {
