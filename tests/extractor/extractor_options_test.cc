@@ -75,6 +75,14 @@ TEST(ExtractorOptions, CheckNamesTheWrongFlag) {
   o = Valid();
   o.dds.domain = 300;
   EXPECT_VPR_ERROR(o.Check(), "domain");
+  o = Valid();
+  o.exclude_recent_frames = -1;
+  EXPECT_VPR_ERROR(o.Check(), "--exclude-recent-frames must be >= 0");
+  o = Valid();
+  o.exclude_recent_seconds = -0.5;
+  EXPECT_VPR_ERROR(o.Check(), "--exclude-recent-seconds must be in [0, 9e9)");
+  o.exclude_recent_seconds = 2.5;
+  EXPECT_NO_THROW(o.Check());
 }
 
 TEST(ExtractorOptions, DuplicateSourceIdsAreRefused) {
