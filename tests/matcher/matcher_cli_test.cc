@@ -107,6 +107,25 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
       << out;
 }
 
+TEST_F(MatcherCliTest, LoopClosureFlagsAreCheckedBeforeConnecting) {
+  std::mt19937 rng(33);
+  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q.jpg"}, {RandomDescriptor(32, 8, 4, rng)}};
+  WriteDescriptorSet(dir_.File("q.vpd"), queries);
+  std::string out;
+  std::vector<std::string> base{"query", "--descriptors", dir_.File("q.vpd"), "--domain", std::to_string(domain_)};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  EXPECT_EQ(Vpr(with({"--exclude-recent-frames", "5"}), &out), 1) << out;
+  EXPECT_TRUE(Has(out, "need --source")) << out;
+  EXPECT_EQ(Vpr(with({"--source", "r", "--exclude-recent-frames", "-3"}), &out), 1) << out;
+  EXPECT_TRUE(Has(out, "--exclude-recent-frames must be >= 0, got -3")) << out;
+  EXPECT_EQ(Vpr(with({"--source", "r", "--exclude-recent-seconds", "-1"}), &out), 1) << out;
+  EXPECT_TRUE(Has(out, "--exclude-recent-seconds must be in [0, 9e9)")) << out;
+}
+
 TEST_F(MatcherCliTest, SaysWhenNoMatcherAnswers) {
   std::string out;
   const std::string domain = std::to_string(domain_);
