@@ -17,9 +17,10 @@
 
 namespace vpr {
 
-// Search: each query word u scores every row of block u (one pass, split over threads when the
-// work is large), the row scores are summed per reference in ascending word order, and the top k
-// eligible references are selected. Removal marks the slot dead (a tombstone: its rows are still
+// Search: the slots are split into one range per thread (one range when the work is small); each
+// thread adds, for every query word u in ascending order, the dot products of its range's rows of
+// block u to their slots' scores, then keeps the top k of its eligible slots; the ranges' top-k
+// lists are merged (details and measurements: docs/scoring.md, "Layout"). Removal marks the slot dead (a tombstone: its rows are still
 // scanned but never returned) and compacts all blocks once a quarter of the slots are dead, keeping
 // row order, so a compacted store holds exactly the layout of a fresh one built from the survivors.
 //
