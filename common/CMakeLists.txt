@@ -28,6 +28,7 @@ add_library(vpr_common
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
   regions/region_detector.cc
+  rerank/region_signature.cc
   util/flags.cc
   util/progress.cc
   vlad/kmeans.cc
