@@ -12,7 +12,8 @@ namespace vpr {
 namespace {
 
 constexpr char kMagic[8] = {'V', 'P', 'R', 'R', 'E', 'F', 'D', 'B'};
-constexpr uint32_t kVersion = 1;
+// Version 2: records in reference record layout 2 (frame_id, key, regions); version 1 is still read.
+constexpr uint32_t kVersion = 2;
 constexpr size_t kMaxVocabularyId = 4096;
 // magic, version, file size: readable before the checksum is, so a wrong file or version is named
 // as such instead of as corruption.
@@ -82,8 +83,8 @@ std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const s
             kPreambleBytes, ")");
   ByteReader preamble(bytes.data() + sizeof kMagic, kPreambleBytes - sizeof kMagic, what);
   const uint32_t version = preamble.U32();
-  VPR_CHECK(version == kVersion, what, ": format version ", version, " is not supported (this build reads version ",
-            kVersion, ")");
+  VPR_CHECK(version >= 1 && version <= kVersion, what, ": format version ", version,
+            " is not supported (this build reads versions 1 to ", kVersion, ")");
   const uint64_t declared = preamble.U64();
   VPR_CHECK(bytes.size() >= declared, what, ": truncated: ", bytes.size(), " bytes of the ", declared,
             " its header declares (interrupted copy?)");
@@ -114,7 +115,7 @@ std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const s
   for (uint64_t i = 0; i < count; ++i) {
     ReferenceInfo info;
     VladDescriptor d;
-    ReadReferenceRecord(r, options.V, options.K, what + ": ", &info, &d);
+    ReadReferenceRecord(r, version, options.V, options.K, what + ": ", &info, &d);
     try {
       database->Restore(info, d);
     } catch (const Error& e) {

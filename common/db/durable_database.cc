@@ -28,10 +28,7 @@ void CheckAddable(const ReferenceInfo& info, const VladDescriptor& d, const Refe
   } catch (const Error& e) {
     Fail("durable database: add: invalid descriptor: ", e.what());
   }
-  VPR_CHECK(info.source.size() <= kMaxSourceLength, "durable database: source name of ", info.source.size(),
-            " bytes exceeds the limit of ", kMaxSourceLength);
-  VPR_CHECK(info.metadata.size() <= kMaxMetadataLength, "durable database: metadata of ", info.metadata.size(),
-            " bytes exceeds the limit of ", kMaxMetadataLength);
+  CheckReferenceInfo(info, "durable database");
 }
 
 std::string ParentOf(const std::string& file) {
@@ -58,6 +55,13 @@ DurableDatabase::DurableDatabase(DurableDatabaseOptions options) : options_(std:
   options_.Check();
   if (!options_.log) options_.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   Recover();
+  // Records are only ever appended in the current layout: a journal of an older format version is
+  // folded into a new snapshot (and a fresh journal) before any change.
+  if (recovery_.journal_found && !recovery_.replay.stale && recovery_.replay.header.version < kJournalVersion) {
+    Log("journal '" + journal_path() + "' is format version " + std::to_string(recovery_.replay.header.version) +
+        ": converting it to version " + std::to_string(kJournalVersion) + " with a checkpoint");
+    Checkpoint();
+  }
   due_records_ = options_.checkpoint_every_records;
   due_bytes_ = options_.checkpoint_every_bytes;
   if (options_.background_checkpoints) checkpointer_ = std::thread(&DurableDatabase::CheckpointLoop, this);
@@ -198,6 +202,7 @@ ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor
     id = next_id_++;
     ReferenceInfo with_id = info;
     with_id.id = id;
+    with_id.key = EffectiveKey(info);  // journalled as stored, so a replay needs no rule
     Commit(EncodeJournalAdd(with_id, descriptor), [&] {
       database_->Restore(with_id, descriptor);
       return size_t{1};
@@ -229,6 +234,7 @@ std::vector<ReferenceId> DurableDatabase::AddAll(const std::vector<ReferenceInfo
     records.reserve(infos.size());
     for (size_t i = 0; i < infos.size(); ++i) {
       with_ids[i].id = first + i;
+      with_ids[i].key = EffectiveKey(infos[i]);
       ids.push_back(first + i);
       records.push_back(EncodeJournalAdd(with_ids[i], descriptors[i]));
     }

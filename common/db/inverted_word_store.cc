@@ -45,19 +45,14 @@ void InvertedWordStore::CheckDescriptor(const VladDescriptor& d, const char* wha
   }
 }
 
-void InvertedWordStore::CheckInfo(const ReferenceInfo& info) {
-  VPR_CHECK(info.source.size() <= kMaxSourceLength, "reference database: source name of ", info.source.size(),
-            " bytes exceeds the limit of ", kMaxSourceLength);
-  VPR_CHECK(info.metadata.size() <= kMaxMetadataLength, "reference database: metadata of ", info.metadata.size(),
-            " bytes exceeds the limit of ", kMaxMetadataLength);
-}
-
 void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
   VPR_CHECK(slots_.size() < kDeadSlot, "reference database: full (", slots_.size(), " slots)");
   // Everything that can throw (allocation) happens before the first change, so a failed insert
   // leaves the store as it was.
   const SourceIndex source = sources_.Intern(info.source);  // an unused name left behind is harmless
   const ReferenceId id = info.id;
+  if (info.key.empty()) info.key = DefaultReferenceKey(info.source, info.frame);
+  std::string key = info.key;
   Slot slot{std::move(info), d.words};
   for (WordId u : d.words) blocks_[u].ReserveOneMore();
   // Geometric growth: reserve(size + 1) would reallocate (and move every slot) on each insert.
@@ -68,6 +63,12 @@ void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
   make_room(slot_keys_);
   const auto index = static_cast<SlotIndex>(slots_.size());
   slot_of_id_.emplace(id, index);
+  try {
+    ids_of_key_.emplace(std::move(key), id);
+  } catch (...) {
+    slot_of_id_.erase(id);
+    throw;
+  }
   // No allocation from here on.
   for (size_t i = 0; i < d.words.size(); ++i) blocks_[d.words[i]].Append(index, &d.values[i * K()]);
   slots_.push_back(std::move(slot));
@@ -75,7 +76,7 @@ void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
 }
 
 ReferenceId InvertedWordStore::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {
-  CheckInfo(info);
+  CheckReferenceInfo(info, "reference database");
   CheckDescriptor(descriptor, "add");
   std::unique_lock<WriterPriorityMutex> lock(mutex_);
   VPR_CHECK(next_id_ < UINT64_MAX, "reference database: reference ids exhausted");
@@ -86,7 +87,7 @@ ReferenceId InvertedWordStore::Add(const ReferenceInfo& info, const VladDescript
 }
 
 void InvertedWordStore::Restore(const ReferenceInfo& info, const VladDescriptor& descriptor) {
-  CheckInfo(info);
+  CheckReferenceInfo(info, "reference database");
   CheckDescriptor(descriptor, "restore");
   VPR_CHECK(info.id != 0 && info.id != UINT64_MAX, "reference database: restore: invalid reference id ", info.id);
   std::unique_lock<WriterPriorityMutex> lock(mutex_);
@@ -102,7 +103,15 @@ void InvertedWordStore::RaiseNextId(ReferenceId id) {
 }
 
 void InvertedWordStore::MarkDead(SlotIndex slot) {
-  slot_of_id_.erase(slots_[slot].info.id);
+  const ReferenceInfo& info = slots_[slot].info;
+  auto [first, last] = ids_of_key_.equal_range(info.key);
+  for (auto it = first; it != last; ++it) {
+    if (it->second == info.id) {
+      ids_of_key_.erase(it);
+      break;
+    }
+  }
+  slot_of_id_.erase(info.id);
   slots_[slot] = Slot{};  // free its strings now; its rows go at the next compaction
   slot_keys_[slot].source = kDeadSource;
   ++dead_;
@@ -164,6 +173,15 @@ bool InvertedWordStore::GetInfo(ReferenceId id, ReferenceInfo* info) const {
   return true;
 }
 
+ReferenceId InvertedWordStore::FindKey(const std::string& key) const {
+  std::shared_lock<WriterPriorityMutex> lock(mutex_);
+  ReferenceId lowest = 0;
+  auto [first, last] = ids_of_key_.equal_range(key);
+  for (auto it = first; it != last; ++it)
+    if (lowest == 0 || it->second < lowest) lowest = it->second;
+  return lowest;
+}
+
 void InvertedWordStore::DescriptorOf(SlotIndex slot, VladDescriptor* d) const {
   d->V = V();
   d->K = K();
@@ -217,10 +235,14 @@ size_t InvertedWordStore::memory_bytes() const {
   for (const WordBlock& block : blocks_) bytes += block.memory_bytes();
   bytes += slots_.capacity() * sizeof(Slot) + slot_keys_.capacity() * sizeof(SlotKey);
   for (const Slot& slot : slots_)
-    bytes += slot.words.capacity() * sizeof(WordId) + HeapBytes(slot.info.source) + HeapBytes(slot.info.metadata);
-  // unordered_map: one node (key, value, next pointer, cached hash) per entry plus the bucket array.
+    bytes += slot.words.capacity() * sizeof(WordId) + HeapBytes(slot.info.source) + HeapBytes(slot.info.metadata) +
+             HeapBytes(slot.info.frame_id) + 2 * HeapBytes(slot.info.key) + slot.info.regions.boxes.capacity() +
+             slot.info.regions.codes.capacity();
+  // unordered maps: one node (key, value, next pointer, cached hash) per entry plus the bucket array.
   bytes += slot_of_id_.size() * (sizeof(ReferenceId) + sizeof(SlotIndex) + 2 * sizeof(void*)) +
            slot_of_id_.bucket_count() * sizeof(void*);
+  bytes += ids_of_key_.size() * (sizeof(std::string) + sizeof(ReferenceId) + 2 * sizeof(void*)) +
+           ids_of_key_.bucket_count() * sizeof(void*);
   return bytes;
 }
 

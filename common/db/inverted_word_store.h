@@ -42,6 +42,7 @@ class InvertedWordStore final : public ReferenceDatabase {
 
   size_t size() const override;
   bool GetInfo(ReferenceId id, ReferenceInfo* info) const override;
+  ReferenceId FindKey(const std::string& key) const override;
   bool GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const override;
   std::vector<ReferenceId> Ids() const override;
   ReferenceId next_id() const override;
@@ -62,7 +63,6 @@ class InvertedWordStore final : public ReferenceDatabase {
 
   // Throws naming `what` ("add", "query", ...) unless the descriptor fits this store.
   void CheckDescriptor(const VladDescriptor& descriptor, const char* what) const;
-  static void CheckInfo(const ReferenceInfo& info);
   // Stores a validated entry under its info.id (exclusive lock held): all-or-nothing.
   void Insert(ReferenceInfo info, const VladDescriptor& descriptor);
   void MarkDead(SlotIndex slot);
@@ -85,6 +85,7 @@ class InvertedWordStore final : public ReferenceDatabase {
   };
   std::vector<SlotKey> slot_keys_;
   std::unordered_map<ReferenceId, SlotIndex> slot_of_id_;  // live references only
+  std::unordered_multimap<std::string, ReferenceId> ids_of_key_;  // live references only
   SourceTable sources_;
   size_t dead_ = 0;
   ReferenceId next_id_ = 1;

@@ -64,9 +64,10 @@ size_t DecodeJournalHeader(const uint8_t* bytes, size_t size, const std::string&
   uint8_t magic[sizeof kMagic];
   r.Bytes(magic, sizeof magic);
   const uint32_t version = r.U32();
-  VPR_CHECK(version == kJournalVersion, what, ": journal format version ", version,
-            " is not supported (this build reads version ", kJournalVersion, ")");
+  VPR_CHECK(version >= 1 && version <= kJournalVersion, what, ": journal format version ", version,
+            " is not supported (this build reads versions 1 to ", kJournalVersion, ")");
   JournalHeader h;
+  h.version = version;
   h.vocabulary_id = r.String(kMaxVocabularyId);
   const uint32_t V = r.U32(), K = r.U32();
   h.base_next_id = r.U64();
@@ -91,10 +92,7 @@ void CheckJournalVocabulary(const JournalHeader& header, const std::string& what
             ", but the database has V=", V, " K=", K);
 }
 
-uint64_t MaxJournalPayloadBytes(int V, int K) {
-  const uint64_t v = static_cast<uint64_t>(V), k = static_cast<uint64_t>(K);
-  return 8 + (4 + kMaxSourceLength) + 8 + 8 + (4 + kMaxMetadataLength) + 4 + 4 * v + 4 * v * k;
-}
+uint64_t MaxJournalPayloadBytes(int V, int K) { return MaxReferenceRecordBytes(V, K); }
 
 uint32_t JournalRecordCrc(JournalRecordType type, const uint8_t* payload, uint32_t length) {
   uint8_t head[5];
@@ -127,8 +125,10 @@ std::vector<uint8_t> Seal(ByteWriter& w, JournalRecordType type) {
 }  // namespace
 
 std::vector<uint8_t> EncodeJournalAdd(const ReferenceInfo& info, const VladDescriptor& d) {
-  ByteWriter w = BeginRecord(JournalRecordType::kAdd, 48 + info.source.size() + info.metadata.size() +
-                                                          4 * d.words.size() + 4 * d.values.size());
+  ByteWriter w = BeginRecord(JournalRecordType::kAdd, 64 + info.source.size() + info.frame_id.size() +
+                                                          info.key.size() + info.metadata.size() +
+                                                          info.regions.bytes() + 4 * d.words.size() +
+                                                          4 * d.values.size());
   WriteReferenceRecord(w, info, d);  // laid out as in the snapshot
   return Seal(w, JournalRecordType::kAdd);
 }
@@ -157,7 +157,8 @@ std::vector<uint8_t> EncodeJournalRecord(const JournalRecord& record) {
   Fail("journal: cannot encode a record of unknown type ", static_cast<int>(record.type));
 }
 
-JournalRecord DecodeJournalPayload(uint8_t type, const uint8_t* payload, size_t length, int V, int K) {
+JournalRecord DecodeJournalPayload(uint8_t type, const uint8_t* payload, size_t length, int V, int K,
+                                   uint32_t version) {
   ByteReader r(payload, length, "record payload");
   JournalRecord record;
   switch (static_cast<JournalRecordType>(type)) {
@@ -165,12 +166,17 @@ JournalRecord DecodeJournalPayload(uint8_t type, const uint8_t* payload, size_t 
       record.type = JournalRecordType::kAdd;
       const ReferenceInfo& info = record.info;
       VladDescriptor& d = record.descriptor;
-      ReadReferenceRecord(r, V, K, "ADD: ", &record.info, &d);
+      ReadReferenceRecord(r, version, V, K, "ADD: ", &record.info, &d);
       VPR_CHECK(info.id != 0 && info.id != UINT64_MAX, "ADD with invalid reference id ", info.id);
       try {
         d.Validate();
       } catch (const Error& e) {
         Fail("ADD of reference ", info.id, ": invalid descriptor: ", e.what());
+      }
+      try {
+        info.regions.Validate();
+      } catch (const Error& e) {
+        Fail("ADD of reference ", info.id, ": invalid ", e.what());
       }
       break;
     }

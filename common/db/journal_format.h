@@ -12,7 +12,9 @@
 
 namespace vpr {
 
-constexpr uint32_t kJournalVersion = 1;
+// Version 2: ADD records in reference record layout 2 (frame_id, key, regions). Version 1 journals
+// are still read (layout 1); a database never appends to one (it is converted by a checkpoint at open).
+constexpr uint32_t kJournalVersion = 2;
 // crc u32, length u32, type u8: what precedes every payload.
 constexpr size_t kJournalFrameBytes = 9;
 
@@ -22,6 +24,7 @@ struct JournalHeader {
   int V = 0;
   int K = 0;
   ReferenceId base_next_id = 1;  // next id of the snapshot this journal continues (1: none)
+  uint32_t version = kJournalVersion;  // as read; always kJournalVersion when written
 };
 
 enum class JournalRecordType : uint8_t { kAdd = 1, kRemove = 2, kRemoveSource = 3 };
@@ -65,8 +68,10 @@ std::vector<uint8_t> EncodeJournalRemoveSource(const std::string& source);
 // CRC-32 the frame stores for a record of `type` with this payload (covers length, type, payload).
 uint32_t JournalRecordCrc(JournalRecordType type, const uint8_t* payload, uint32_t length);
 
-// Decodes a payload whose CRC already matched. Throws vpr::Error with the reason (unknown type,
-// wrong length, invalid descriptor or id) when it is not a record a writer could have produced.
-JournalRecord DecodeJournalPayload(uint8_t type, const uint8_t* payload, size_t length, int V, int K);
+// Decodes a payload whose CRC already matched, of a journal of format `version`. Throws vpr::Error
+// with the reason (unknown type, wrong length, invalid descriptor, regions or id) when it is not a
+// record a writer could have produced.
+JournalRecord DecodeJournalPayload(uint8_t type, const uint8_t* payload, size_t length, int V, int K,
+                                   uint32_t version = kJournalVersion);
 
 }  // namespace vpr

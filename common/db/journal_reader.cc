@@ -117,7 +117,7 @@ bool JournalReader::Next(JournalRecord* record) {
     return Damaged(last, "CRC mismatch (stored " + Hex(stored_crc) + ", computed " + Hex(crc) + ")");
   }
   try {
-    *record = DecodeJournalPayload(type, payload_.data(), length, header_.V, header_.K);
+    *record = DecodeJournalPayload(type, payload_.data(), length, header_.V, header_.K, header_.version);
   } catch (const Error& e) {
     return Damaged(false, std::string("undecodable record: ") + e.what());
   }

@@ -19,6 +19,29 @@ int64_t SubtractClamped(int64_t a, int64_t b) {
 
 }  // namespace
 
+std::string DefaultReferenceKey(const std::string& source, int64_t frame) {
+  return source + '\n' + std::to_string(frame);
+}
+
+std::string EffectiveKey(const ReferenceInfo& info) {
+  return info.key.empty() ? DefaultReferenceKey(info.source, info.frame) : info.key;
+}
+
+void CheckReferenceInfo(const ReferenceInfo& info, const std::string& who) {
+  auto check_length = [&](const std::string& value, size_t limit, const char* what) {
+    VPR_CHECK(value.size() <= limit, who, ": ", what, " of ", value.size(), " bytes exceeds the limit of ", limit);
+  };
+  check_length(info.source, kMaxSourceLength, "source name");
+  check_length(info.frame_id, kMaxFrameIdLength, "frame_id");
+  check_length(info.key, kMaxKeyLength, "idempotency key");
+  check_length(info.metadata, kMaxMetadataLength, "metadata");
+  try {
+    info.regions.Validate();
+  } catch (const Error& e) {
+    Fail(who, ": ", e.what());
+  }
+}
+
 bool RecentExclusion::Excludes(int64_t reference_frame, int64_t reference_stamp_ns) const {
   if (last_frames > 0 && reference_frame > SubtractClamped(frame, last_frames)) return true;
   return age_ns > 0 && reference_stamp_ns > SubtractClamped(stamp_ns, age_ns);

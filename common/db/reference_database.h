@@ -8,14 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "rerank/region_signature.h"
 #include "vlad/vlad_descriptor.h"
 
 namespace vpr {
 
 using ReferenceId = uint64_t;
 
-// Longest source and metadata a database accepts (so every snapshot it writes can be read back).
+// Longest strings a database accepts (so every snapshot it writes can be read back).
 constexpr size_t kMaxSourceLength = 4096;
+constexpr size_t kMaxFrameIdLength = 4096;
+constexpr size_t kMaxKeyLength = kMaxSourceLength + 32;  // room for the default key of the longest source
 constexpr size_t kMaxMetadataLength = 1 << 20;
 
 // What is known of a reference besides its descriptor.
@@ -24,8 +27,21 @@ struct ReferenceInfo {
   std::string source;     // robot / camera that enrolled it
   int64_t frame = 0;      // frame sequence within the source
   int64_t stamp_ns = 0;   // capture time, ns since the epoch
+  std::string frame_id;   // the image's ROS frame_id (camera frame), or its file name for folders
+  // Idempotency key: an enrolment whose key is already stored is a repeat (a retry), not a new place.
+  // Empty on Add = DefaultReferenceKey(source, frame); the database stores the effective key.
+  std::string key;
   std::string metadata;   // free form, carried through (e.g. a pose)
+  RegionSignature regions;  // for spatial re-ranking; empty when the sender kept none
 };
+
+// "source\nframe" (decimal frame): the key of an enrolment that names none.
+std::string DefaultReferenceKey(const std::string& source, int64_t frame);
+// info.key, or the default key when it is empty.
+std::string EffectiveKey(const ReferenceInfo& info);
+// Throws vpr::Error starting with `who` ("reference database", "durable database") when a string is
+// over its limit or the region signature is malformed.
+void CheckReferenceInfo(const ReferenceInfo& info, const std::string& who);
 
 struct Match {
   ReferenceId id = 0;
@@ -67,9 +83,10 @@ class ReferenceDatabase {
   virtual int V() const = 0;
   virtual int K() const = 0;
 
-  // Validates the descriptor (shape, sorted in-range words, finite values) and throws vpr::Error
-  // naming the problem, leaving the database unchanged; otherwise stores it and returns its new id
-  // (info.id is ignored).
+  // Validates the descriptor (shape, sorted in-range words, finite values) and the info
+  // (CheckReferenceInfo) and throws vpr::Error naming the problem, leaving the database unchanged;
+  // otherwise stores it and returns its new id (info.id is ignored; an empty info.key is stored as
+  // the default key). Duplicate keys are allowed here: refusing repeats is the caller's decision.
   virtual ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) = 0;
   // Top-k by score; throws (database unchanged) on a descriptor of another shape or invalid content.
   virtual std::vector<Match> Search(const VladDescriptor& query, const SearchParams& params) const = 0;
@@ -79,8 +96,11 @@ class ReferenceDatabase {
   virtual size_t RemoveSource(const std::string& source) = 0;
 
   virtual size_t size() const = 0;
-  // Info of a reference; false when absent.
+  // Info of a reference (its region signature included); false when absent.
   virtual bool GetInfo(ReferenceId id, ReferenceInfo* info) const = 0;
+  // The live reference stored under idempotency key `key` (the lowest id when duplicates were
+  // allowed); 0 when none.
+  virtual ReferenceId FindKey(const std::string& key) const = 0;
   // Descriptor of a reference (for snapshots and tests); false when absent.
   virtual bool GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const = 0;
   // All ids in ascending order.

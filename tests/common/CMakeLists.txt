@@ -36,6 +36,7 @@ vpr_add_gtest(common_writer_priority_mutex_test db/writer_priority_mutex_test.cc
 vpr_add_gtest(common_journal_test db/journal_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_journal_reader_test db/journal_reader_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_durable_database_test db/durable_database_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_reference_key_test db/reference_key_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_durable_database_checkpoint_test db/durable_database_checkpoint_test.cc LIBS ZLIB::ZLIB)
 # Enrols until killed, printing each durable id (and, with --count, the durable rate): the kill -9 test's subject.
 add_executable(vpr_journal_crash_helper db/journal_crash_helper.cc)

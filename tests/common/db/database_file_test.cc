@@ -36,6 +36,9 @@ std::unique_ptr<ReferenceDatabase> Sample(std::mt19937& rng, int n = 25) {
     info.frame = -3 + i;
     info.stamp_ns = 1700000000000000000 + i;
     info.metadata = i % 5 ? std::string("x\0y", 3) + std::to_string(i) : "";
+    info.frame_id = i % 3 ? "frame-" + std::to_string(i) : "";
+    if (i % 7 == 1) info.key = "custom-" + std::to_string(i);
+    if (i % 2) info.regions = testing::RandomRegions(rng, 1 + i % 9, i % 4);
     db->Add(info, RandomDescriptor(rng, kV, kK, i % 4 == 0 ? 0 : 1 + i % kV));
   }
   return db;
@@ -51,10 +54,12 @@ struct Bytes : testing::HandBytes {
   }
 };
 
-Bytes Header(const std::string& vocabulary, uint32_t V, uint32_t K, uint64_t next_id, uint64_t count) {
+// Version 1 unless told: the hostile-file cases below are version-1 files, which are still read.
+Bytes Header(const std::string& vocabulary, uint32_t V, uint32_t K, uint64_t next_id, uint64_t count,
+             uint32_t version = 1) {
   Bytes h;
   for (char c : std::string("VPRREFDB")) h.b.push_back(static_cast<uint8_t>(c));
-  h.U32(1);
+  h.U32(version);
   h.U64(0);  // size, sealed later
   h.Str(vocabulary);
   h.U32(V);
@@ -84,6 +89,9 @@ void ExpectSameDatabase(const ReferenceDatabase& a, const ReferenceDatabase& b, 
     EXPECT_EQ(x.frame, y.frame);
     EXPECT_EQ(x.stamp_ns, y.stamp_ns);
     EXPECT_EQ(x.metadata, y.metadata);
+    EXPECT_EQ(x.frame_id, y.frame_id);
+    EXPECT_EQ(x.key, y.key);
+    EXPECT_TRUE(x.regions == y.regions) << id;
     EXPECT_EQ(dx.words, dy.words) << id;
     EXPECT_EQ(dx.values, dy.values) << id;
   }
@@ -128,18 +136,23 @@ TEST(DatabaseFile, EmptyDatabaseRoundTrips) {
   EXPECT_EQ(back->next_id(), 77u);
 }
 
-TEST(DatabaseFile, ReadsAFileBuiltFromTheFormatDescription) {
+TEST(DatabaseFile, ReadsAVersion2FileBuiltFromTheFormatDescription) {
   TempDir dir;
-  Bytes f = Header("hand", 3, 2, 10, 2);
+  Bytes f = Header("hand", 3, 2, 10, 2, 2);
   f.U64(4);  // id
   f.Str("cam");
   f.U64(static_cast<uint64_t>(-2));  // frame
   f.U64(123);                        // stamp_ns
+  f.Str("cam_optical");              // frame_id
+  f.Str("trip-7");                   // key
   f.Str("meta");
+  f.U32(2), f.U32(3);                // 2 regions, 3 code bytes each
+  for (uint8_t v : {0, 5, 1, 13, 2, 3, 0, 1}) f.U8(v);        // boxes r0 r1 c0 c1
+  for (uint8_t v : {9, 8, 7, 255, 0, 128}) f.U8(v);           // codes
   f.U32(2);  // words 0 and 2
   f.U32(0), f.U32(2);
   for (float v : {1.f, 2.f, 3.f, 4.f}) f.F32(v);
-  f.U64(9), f.Str(""), f.U64(0), f.U64(0), f.Str(""), f.U32(0);  // an empty descriptor
+  f.U64(9), f.Str(""), f.U64(0), f.U64(0), f.Str(""), f.Str("\n0"), f.Str(""), f.U32(0), f.U32(0), f.U32(0);
   f.Seal();
   auto db = ReadDatabase(Save(dir, f.b), "hand", 1);
   // And the writer produces exactly these bytes (header patched at the end, CRC combined from the
@@ -155,7 +168,15 @@ TEST(DatabaseFile, ReadsAFileBuiltFromTheFormatDescription) {
   EXPECT_EQ(info.source, "cam");
   EXPECT_EQ(info.frame, -2);
   EXPECT_EQ(info.stamp_ns, 123);
+  EXPECT_EQ(info.frame_id, "cam_optical");
+  EXPECT_EQ(info.key, "trip-7");
   EXPECT_EQ(info.metadata, "meta");
+  EXPECT_EQ(info.regions.count, 2);
+  EXPECT_EQ(info.regions.code_bytes, 3);
+  EXPECT_EQ(info.regions.boxes, (std::vector<uint8_t>{0, 5, 1, 13, 2, 3, 0, 1}));
+  EXPECT_EQ(info.regions.codes, (std::vector<uint8_t>{9, 8, 7, 255, 0, 128}));
+  EXPECT_EQ(db->FindKey("trip-7"), 4u);
+  EXPECT_EQ(db->FindKey("\n0"), 9u);
   VladDescriptor query;
   query.V = 3, query.K = 2, query.words = {2}, query.values = {1, 1};
   const std::vector<Match> top = db->Search(query, TopK(2));  // reference 4: 3 + 4
@@ -164,6 +185,37 @@ TEST(DatabaseFile, ReadsAFileBuiltFromTheFormatDescription) {
   EXPECT_EQ(top[0].score, 7.f);
   EXPECT_EQ(top[1].id, 9u);
   EXPECT_EQ(top[1].score, 0.f);
+}
+
+// A file of the previous release: its references come back with the default key, no frame_id and no
+// regions, and a rewrite makes a version 2 file of the same references.
+TEST(DatabaseFile, ReadsAVersion1FileWithDefaultKeysAndNoRegions) {
+  TempDir dir;
+  Bytes f = Header("hand", 3, 2, 10, 2);
+  f.U64(4), f.Str("cam"), f.U64(static_cast<uint64_t>(-2)), f.U64(123), f.Str("meta");
+  f.U32(2), f.U32(0), f.U32(2);
+  for (float v : {1.f, 2.f, 3.f, 4.f}) f.F32(v);
+  f.U64(9), f.Str(""), f.U64(0), f.U64(0), f.Str(""), f.U32(0);
+  f.Seal();
+  auto db = ReadDatabase(Save(dir, f.b), "hand", 1);
+  ReferenceInfo info;
+  ASSERT_TRUE(db->GetInfo(4, &info));
+  EXPECT_EQ(info.source, "cam");
+  EXPECT_EQ(info.frame, -2);
+  EXPECT_EQ(info.metadata, "meta");
+  EXPECT_EQ(info.frame_id, "");
+  EXPECT_EQ(info.key, "cam\n-2");
+  EXPECT_TRUE(info.regions.empty());
+  EXPECT_EQ(db->FindKey("cam\n-2"), 4u);
+  WriteDatabase(dir.File("v2.snap"), *db);
+  const std::vector<uint8_t> v2 = ReadFileBytes(dir.File("v2.snap"));
+  EXPECT_EQ(v2[8], 2);  // version field
+  auto again = ReadDatabase(dir.File("v2.snap"), "hand", 1);
+  std::mt19937 rng(5);
+  ReferenceInfo back;
+  ASSERT_TRUE(again->GetInfo(4, &back));
+  EXPECT_EQ(back.key, "cam\n-2");
+  EXPECT_EQ(again->Ids(), db->Ids());
 }
 
 TEST(DatabaseFile, AnotherVocabularyIsRefusedNamingBoth) {
@@ -181,10 +233,9 @@ TEST(DatabaseFile, MissingEmptyForeignAndFutureFilesAreNamed) {
   set.vocabulary_id = "v", set.normalization = "global", set.V = 2, set.K = 2;
   WriteDescriptorSet(dir.File("d.desc"), set);
   EXPECT_VPR_ERROR(ReadDatabase(dir.File("d.desc"), "", 1), "d.desc", "bad magic");
-  Bytes future = Header("v", 3, 2, 1, 0);
-  future.b[8] = 2;  // version 2
+  Bytes future = Header("v", 3, 2, 1, 0, 3);
   future.Seal();
-  EXPECT_VPR_ERROR(ReadDatabase(Save(dir, future.b), "", 1), "format version 2 is not supported");
+  EXPECT_VPR_ERROR(ReadDatabase(Save(dir, future.b), "", 1), "format version 3 is not supported");
 }
 
 // Bigger than the writer's 4 MiB buffer: records flushed in several pieces, CRC combined across them.

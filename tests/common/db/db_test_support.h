@@ -50,6 +50,22 @@ inline double DenseDot(const VladDescriptor& a, const VladDescriptor& b, double*
   return dot;
 }
 
+// A valid region signature of `count` regions with `code_bytes`-byte random codes and random
+// non-empty boxes within a 13 x 13 map.
+inline RegionSignature RandomRegions(std::mt19937& rng, int count, int code_bytes) {
+  RegionSignature s;
+  s.count = count;
+  s.code_bytes = code_bytes;
+  std::uniform_int_distribution<int> cell(0, 12), byte(0, 255);
+  for (int i = 0; i < count; ++i) {
+    const int r0 = cell(rng), c0 = cell(rng);
+    const int r1 = r0 + 1 + cell(rng) % (13 - r0), c1 = c0 + 1 + cell(rng) % (13 - c0);
+    for (int v : {r0, r1, c0, c1}) s.boxes.push_back(static_cast<uint8_t>(v));
+  }
+  for (int i = 0; i < count * code_bytes; ++i) s.codes.push_back(static_cast<uint8_t>(byte(rng)));
+  return s;
+}
+
 inline SearchParams TopK(int k) {
   SearchParams params;
   params.k = k;

@@ -186,12 +186,16 @@ TEST(JournalReplay, ValidChecksumButInvalidContentIsCut) {
   TempDir dir;
   std::vector<size_t> ends;
   std::vector<uint8_t> j = Journal(2, &ends);
-  HandBytes payload;  // ADD id 3, words {5, 2}: unsorted
+  HandBytes payload;  // ADD id 3 (layout 2: no frame_id, key "k", no metadata, no regions), words {5, 2}: unsorted
   payload.U64(3);
   payload.Str("s");
   payload.U64(0);
   payload.U64(0);
   payload.Str("");
+  payload.Str("k");
+  payload.Str("");
+  payload.U32(0);
+  payload.U32(0);
   payload.U32(2);
   payload.U32(5);
   payload.U32(2);

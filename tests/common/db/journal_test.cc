@@ -68,9 +68,12 @@ TEST(JournalFormat, HeaderDecodesAndRefusesDamage) {
   std::vector<uint8_t> bad = h;
   bad[0] = 'X';
   EXPECT_VPR_ERROR(DecodeJournalHeader(bad.data(), bad.size(), "j", &got), "bad magic");
-  bad = h;
-  bad[8] = 2;
-  EXPECT_VPR_ERROR(DecodeJournalHeader(bad.data(), bad.size(), "j", &got), "version 2");
+  EXPECT_EQ(got.version, 2u);
+  const std::vector<uint8_t> old = HandHeader("vocab-x", 128, 384, 9, 1);
+  EXPECT_EQ(DecodeJournalHeader(old.data(), old.size(), "j", &got), old.size());
+  EXPECT_EQ(got.version, 1u);
+  const std::vector<uint8_t> future = HandHeader("vocab-x", 128, 384, 9, 3);
+  EXPECT_VPR_ERROR(DecodeJournalHeader(future.data(), future.size(), "j", &got), "version 3", "versions 1 to 2");
   bad = h;
   bad[17] ^= 1;  // inside the vocabulary id (bytes 16..22)
   EXPECT_VPR_ERROR(DecodeJournalHeader(bad.data(), bad.size(), "j", &got), "checksum mismatch");
@@ -79,11 +82,20 @@ TEST(JournalFormat, HeaderDecodesAndRefusesDamage) {
 }
 
 TEST(JournalFormat, LargestPayloadIsTheBiggestPossibleAdd) {
-  // 8 id + (4 + 4096) source + 8 frame + 8 stamp + (4 + 2^20) metadata + 4 nwords + 4V + 4VK.
-  EXPECT_EQ(MaxJournalPayloadBytes(2, 3), 8u + 4100 + 16 + 4 + 1048576 + 4 + 8 + 24);
+  // 8 id + (4 + 4096) source + 8 frame + 8 stamp + (4 + 4096) frame_id + (4 + 4128) key
+  // + (4 + 2^20) metadata + 8 region count and code size + 1024 x (4 + 256) regions
+  // + 4 nwords + 4V + 4VK.
+  EXPECT_EQ(MaxJournalPayloadBytes(2, 3),
+            8u + 4100 + 16 + 4100 + 4132 + 4 + 1048576 + 8 + 1024 * 260 + 4 + 8 + 24);
   ReferenceInfo info = InfoWithId(1, 3);
   info.source.assign(kMaxSourceLength, 's');
+  info.frame_id.assign(kMaxFrameIdLength, 'f');
+  info.key.assign(kMaxKeyLength, 'k');
   info.metadata.assign(kMaxMetadataLength, 'm');
+  info.regions.count = kMaxSignatureRegions;
+  info.regions.code_bytes = kMaxRegionCodeBytes;
+  info.regions.boxes.assign(4 * kMaxSignatureRegions, 1);
+  info.regions.codes.assign(size_t{kMaxSignatureRegions} * kMaxRegionCodeBytes, 7);
   VladDescriptor d;
   d.V = 2;
   d.K = 3;
@@ -113,6 +125,35 @@ TEST(JournalFormat, PayloadDecodingRefusesWhatNoWriterProduces) {
   HandBytes short_remove;
   short_remove.U32(1);
   EXPECT_VPR_ERROR(DecodeJournalPayload(2, short_remove.b.data(), 4, kV, kK), "truncated");
+  // Regions that no writer produces: an empty box, and more regions than the limit.
+  ReferenceInfo boxed = InfoWithId(3, 5);
+  boxed.regions.count = 1, boxed.regions.code_bytes = 0, boxed.regions.boxes = {4, 4, 0, 1}, boxed.regions.codes = {};
+  const VladDescriptor valid = SeededDescriptor(2, kV, kK, 2);
+  p = HandAddPayload(boxed, valid);
+  EXPECT_VPR_ERROR(DecodeJournalPayload(1, p.data(), p.size(), kV, kK), "reference 5", "empty box");
+  boxed.regions.count = kMaxSignatureRegions + 1;
+  boxed.regions.boxes.assign(4 * (kMaxSignatureRegions + 1), 1);
+  p = HandAddPayload(boxed, valid);
+  EXPECT_VPR_ERROR(DecodeJournalPayload(1, p.data(), p.size(), kV, kK), "claims 1025 regions");
+}
+
+// A version 1 journal's ADD (no frame_id, key or regions) decodes with the default key.
+TEST(JournalFormat, Version1PayloadsDecodeWithTheDefaultKey) {
+  ReferenceInfo info = InfoWithId(4, 8);
+  info.frame_id.clear();
+  info.key.clear();
+  info.regions = RegionSignature{};
+  const VladDescriptor d = SeededDescriptor(4, kV, kK, 2);
+  const std::vector<uint8_t> p = HandAddPayload(info, d, 1);
+  const JournalRecord back = DecodeJournalPayload(1, p.data(), p.size(), kV, kK, 1);
+  EXPECT_EQ(back.info.id, 8u);
+  EXPECT_EQ(back.info.source, info.source);
+  EXPECT_EQ(back.info.metadata, info.metadata);
+  EXPECT_EQ(back.info.key, info.source + "\n" + std::to_string(info.frame));
+  EXPECT_TRUE(back.info.regions.empty());
+  EXPECT_EQ(back.descriptor.values, d.values);
+  // The same bytes read as version 2 do not parse as a record a writer could have produced.
+  EXPECT_THROW(DecodeJournalPayload(1, p.data(), p.size(), kV, kK, 2), Error);
 }
 
 TEST(JournalWriter, AppendsAreReadBackInOrderWithTheirBytes) {

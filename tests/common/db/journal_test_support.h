@@ -41,11 +41,12 @@ struct HandBytes {
 
 inline uint32_t ZlibCrc(const uint8_t* p, size_t n) { return static_cast<uint32_t>(crc32(0, p, static_cast<uInt>(n))); }
 
-// Journal header as docs/formats.md lays it out.
-inline std::vector<uint8_t> HandHeader(const std::string& vocabulary, uint32_t V, uint32_t K, uint64_t base) {
+// Journal header as docs/formats.md lays it out (format version 2 unless told).
+inline std::vector<uint8_t> HandHeader(const std::string& vocabulary, uint32_t V, uint32_t K, uint64_t base,
+                                       uint32_t version = 2) {
   HandBytes h;
   for (char c : std::string("VPRJOURN")) h.U8(static_cast<uint8_t>(c));
-  h.U32(1);
+  h.U32(version);
   h.Str(vocabulary);
   h.U32(V);
   h.U32(K);
@@ -66,13 +67,25 @@ inline std::vector<uint8_t> HandRecord(uint8_t type, const std::vector<uint8_t>&
   return r.b;
 }
 
-inline std::vector<uint8_t> HandAddPayload(const ReferenceInfo& info, const VladDescriptor& d) {
+// An ADD payload in reference record layout 2 (journal version 2), or 1 (version 1: no frame_id,
+// key or regions).
+inline std::vector<uint8_t> HandAddPayload(const ReferenceInfo& info, const VladDescriptor& d, int layout = 2) {
   HandBytes p;
   p.U64(info.id);
   p.Str(info.source);
   p.U64(static_cast<uint64_t>(info.frame));
   p.U64(static_cast<uint64_t>(info.stamp_ns));
+  if (layout >= 2) {
+    p.Str(info.frame_id);
+    p.Str(info.key);
+  }
   p.Str(info.metadata);
+  if (layout >= 2) {
+    p.U32(static_cast<uint32_t>(info.regions.count));
+    p.U32(static_cast<uint32_t>(info.regions.code_bytes));
+    for (uint8_t v : info.regions.boxes) p.U8(v);
+    for (uint8_t v : info.regions.codes) p.U8(v);
+  }
   p.U32(static_cast<uint32_t>(d.words.size()));
   for (WordId u : d.words) p.U32(static_cast<uint32_t>(u));
   for (float v : d.values) p.F32(v);
@@ -96,8 +109,10 @@ inline ::testing::AssertionResult SameReference(const ReferenceDatabase& db, Ref
   VladDescriptor got_d;
   if (!db.GetInfo(id, &got) || !db.GetDescriptor(id, &got_d))
     return ::testing::AssertionFailure() << "reference " << id << " is missing";
+  const std::string key = info.key.empty() ? info.source + "\n" + std::to_string(info.frame) : info.key;
   if (got.id != id || got.source != info.source || got.frame != info.frame || got.stamp_ns != info.stamp_ns ||
-      got.metadata != info.metadata)
+      got.metadata != info.metadata || got.frame_id != info.frame_id || got.key != key ||
+      !(got.regions == info.regions))
     return ::testing::AssertionFailure() << "reference " << id << ": info differs (source '" << got.source
                                          << "', frame " << got.frame << ")";
   if (got_d.V != d.V || got_d.K != d.K || got_d.words != d.words || got_d.values.size() != d.values.size() ||

@@ -19,6 +19,12 @@ inline ReferenceInfo SeededInfo(uint64_t seed) {
   info.frame = static_cast<int64_t>(seed) - 5;
   info.stamp_ns = 1700000000000000000 + static_cast<int64_t>(seed) * 1000;
   info.metadata = seed % 4 ? "pose " + std::to_string(seed) + std::string("\0x", 2) : "";
+  info.frame_id = seed % 3 ? "camera_" + std::to_string(seed % 2) : "";
+  if (seed % 5 == 2) info.key = "trip-" + std::to_string(seed);
+  if (seed % 2) {
+    std::mt19937 rng(static_cast<uint32_t>(seed * 40503u + 3));
+    info.regions = RandomRegions(rng, 1 + static_cast<int>(seed % 7), static_cast<int>(seed % 5));
+  }
   return info;
 }
 
