@@ -9,8 +9,7 @@
 #include <filesystem>
 #include <mutex>
 
-#include "Descriptor.h"
-#include "DescriptorPubSubTypes.h"
+#include "dds/wire_types.h"
 #include "bench_setup.h"
 #include "bench_stats.h"
 #include "dds/participant.h"
@@ -39,14 +38,13 @@ const char* kHelp =
     "  --words V           vocabulary size when training (default 128)\n"
     "  --domain D          DDS domain (default: from the process id)\n";
 
-// Counts the descriptors arriving on rt/vpr/descriptors, noting when the first and last came.
+// Counts the descriptors arriving on rt/vpr/enrolments, noting when the first and last came.
 class ArrivalCounter : public fdds::DataReaderListener {
  public:
   using Clock = std::chrono::steady_clock;
   explicit ArrivalCounter(int domain) : participant_(dds::DdsOptions{domain, "", "loopback"}, "bench-sink") {
-    fdds::Topic* t =
-        participant_.GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()));
-    reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(), this);
+    fdds::Topic* t = participant_.GetTopic(dds::Topics().enrolments, dds::ReaderType<vpr_msgs::msg::Descriptor>());
+    reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(dds::kEnrolmentReaderSamples), this);
   }
   ~ArrivalCounter() override { reader_->set_listener(nullptr); }
   void Reset() {
@@ -54,7 +52,7 @@ class ArrivalCounter : public fdds::DataReaderListener {
     count_ = 0;
   }
   void on_data_available(fdds::DataReader* reader) override {
-    vpr::msg::Descriptor d;
+    vpr_msgs::msg::Descriptor d;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&d, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;

@@ -5,6 +5,7 @@ add_library(vpr_extractor STATIC
   dds_image_source.cc
   descriptor_publisher.cc
   extraction_pipeline.cc
+  extractor_status_wire.cc
   extractor_options.cc
   extractor_service.cc
   frame.cc

@@ -1,57 +1,87 @@
 #include "extractor/answer_table.h"
 
 #include <algorithm>
-#include <cstdio>
 
-#include "io/byte_io.h"
+#include "dds/wire_time.h"
 #include "query_answer.h"
 
 namespace vpr::extractor {
 
-AnswerRow ToAnswerRow(const FrameInfo& query, const vpr::msg::Answer& answer) {
-  AnswerRow row;
-  row.query = query;
-  row.answered = true;
-  if (answer.kind() == vpr::msg::ANSWER_ERROR) {
-    row.error = answer.error().empty() ? "matcher error" : answer.error();
-  } else if (answer.kind() == vpr::msg::ANSWER_MATCHES) {
-    row.known_place = answer.known_place();
-    if (!answer.matches().empty()) {
-      const vpr::msg::Match& best = answer.matches().front();
-      row.has_match = true;
-      row.reference_id = best.reference_id();
-      row.reference_source = best.source();
-      row.reference_frame = best.frame();
-      row.score = best.score();
-    }
-  } else {
-    row.error = "unexpected answer kind " + vpr::client::AnswerKindName(answer.kind());
+namespace {
+
+// A query not (yet) answered: its identity as sent.
+AnswerRecord Unanswered(const FrameInfo& query, const std::string& error) {
+  AnswerRecord r;
+  r.source = query.source;
+  r.frame = query.frame;
+  r.stamp_ns = query.stamp_ns;
+  r.frame_id = query.frame_id;
+  r.error = error;
+  return r;
+}
+
+}  // namespace
+
+AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer& answer) {
+  if (answer.kind() == vpr_msgs::msg::ANSWER_ERROR)
+    return Unanswered(query, answer.error().empty() ? "matcher error" : answer.error());
+  if (answer.kind() != vpr_msgs::msg::ANSWER_MATCHES)
+    return Unanswered(query, "unexpected answer kind " + vpr::client::AnswerKindName(answer.kind()));
+  // The query's identity as this extractor sent it (the answer echoes the same).
+  AnswerRecord r = Unanswered(query, "");
+  r.answered = true;
+  for (const vpr_msgs::msg::Match& m : answer.matches()) {
+    AnswerMatchRecord match;
+    match.reference_id = m.reference_id();
+    match.source = m.source();
+    match.frame = m.frame();
+    match.stamp_ns = dds::Nanoseconds(m.header().stamp());
+    match.frame_id = m.header().frame_id();
+    match.score = m.score();
+    r.matches.push_back(std::move(match));
   }
-  return row;
+  r.known_place = answer.known_place();
+  r.decided_on = answer.decided_on();
+  r.decision_value = answer.decision_value();
+  r.margin = answer.margin();
+  r.sequence_valid = answer.sequence_valid();
+  r.sequence_reference_id = answer.sequence_reference_id();
+  r.sequence_reference_source = answer.sequence_reference_source();
+  r.sequence_reference_frame = answer.sequence_reference_frame();
+  r.sequence_score = answer.sequence_score();
+  r.sequence_margin = answer.sequence_margin();
+  r.sequence_length = answer.sequence_length();
+  return r;
 }
 
 void AnswerTable::Record(uint64_t sequence_number, const FrameInfo& query) {
   std::lock_guard<std::mutex> lock(mutex_);
-  rows_[sequence_number].query = query;
+  rows_[sequence_number] = Unanswered(query, "no answer");
 }
 
 size_t AnswerTable::Collect(vpr::client::MatcherClient& client, std::chrono::steady_clock::time_point deadline) {
   std::map<uint64_t, FrameInfo> pending;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [seq, row] : rows_)
-      if (!row.answered) pending[seq] = row.query;
+    for (const auto& [seq, row] : rows_) {
+      if (row.answered) continue;
+      FrameInfo q;
+      q.source = row.source;
+      q.frame = row.frame;
+      q.stamp_ns = row.stamp_ns;
+      q.frame_id = row.frame_id;
+      pending[seq] = q;
+    }
   }
   size_t missing = 0;
   for (const auto& [seq, query] : pending) {
     const auto left = std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
                                                                  deadline - std::chrono::steady_clock::now()));
-    AnswerRow row;
+    AnswerRecord row;
     try {
-      row = ToAnswerRow(query, client.WaitAnswer(seq, left));
+      row = ToAnswerRecord(query, client.WaitAnswer(seq, left));
     } catch (const vpr::Error&) {  // no answer by the deadline
-      row.query = query;
-      row.error = "no answer";
+      row = Unanswered(query, "no answer");
       ++missing;
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -65,8 +95,8 @@ size_t AnswerTable::size() const {
   return rows_.size();
 }
 
-std::vector<AnswerRow> AnswerTable::Rows(const std::vector<std::string>& source_order) const {
-  std::vector<AnswerRow> out;
+std::vector<AnswerRecord> AnswerTable::Records(const std::vector<std::string>& source_order) const {
+  std::vector<AnswerRecord> out;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [seq, row] : rows_) out.push_back(row);
@@ -74,36 +104,15 @@ std::vector<AnswerRow> AnswerTable::Rows(const std::vector<std::string>& source_
   auto rank = [&](const std::string& s) {
     return std::find(source_order.begin(), source_order.end(), s) - source_order.begin();
   };
-  std::stable_sort(out.begin(), out.end(), [&](const AnswerRow& a, const AnswerRow& b) {
-    const auto ra = rank(a.query.source), rb = rank(b.query.source);
-    return ra != rb ? ra < rb : a.query.frame < b.query.frame;
+  std::stable_sort(out.begin(), out.end(), [&](const AnswerRecord& a, const AnswerRecord& b) {
+    const auto ra = rank(a.source), rb = rank(b.source);
+    return ra != rb ? ra < rb : a.frame < b.frame;
   });
   return out;
 }
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return out + "\"";
-}
-
 void AnswerTable::WriteCsv(const std::string& path, const std::vector<std::string>& source_order) const {
-  std::string text = "source,frame,reference_id,reference_source,reference_frame,score,known_place,error\n";
-  for (const AnswerRow& r : Rows(source_order)) {
-    text += CsvField(r.query.source) + "," + std::to_string(r.query.frame) + ",";
-    if (r.has_match) {
-      char score[32];
-      std::snprintf(score, sizeof score, "%.9g", r.score);  // round-trips a float exactly
-      text += std::to_string(r.reference_id) + "," + CsvField(r.reference_source) + "," +
-              std::to_string(r.reference_frame) + "," + score + ",";
-    } else {
-      text += ",,,,";
-    }
-    text += std::string(r.answered && r.error.empty() ? (r.known_place ? "1" : "0") : "") + ",";
-    text += CsvField(r.answered ? r.error : (r.error.empty() ? "no answer" : r.error)) + "\n";
-  }
-  WriteFileAtomically(path, std::vector<uint8_t>(text.begin(), text.end()));
+  WriteAnswersCsv(path, Records(source_order));
 }
 
 }  // namespace vpr::extractor

@@ -1,7 +1,8 @@
-// --answers-csv: the matcher's answer to each query this run sent, one CSV line per query. The
-// queries go out through the matcher's client library (vpr_matcher_client), whose mailbox keeps the
-// answers carrying its client id; this table only remembers which frame each sequence number was
-// and turns the answers into lines.
+// --answers-csv: the matcher's answer to each query this run sent, written through the one answers
+// CSV format (common/io/answers_csv.h) that `vpr eval --answers` reads. The queries go out through
+// the matcher's client library (vpr_matcher_client), whose mailbox keeps the answers carrying its
+// client id; this table only remembers which frame each sequence number was and turns the answers
+// into records.
 #pragma once
 
 #include <chrono>
@@ -13,25 +14,14 @@
 
 #include "Answer.h"
 #include "extractor/descriptor_publisher.h"
+#include "io/answers_csv.h"
 #include "matcher_client.h"
 
 namespace vpr::extractor {
 
-// One CSV line: a query and its best match (match fields empty when the matcher found none).
-struct AnswerRow {
-  FrameInfo query;
-  bool answered = false;
-  bool has_match = false;
-  uint64_t reference_id = 0;
-  std::string reference_source;
-  int64_t reference_frame = 0;
-  float score = 0.f;
-  bool known_place = false;
-  std::string error;  // the matcher's reason (ANSWER_ERROR), or why there is no answer
-};
-
-// The row an answer gives (ANSWER_MATCHES: best match; ANSWER_ERROR: the reason).
-AnswerRow ToAnswerRow(const FrameInfo& query, const vpr::msg::Answer& answer);
+// The record of `query` answered by `answer`: the query's identity as sent, every match, the
+// decision and the sequence result; for an ANSWER_ERROR, the matcher's reason (not answered).
+AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer& answer);
 
 // Thread-safe: pipeline workers Record, the service Collects at the end.
 class AnswerTable {
@@ -43,17 +33,14 @@ class AnswerTable {
   size_t Collect(vpr::client::MatcherClient& client, std::chrono::steady_clock::time_point deadline);
   size_t size() const;
 
-  // Rows ordered by the position of their source in `source_order`, then by frame.
-  std::vector<AnswerRow> Rows(const std::vector<std::string>& source_order) const;
-  // Header + one line per query, written atomically. Throws vpr::Error naming the file.
+  // Records ordered by the position of their source in `source_order`, then by frame.
+  std::vector<AnswerRecord> Records(const std::vector<std::string>& source_order) const;
+  // The answers CSV of these records, written atomically. Throws vpr::Error naming the file.
   void WriteCsv(const std::string& path, const std::vector<std::string>& source_order) const;
 
  private:
   mutable std::mutex mutex_;
-  std::map<uint64_t, AnswerRow> rows_;  // by sequence number
+  std::map<uint64_t, AnswerRecord> rows_;  // by sequence number
 };
-
-// CSV field: quoted (quotes doubled) when it holds a comma, quote or line break.
-std::string CsvField(const std::string& s);
 
 }  // namespace vpr::extractor

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <exception>
 
-#include "CompressedImagePubSubTypes.h"
-#include "ImagePubSubTypes.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
+#include "dds/wire_types.h"
 #include "extractor/log.h"
 
 namespace vpr::extractor {
@@ -62,6 +61,7 @@ class DdsImageSource::Listener : public ListenerBase {
         if (!info.valid_data) continue;
         const int64_t stamp = StampNs(image.header());
         Frame f;
+        f.frame_id = image.header().frame_id();
         f.payload = std::move(image);
         owner_.Deliver(std::move(f), stamp);
       }
@@ -86,9 +86,9 @@ void DdsImageSource::Start() {
   raw_listener_ = std::make_unique<Listener<sensor_msgs::msg::Image>>(*this, raw_topic, matched_raw_);
   compressed_listener_ =
       std::make_unique<Listener<sensor_msgs::msg::CompressedImage>>(*this, compressed_topic, matched_compressed_);
-  fdds::Topic* raw = participant_.GetTopic(raw_topic, fdds::TypeSupport(new sensor_msgs::msg::ImagePubSubType()));
+  fdds::Topic* raw = participant_.GetTopic(raw_topic, dds::ReaderType<sensor_msgs::msg::Image>());
   fdds::Topic* compressed = participant_.GetTopic(
-      compressed_topic, fdds::TypeSupport(new sensor_msgs::msg::CompressedImagePubSubType()));
+      compressed_topic, dds::ReaderType<sensor_msgs::msg::CompressedImage>());
   raw_reader_ = participant_.CreateReader(raw, dds::ImageReaderQos(), raw_listener_.get());
   compressed_reader_ = participant_.CreateReader(compressed, dds::ImageReaderQos(), compressed_listener_.get());
   Log("dds camera '", camera_, "': subscribed to ", raw_topic, " and ", compressed_topic);

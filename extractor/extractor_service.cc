@@ -62,17 +62,23 @@ ExtractorService::ExtractorService(ExtractorOptions options)
             ") was learned for model '", info.model_id, "' but --model gives '", spec_.name, "'");
   encoder_ = std::make_unique<PlaceEncoder>(vocabulary_, RegionOptions{info.top_n, info.step}, options_.vlad);
 
-  query_.top_k = static_cast<uint32_t>(options_.top_k);
+  query_.k = options_.top_k;
   query_.include_sources = options_.include_sources;
   query_.exclude_sources = options_.exclude_sources;
   query_.exclude_recent_frames = options_.exclude_recent_frames;
   query_.exclude_recent_ns = static_cast<int64_t>(options_.exclude_recent_seconds * 1e9);
-  publisher_ = std::make_unique<DescriptorPublisher>(participant_, MakeExtractorClientId(), vocabulary_.id(), query_);
+  bool references = false;
+  for (const auto& in : options_.inputs) references |= in.role == Role::kReference;
+  // Writers only for what the inputs send: with --answers-csv the queries go through the client.
+  publisher_ = std::make_unique<DescriptorPublisher>(participant_, dds::Topics(options_.dds.topic_namespace),
+                                                     MakeExtractorClientId(), vocabulary_.id(), query_, references,
+                                                     options_.HasQueries() && options_.answers_csv.empty());
   if (!options_.answers_csv.empty()) {
     vpr::client::ClientOptions client;
     client.dds = options_.dds;
     client.vocabulary_id = vocabulary_.id();
     client.name = "vpr-extractor-queries";
+    client.topics = {vpr::client::RequestTopic::kQueries};
     query_client_ = std::make_unique<vpr::client::MatcherClient>(client);
     Log("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
         options_.answers_csv);
@@ -117,12 +123,13 @@ bool ExtractorService::Publish(const Frame& frame, const VladDescriptor& descrip
   FrameInfo info = inputs_[frame.source];
   info.frame = frame.frame;
   info.stamp_ns = frame.stamp_ns;
+  info.frame_id = frame.frame_id;
   info.metadata = frame.metadata;
   if (query_client_ && info.role == Role::kQuery) {
     // The client keeps the answer in its mailbox until Finish() takes it; the matcher was matched
     // before any input started, so no wait here (a matcher that left makes this throw: counted).
     const uint64_t seq = query_client_->SendDescriptor(
-        DescriptorMessage(info, descriptor, vocabulary_.id(), query_), std::chrono::milliseconds(0));
+        FrameMessage(info, descriptor, vocabulary_.id(), query_), std::chrono::milliseconds(0));
     answers_.Record(seq, info);
     return true;
   }
@@ -157,14 +164,16 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   for (const auto& in : options_.inputs) has_finite |= !in.live();
   if (has_finite) {
     // Folder and video frames are never dropped, so they wait for someone to receive them.
-    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher on rt/vpr/descriptors");
+    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher",
+        publisher_->writes() ? " on " + publisher_->TopicsWritten() : std::string());
     const auto deadline = Clock::now() + std::chrono::milliseconds(options_.wait_matcher_ms);
     auto matched = [&] {
-      return publisher_->subscribers() > 0 && (!query_client_ || query_client_->WaitForMatcher(Millis(0)));
+      return (!publisher_->writes() || publisher_->subscribers() > 0) &&
+             (!query_client_ || query_client_->WaitForMatcher(Millis(0)));
     };
     // In slices, so that SIGINT is not ignored while waiting.
     while (!matched() && !stopping() && Clock::now() < deadline) {
-      if (publisher_->subscribers() == 0) {
+      if (publisher_->writes() && publisher_->subscribers() == 0) {
         publisher_->WaitForSubscriber(Millis(100));
       } else {
         query_client_->WaitForMatcher(Millis(100));

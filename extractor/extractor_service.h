@@ -1,5 +1,5 @@
 // vpr-extractor: camera images, video or image folders in, Region-VLAD descriptors out on
-// rt/vpr/descriptors (docs/dds.md, "Extractor"). Inputs feed one bounded queue; a pool of workers
+// rt/vpr/enrolments and rt/vpr/queries (docs/dds.md, "Extractor"). Inputs feed one bounded queue; a pool of workers
 // (each with its own network) encodes; the descriptor publisher writes each result as it is done.
 #pragma once
 
@@ -64,7 +64,7 @@ class ExtractorService {
   // answers (it has its own participant and client id); enrolments still go through publisher_.
   std::unique_ptr<vpr::client::MatcherClient> query_client_;
   AnswerTable answers_;
-  QueryParameters query_;
+  client::QueryOptions query_;
   std::vector<std::unique_ptr<FrameSource>> sources_;
   std::unique_ptr<ExtractionPipeline> pipeline_;
   std::atomic<bool> stop_{false};

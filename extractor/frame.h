@@ -18,6 +18,7 @@ struct Frame {
   int source = 0;         // index of the input in ExtractorOptions::inputs
   int64_t frame = 0;      // folder index / video frame index / per-camera counter
   int64_t stamp_ns = 0;   // capture time (ns since the epoch, or since video start); 0 = unknown
+  std::string frame_id;   // the header's frame_id (DDS cameras), the file name (folders), the video file name
   std::string metadata;   // carried to the Descriptor unchanged (e.g. {"file":"Image005.jpg"})
   std::variant<std::string,                          // image file to read
                cv::Mat,                              // already decoded (video, camera device)

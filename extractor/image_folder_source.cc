@@ -42,6 +42,7 @@ void ImageFolderSource::Run() {
     f.source = source_;
     f.frame = static_cast<int64_t>(i);
     f.metadata = FileMetadata(files_[i]);
+    f.frame_id = std::filesystem::path(files_[i]).filename().string();
     f.payload = files_[i];
     if (!queue_.Push(std::move(f))) break;  // closed: the service is stopping
     stats_.at(source_).received++;

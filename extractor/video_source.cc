@@ -1,6 +1,7 @@
 #include "extractor/video_source.h"
 
 #include <chrono>
+#include <filesystem>
 
 #include "extractor/log.h"
 #include "util/check.h"
@@ -39,6 +40,7 @@ void VideoSource::Run() {
     Frame f;
     f.source = source_;
     f.frame = index;
+    f.frame_id = device_ ? "camera" + location_ : std::filesystem::path(location_).filename().string();
     if (device_) {
       f.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                        std::chrono::system_clock::now().time_since_epoch()).count();

@@ -55,6 +55,8 @@ class DatabaseWriter {
   void Save();
 
   const std::string& snapshot_path() const { return snapshot_path_; }
+  // Bytes of the journal now (durable mode; 0 in plain mode).
+  uint64_t journal_bytes() const { return durable_ ? durable_->journal_bytes() : 0; }
 
  private:
   ReferenceDatabase* database_ = nullptr;  // plain mode

@@ -3,14 +3,13 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "AnswerPubSubTypes.h"
-#include "CommandPubSubTypes.h"
-#include "DescriptorPubSubTypes.h"
-#include "MatcherStatusPubSubTypes.h"
-#include "client/decode_guard.h"
+#include "answer_wire.h"
 #include "db/database_file.h"
+#include "dds/guid_text.h"
+#include "dds/middleware_log.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
+#include "dds/wire_types.h"
 #include "io/vocabulary_file.h"
 #include "shard_record.h"
 #include "status_wire.h"
@@ -24,7 +23,8 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace {
 
 // Queries waiting for a worker; beyond this the dispatcher stops taking samples (see util/bounded_queue.h).
-constexpr size_t kQueryQueueCapacity = 256;
+// With the query reader's own kQueryReaderSamples this bounds the queries held (docs/dds.md "Bounds").
+constexpr size_t kQueryQueueCapacity = 64;
 // Most enrolments applied together (about 40 KB each at V=128, K=384, 22 words).
 constexpr size_t kMaxEnrolmentBatch = 128;
 
@@ -87,24 +87,33 @@ MatcherService::MatcherService(const MatcherOptions& options)
   h.shard = options_.shard;
   handler_ = std::make_unique<RequestHandler>(vocabulary_, writer_->database(), *writer_, h);
 
+  dds::RouteMiddlewareLog();  // counts the samples Fast DDS drops for exceeding their type's maximum
   participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
-  // What the matcher reads is decoded through a guard that marks half-decoded samples (decode_guard.h).
-  using GuardedDescriptor = client::DecodeGuardedType<vpr::msg::DescriptorPubSubType, vpr::msg::Descriptor>;
-  using GuardedCommand = client::DecodeGuardedType<vpr::msg::CommandPubSubType, vpr::msg::Command>;
-  fdds::Topic* descriptors = participant_->GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new GuardedDescriptor()));
-  fdds::Topic* commands = participant_->GetTopic(dds::kCommandTopic, fdds::TypeSupport(new GuardedCommand()));
-  fdds::Topic* answers = participant_->GetTopic(dds::kAnswerTopic, fdds::TypeSupport(new vpr::msg::AnswerPubSubType()));
+  participant_guid_ = dds::GuidPrefixText(participant_->get()->guid().guidPrefix);
+  const dds::TopicNames topics = dds::Topics(options_.dds.topic_namespace);
+  // What the matcher reads is bounded and checked before it is decoded (dds/wire_types.h); what it
+  // writes takes the memory of each sample only.
+  fdds::Topic* enrolments =
+      participant_->GetTopic(topics.enrolments, dds::ReaderType<vpr_msgs::msg::Descriptor>());
+  fdds::Topic* queries = participant_->GetTopic(topics.queries, dds::ReaderType<vpr_msgs::msg::Descriptor>());
+  fdds::Topic* commands = participant_->GetTopic(topics.commands, dds::ReaderType<vpr_msgs::msg::Command>());
+  fdds::Topic* answers = participant_->GetTopic(topics.answers, dds::WriterType<vpr_msgs::msg::Answer>());
   fdds::Topic* status =
-      participant_->GetTopic(dds::kStatusTopic, fdds::TypeSupport(new vpr::msg::MatcherStatusPubSubType()));
+      participant_->GetTopic(topics.matcher_status, dds::WriterType<vpr_msgs::msg::MatcherStatus>());
   // Writers first: a client that matches the readers can be answered at once.
   answer_writer_ = participant_->CreateWriter(answers, dds::ReliableWriterQos());
   status_writer_ = participant_->CreateWriter(status, dds::StatusWriterQos());
-  descriptor_reader_ = participant_->CreateReader(descriptors, dds::ReliableReaderQos(), &signal_);
-  command_reader_ = participant_->CreateReader(commands, dds::ReliableReaderQos(), &signal_);
+  enrolment_reader_ =
+      participant_->CreateReader(enrolments, dds::ReliableReaderQos(dds::kEnrolmentReaderSamples), &signal_);
+  query_reader_ = participant_->CreateReader(queries, dds::ReliableReaderQos(dds::kQueryReaderSamples), &signal_);
+  command_reader_ =
+      participant_->CreateReader(commands, dds::ReliableReaderQos(dds::kCommandReaderSamples), &signal_);
 
   Log("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
       std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
-      " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
+      " profile '" + options_.dds.profile + "'" +
+      (options_.dds.topic_namespace.empty() ? "" : ", namespace '" + options_.dds.topic_namespace + "'") +
+      ", participant " + participant_guid_ + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
       (options_.half_precision ? ", values stored in half precision" : ""));
 }
 
@@ -166,9 +175,22 @@ void MatcherService::DispatchLoop() {
   try {
     while (!stopping_) {
       signal_.Wait();
-      if (stopping_) break;
-      DrainCommands();
-      DrainDescriptors();
+      // Rounds until nothing is waiting (a signal raised meanwhile only makes the next Wait return).
+      while (!stopping_) {
+        bool took = DrainCommands();
+        took |= DrainEnrolments();
+        std::vector<ReceivedDescriptor> queries = TakeQueries();
+        if (!queries.empty()) {
+          took = true;
+          // The enrolments that arrived while the queries were taken: a query sees every enrolment
+          // that reached this matcher before it did (each topic keeps its own order; this fixes the
+          // order between the two).
+          DrainEnrolments();
+          for (ReceivedDescriptor& q : queries)
+            if (!queries_.Push(std::move(q))) return;  // closed: stopping
+        }
+        if (!took) break;
+      }
     }
   } catch (const std::exception& e) {
     Log(std::string("dispatcher failed, stopping: ") + e.what());
@@ -176,50 +198,75 @@ void MatcherService::DispatchLoop() {
   }
 }
 
-void MatcherService::DrainCommands() {
-  vpr::msg::Command command;
+bool MatcherService::DrainCommands() {
+  vpr_msgs::msg::Command command;
   fdds::SampleInfo info;
+  bool took = false;
   while (!stopping_ && command_reader_->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    took = true;
     const Clock::time_point received = Clock::now();
-    vpr::msg::Answer answer = handler_->HandleCommand(command, received);
+    vpr_msgs::msg::Answer answer = handler_->HandleCommand(command, received);
     WriteAnswer(answer, received, false);
   }
+  return took;
 }
 
-void MatcherService::DrainDescriptors() {
-  // Enrolments (and unknown roles, which the handler refuses) in arrival order, here; the ones taken
-  // one after the other are applied together.
+bool MatcherService::DrainEnrolments() {
+  // Enrolments and maps (and malformed samples, which the handler refuses) in arrival order; the ones
+  // taken one after the other are applied together.
   std::vector<ReceivedDescriptor> enrolments;
   auto apply = [&] {
     if (enrolments.empty()) return;
-    std::vector<vpr::msg::Answer> answers = handler_->HandleEnrolments(enrolments);
+    std::vector<vpr_msgs::msg::Answer> answers = handler_->HandleEnrolments(enrolments);
     for (size_t i = 0; i < answers.size(); ++i) WriteAnswer(answers[i], enrolments[i].received, true);
     enrolments.clear();
   };
   fdds::SampleInfo info;
+  bool took = false;
   while (!stopping_) {
-    ReceivedDescriptor q;
-    if (descriptor_reader_->take_next_sample(&q.request, &info) != ReturnCode_t::RETCODE_OK) break;
+    ReceivedDescriptor e;
+    if (enrolment_reader_->take_next_sample(&e.request, &info) != ReturnCode_t::RETCODE_OK) break;
     if (!info.valid_data) continue;
-    q.received = Clock::now();
-    // Every shard reads every enrolment; only its owner answers it (the rule in shard_identity.h).
-    if (!handler_->IsMine(q.request)) continue;
-    if (q.request.role() == vpr::msg::ROLE_QUERY) {
-      apply();  // a query sees every enrolment received before it
-      if (!queries_.Push(std::move(q))) break;
+    took = true;
+    e.received = Clock::now();
+    if (!dds::IsUndecodable(e.request) && e.request.kind() == vpr_msgs::msg::KIND_PING) {
+      vpr_msgs::msg::Answer answer = handler_->HandlePing(e.request);
+      WriteAnswer(answer, e.received, false);
       continue;
     }
-    enrolments.push_back(std::move(q));
+    // Every shard reads every enrolment; only its owner answers it (the rule in shard_identity.h).
+    if (!handler_->IsMine(e.request)) continue;
+    enrolments.push_back(std::move(e));
     if (enrolments.size() >= kMaxEnrolmentBatch) apply();
   }
   apply();
+  return took;
+}
+
+std::vector<ReceivedDescriptor> MatcherService::TakeQueries() {
+  std::vector<ReceivedDescriptor> queries;
+  fdds::SampleInfo info;
+  while (!stopping_ && queries.size() < kQueryQueueCapacity) {
+    ReceivedDescriptor q;
+    if (query_reader_->take_next_sample(&q.request, &info) != ReturnCode_t::RETCODE_OK) break;
+    if (!info.valid_data) continue;
+    q.received = Clock::now();
+    if (!dds::IsUndecodable(q.request) && q.request.kind() == vpr_msgs::msg::KIND_PING) {
+      vpr_msgs::msg::Answer answer = handler_->HandlePing(q.request);
+      WriteAnswer(answer, q.received, false);
+      continue;
+    }
+    if (!handler_->IsMine(q.request)) continue;  // a malformed sample another shard owns
+    queries.push_back(std::move(q));
+  }
+  return queries;
 }
 
 void MatcherService::QueryLoop() {
   try {
     while (std::optional<ReceivedDescriptor> q = queries_.Pop()) {
-      vpr::msg::Answer answer = handler_->HandleDescriptor(q->request, q->received);
+      vpr_msgs::msg::Answer answer = handler_->HandleQuery(q->request, q->received);
       WriteAnswer(answer, q->received, true);
     }
   } catch (const std::exception& e) {
@@ -228,11 +275,18 @@ void MatcherService::QueryLoop() {
   }
 }
 
-void MatcherService::WriteAnswer(vpr::msg::Answer& answer, Clock::time_point received, bool record_latency) {
+void MatcherService::WriteAnswer(vpr_msgs::msg::Answer& answer, Clock::time_point received, bool record_latency) {
+  dds::SetLastWriteRefusal("");
   if (!answer_writer_->write(&answer)) {
+    const std::string why = dds::LastWriteRefusal();
     Log("could not write the answer to client '" + answer.client_id() + "' (sequence " +
-        std::to_string(answer.sequence_number()) + "): the answer writer refused it");
-    return;
+        std::to_string(answer.sequence_number()) + "): " +
+        (why.empty() ? "the answer writer refused it (no client acknowledging for 10 s?)" : why));
+    if (why.empty()) return;
+    // An answer over a wire bound (a reference enrolled before the bounds, with metadata longer
+    // than 64 KiB, or 1000 matches of large metadata): the client still gets one, saying so.
+    SetError(answer, "the answer could not be sent: " + why);
+    if (!answer_writer_->write(&answer)) return;
   }
   if (record_latency) latency_.Record(MillisecondsSince(received));
 }
@@ -254,14 +308,17 @@ void MatcherService::StatusLoop() {
 void MatcherService::PublishStatus() {
   StatusSnapshot s;
   s.matcher_id = options_.matcher_id;
+  s.participant = participant_guid_;
   s.uptime_ms = static_cast<uint64_t>(
       std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started_).count());
   s.vocabulary = vocabulary_;
   s.database_size = writer_->database().size();
   s.counters = handler_->counters();
+  s.oversized_samples = dds::OversizedSamplesDropped();
+  s.journal_bytes = writer_->journal_bytes();
   s.latency = latency_.Percentiles();
   s.shard = options_.shard;
-  vpr::msg::MatcherStatus message = ToWire(s);
+  vpr_msgs::msg::MatcherStatus message = ToWire(s);
   if (!status_writer_->write(&message)) Log("could not write the status sample");
 }
 

@@ -1,6 +1,7 @@
 // The vpr-matcher service: serves one vocabulary's reference database over DDS. It reads
-// Descriptors (enrolments and queries) and Commands, answers each on the answer topic, and publishes
-// its status periodically (topics in idl/dds/topics.h, QoS in idl/dds/qos.h, docs/dds.md).
+// enrolments, queries (Descriptors) and commands, each on its own topic, answers each on the answer
+// topic, and publishes its status periodically (topics in idl/dds/topics.h, QoS in idl/dds/qos.h,
+// docs/dds.md).
 #pragma once
 
 #include <atomic>
@@ -21,12 +22,13 @@
 
 namespace vpr::matcher {
 
-// Threads: one dispatcher takes every sample off DDS (woken by SampleSignal) and handles enrolments
-// and commands itself, in arrival order; queries go to `threads` workers that search concurrently
-// (a query is queued only after every enrolment received before it is applied). Enrolments already
-// waiting in the reader when the dispatcher gets to them are applied together (one journal sync for
-// all of them: RequestHandler::HandleEnrolments), so a stream is not held to one sync per enrolment. One more thread
-// publishes the status. run() blocks; stop() may be called from any thread.
+// Threads: one dispatcher takes every sample off DDS (woken by SampleSignal) and handles enrolments,
+// maps and commands itself, in arrival order; queries go to `threads` workers that search
+// concurrently. Each round the dispatcher takes the commands, then every enrolment waiting (applied
+// together: one journal sync for all of them, RequestHandler::HandleEnrolments), then the queries
+// waiting, then once more the enrolments that arrived meanwhile, and only then queues the queries: a
+// query sees every enrolment that reached the matcher before it. One more thread publishes the
+// status. run() blocks; stop() may be called from any thread.
 class MatcherService {
  public:
   // Loads the vocabulary and the database snapshot (if the file exists), creates the DDS entities.
@@ -49,9 +51,10 @@ class MatcherService {
   void DispatchLoop();
   void QueryLoop();
   void StatusLoop();
-  void DrainCommands();
-  void DrainDescriptors();
-  void WriteAnswer(vpr::msg::Answer& answer, Clock::time_point received, bool record_latency);
+  bool DrainCommands();
+  bool DrainEnrolments();
+  std::vector<ReceivedDescriptor> TakeQueries();
+  void WriteAnswer(vpr_msgs::msg::Answer& answer, Clock::time_point received, bool record_latency);
   void PublishStatus();
   void Log(const std::string& line) const;
 
@@ -68,7 +71,9 @@ class MatcherService {
   // Declared before the participant so it outlives the readers it listens to.
   SampleSignal signal_;
   std::unique_ptr<dds::Participant> participant_;
-  eprosima::fastdds::dds::DataReader* descriptor_reader_ = nullptr;
+  std::string participant_guid_;  // dds::GuidPrefixText of participant_
+  eprosima::fastdds::dds::DataReader* enrolment_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* query_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* answer_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "answer_wire.h"
-#include "client/decode_guard.h"
 #include "dds/command_wire.h"
+#include "dds/wire_types.h"
 #include "util/check.h"
 
 namespace vpr::matcher {
@@ -24,99 +24,55 @@ RequestHandler::RequestHandler(VocabularyIdentity vocabulary, const ReferenceDat
   }
 }
 
-vpr::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
+vpr_msgs::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
   return AnswerTo(client_id, sequence_number, options_.matcher_id, database_.size(), options_.new_place_threshold,
                   options_.shard);
 }
 
-bool RequestHandler::IsMine(const vpr::msg::Descriptor& request) {
-  if (request.role() == vpr::msg::ROLE_QUERY) return true;
+vpr_msgs::msg::Answer RequestHandler::Begin(const vpr_msgs::msg::Descriptor& request) const {
+  vpr_msgs::msg::Answer a = Begin(request.client_id(), request.sequence_number());
+  SetIdentity(a, request);
+  return a;
+}
+
+bool RequestHandler::IsMine(const vpr_msgs::msg::Descriptor& request) {
+  if (!dds::IsUndecodable(request) && (Searches(request) || request.kind() == vpr_msgs::msg::KIND_PING)) return true;
   if (options_.shard.Owns(request.source(), request.frame())) return true;
   ++not_mine_;
   return false;
 }
 
-vpr::msg::Answer RequestHandler::Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason) {
+vpr_msgs::msg::Answer RequestHandler::Refuse(vpr_msgs::msg::Answer answer, const std::string& who,
+                                             const std::string& reason) {
   ++rejected_;
   options_.log("vpr-matcher " + options_.matcher_id + ": rejected " + who + ": " + reason);
   SetError(answer, reason);
   return answer;
 }
 
-vpr::msg::Answer RequestHandler::HandleDescriptor(vpr::msg::Descriptor& request, Clock::time_point received) {
-  vpr::msg::Answer answer = Begin(request.client_id(), request.sequence_number());
-  const RequestStatus status = ValidateDescriptor(request, vocabulary_);
-  if (!status.ok()) {
-    answer = Refuse(std::move(answer), DescribeRequest(request), status.reason);
-  } else {
-    try {
-      if (request.role() == vpr::msg::ROLE_REFERENCE) {
-        Enrol(request, answer);
-      } else {
-        Query(request, answer);
-      }
-    } catch (const Error& e) {
-      // The database's own checks: validation above should have caught everything, so say so.
-      answer = Refuse(std::move(answer), DescribeRequest(request), std::string("database refused it: ") + e.what());
-    }
-  }
-  answer.match_ms(MillisecondsSince(received));
+vpr_msgs::msg::Answer RequestHandler::RefuseDescriptor(const vpr_msgs::msg::Descriptor& request,
+                                                       const std::string& reason) {
+  vpr_msgs::msg::Answer answer = Begin(request);
+  if (!dds::IsUndecodable(request)) return Refuse(std::move(answer), DescribeRequest(request), reason);
+  // A sample that broke a bound or did not decode: counted apart, and its log lines limited (a flood
+  // of them is an attack or a broken peer, not a stream of requests to report one by one).
+  ++refused_samples_;
+  uint64_t left_out = 0;
+  if (refused_sample_log_.Allow(&left_out))
+    options_.log("vpr-matcher " + options_.matcher_id + ": refused a sample from client '" + request.client_id() +
+                 "' (sequence " + std::to_string(request.sequence_number()) + "): " + reason +
+                 (left_out ? " (" + std::to_string(left_out) + " more refused samples not logged)" : ""));
+  SetError(answer, reason);
   return answer;
 }
 
-void RequestHandler::Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answer) {
-  Mutation m;
-  m.kind = Mutation::Kind::kAdd;
-  m.info = ReferenceInfoOf(request);
-  m.descriptor = TakeDescriptor(request);
-  const ReferenceId id = writer_.Apply(std::move(m)).id;
-  ++enrolments_;
-  SetEnrolled(answer, options_.shard.GlobalId(id));
-  answer.database_size(database_.size());
+vpr_msgs::msg::Answer RequestHandler::HandlePing(const vpr_msgs::msg::Descriptor& request) {
+  vpr_msgs::msg::Answer answer = Begin(request);
+  SetDone(answer);
+  return answer;
 }
 
-std::vector<vpr::msg::Answer> RequestHandler::HandleEnrolments(std::vector<ReceivedDescriptor>& requests) {
-  std::vector<vpr::msg::Answer> answers(requests.size());
-  std::vector<size_t> accepted;  // indices into requests, in order
-  std::vector<ReferenceInfo> infos;
-  std::vector<VladDescriptor> descriptors;
-  for (size_t i = 0; i < requests.size(); ++i) {
-    vpr::msg::Descriptor& r = requests[i].request;
-    if (r.role() != vpr::msg::ROLE_REFERENCE || !ValidateDescriptor(r, vocabulary_).ok()) {
-      answers[i] = HandleDescriptor(r, requests[i].received);  // refused, with the reason
-      continue;
-    }
-    infos.push_back(ReferenceInfoOf(r));
-    descriptors.push_back(TakeDescriptor(r));
-    accepted.push_back(i);
-  }
-  if (!accepted.empty()) {
-    std::vector<ReferenceId> ids;
-    std::string failure;
-    try {
-      ids = writer_.AddAll(infos, descriptors);
-    } catch (const Error& e) {
-      failure = std::string("database refused it: ") + e.what();
-    }
-    const uint64_t size = database_.size();
-    for (size_t j = 0; j < accepted.size(); ++j) {
-      const size_t i = accepted[j];
-      vpr::msg::Answer& a = answers[i];
-      a = Begin(requests[i].request.client_id(), requests[i].request.sequence_number());
-      if (!failure.empty()) {
-        a = Refuse(std::move(a), DescribeRequest(requests[i].request), failure);
-      } else {
-        SetEnrolled(a, options_.shard.GlobalId(ids[j]));
-        a.database_size(size);
-        ++enrolments_;
-      }
-      a.match_ms(MillisecondsSince(requests[i].received));
-    }
-  }
-  return answers;
-}
-
-void RequestHandler::Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answer) {
+SearchParams RequestHandler::ParamsOf(const vpr_msgs::msg::Descriptor& request) const {
   SearchParams params;
   params.k = request.top_k() == 0 ? options_.default_top_k : static_cast<int>(request.top_k());
   params.include_sources = request.include_sources();
@@ -126,17 +82,47 @@ void RequestHandler::Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answ
   params.recent.stamp_ns = StampNs(request);
   params.recent.last_frames = request.exclude_recent_frames();
   params.recent.age_ns = request.exclude_recent_ns();
-  const VladDescriptor query = TakeDescriptor(request);
-  const std::vector<Match> matches = database_.Search(query, params);
-  SetMatches(answer, matches, database_, options_.shard, params.k);
-  ++queries_;
+  return params;
 }
 
-vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request, Clock::time_point received) {
-  vpr::msg::Answer answer = Begin(request.client_id(), request.sequence_number());
+vpr_msgs::msg::Answer RequestHandler::HandleQuery(vpr_msgs::msg::Descriptor& request, Clock::time_point received) {
+  vpr_msgs::msg::Answer answer;
+  const RequestStatus status = ValidateDescriptor(request, vocabulary_);
+  if (!status.ok()) {
+    answer = RefuseDescriptor(request, status.reason);
+  } else if (request.kind() != vpr_msgs::msg::KIND_QUERY) {
+    // The topics are the rights (docs/dds.md): a sample on the queries topic must not change the map.
+    answer = RefuseDescriptor(request, "an enrolment or map request on the queries topic (send it on the enrolments "
+                                       "topic; this one only asks)");
+  } else {
+    answer = Begin(request);
+    try {
+      const SearchParams params = ParamsOf(request);
+      const VladDescriptor query = TakeDescriptor(request);
+      SetMatches(answer, database_.Search(query, params), database_, options_.shard, params.k);
+      ++queries_;
+    } catch (const Error& e) {
+      // The database's own checks: validation above should have caught everything, so say so.
+      answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what());
+    }
+  }
+  answer.match_ms(MillisecondsSince(received));
+  return answer;
+}
+
+vpr_msgs::msg::Answer RequestHandler::HandleCommand(const vpr_msgs::msg::Command& request, Clock::time_point received) {
+  vpr_msgs::msg::Answer answer = Begin(request.client_id(), request.sequence_number());
   const std::string who = "command '" + request.command() + "' from client '" + request.client_id() +
                           "' (sequence " + std::to_string(request.sequence_number()) + ")";
-  if (request.command() == "ping") {
+  if (dds::IsUndecodable(request)) {
+    ++refused_samples_;
+    uint64_t left_out = 0;
+    if (refused_sample_log_.Allow(&left_out))
+      options_.log("vpr-matcher " + options_.matcher_id + ": refused a command sample from client '" +
+                   request.client_id() + "': " + dds::UndecodableReason(request) +
+                   (left_out ? " (" + std::to_string(left_out) + " more refused samples not logged)" : ""));
+    SetError(answer, "the sample could not be decoded: " + dds::UndecodableReason(request));
+  } else if (request.command() == "ping") {
     SetDone(answer);
   } else if (request.command() == "save") {
     try {
@@ -151,9 +137,6 @@ vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request,
     }
   } else if (request.command() == "remove" || request.command() == "remove_source") {
     answer = Remove(request, std::move(answer), who);
-  } else if (request.command() == client::kUndecodableCommand) {
-    answer = Refuse(std::move(answer), "a command from client '" + request.client_id() + "'",
-                    "the sample could not be decoded (truncated, or written with another version of Command.idl)");
   } else {
     answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping, remove, remove_source)");
   }
@@ -161,8 +144,8 @@ vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request,
   return answer;
 }
 
-vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::msg::Answer answer,
-                                        const std::string& who) {
+vpr_msgs::msg::Answer RequestHandler::Remove(const vpr_msgs::msg::Command& request, vpr_msgs::msg::Answer answer,
+                                             const std::string& who) {
   Mutation m;
   if (request.command() == "remove") {
     const std::optional<ReferenceId> id = dds::ParseReferenceId(request.argument());
@@ -205,6 +188,8 @@ RequestCounters RequestHandler::counters() const {
   c.enrolments = enrolments_.load();
   c.rejected = rejected_.load();
   c.not_mine = not_mine_.load();
+  c.duplicates = duplicates_.load();
+  c.refused_samples = refused_samples_.load();
   return c;
 }
 

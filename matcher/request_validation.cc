@@ -3,8 +3,12 @@
 #include <cmath>
 #include <sstream>
 
-#include "client/decode_guard.h"
 #include "db/reference_database.h"
+#include "dds/descriptor_wire.h"
+#include "dds/wire_bounds.h"
+#include "dds/wire_time.h"
+#include "dds/wire_types.h"
+#include "util/check.h"
 
 namespace vpr::matcher {
 
@@ -17,14 +21,29 @@ RequestStatus Refuse(const Args&... args) {
   return RequestStatus::Refused(os.str());
 }
 
+// A string field over the wire's bound (dds/wire_bounds.h); the wire already refuses those, so this
+// catches messages built in-process.
+RequestStatus CheckLength(const char* field, const std::string& value, uint32_t bound) {
+  if (value.size() <= bound) return RequestStatus::Ok();
+  return Refuse(field, " of ", value.size(), " bytes exceeds the limit of ", bound);
+}
+
 }  // namespace
 
-RequestStatus ValidateDescriptor(const vpr::msg::Descriptor& msg, const VocabularyIdentity& vocabulary) {
-  if (msg.role() == client::kUndecodableRole)
-    return Refuse("the sample could not be decoded (truncated, or written with another version of Descriptor.idl)");
-  if (msg.role() != vpr::msg::ROLE_REFERENCE && msg.role() != vpr::msg::ROLE_QUERY)
-    return Refuse("unknown role ", static_cast<int>(msg.role()), " (expected ", int{vpr::msg::ROLE_REFERENCE},
-                  " = reference or ", int{vpr::msg::ROLE_QUERY}, " = query)");
+bool Searches(const vpr_msgs::msg::Descriptor& msg) {
+  return msg.kind() == vpr_msgs::msg::KIND_QUERY || msg.kind() == vpr_msgs::msg::KIND_MAP;
+}
+
+bool Enrols(const vpr_msgs::msg::Descriptor& msg) {
+  return msg.kind() == vpr_msgs::msg::KIND_ENROL || msg.kind() == vpr_msgs::msg::KIND_MAP;
+}
+
+RequestStatus ValidateDescriptor(const vpr_msgs::msg::Descriptor& msg, const VocabularyIdentity& vocabulary) {
+  if (dds::IsUndecodable(msg)) return Refuse("the sample could not be decoded: ", dds::UndecodableReason(msg));
+  if (!Searches(msg) && !Enrols(msg))
+    return Refuse("unknown kind ", static_cast<int>(msg.kind()), " (expected ", int{vpr_msgs::msg::KIND_ENROL},
+                  " = enrol, ", int{vpr_msgs::msg::KIND_QUERY}, " = query, ", int{vpr_msgs::msg::KIND_MAP}, " = map, ",
+                  int{vpr_msgs::msg::KIND_PING}, " = ping)");
   if (msg.vocabulary_id() != vocabulary.id)
     return Refuse("descriptor made with vocabulary '", msg.vocabulary_id(), "' but this matcher serves vocabulary '",
                   vocabulary.id, "'; encode with the matcher's vocabulary file");
@@ -48,11 +67,19 @@ RequestStatus ValidateDescriptor(const vpr::msg::Descriptor& msg, const Vocabula
   }
   for (size_t i = 0; i < values.size(); ++i)
     if (!std::isfinite(values[i])) return Refuse("non-finite value ", values[i], " at index ", i);
-  if (msg.source().size() > kMaxSourceLength)
-    return Refuse("source name of ", msg.source().size(), " bytes exceeds the limit of ", kMaxSourceLength);
-  if (msg.metadata().size() > kMaxMetadataLength)
-    return Refuse("metadata of ", msg.metadata().size(), " bytes exceeds the limit of ", kMaxMetadataLength);
-  if (msg.role() == vpr::msg::ROLE_QUERY) {
+  for (const RequestStatus& s : {CheckLength("source name", msg.source(), dds::kMaxSourceBytes),
+                                 CheckLength("frame_id", msg.header().frame_id(), dds::kMaxFrameIdBytes),
+                                 CheckLength("metadata", msg.metadata(), dds::kMaxMetadataBytes),
+                                 CheckLength("idempotency key", msg.idempotency_key(), dds::kMaxIdempotencyKeyBytes)})
+    if (!s.ok()) return s;
+  if (Enrols(msg)) {
+    try {
+      dds::FromWire(msg.regions());
+    } catch (const Error& e) {
+      return Refuse(e.what());
+    }
+  }
+  if (Searches(msg)) {
     if (msg.top_k() > kMaxTopK) return Refuse("top_k ", msg.top_k(), " exceeds the limit of ", kMaxTopK);
     if (msg.exclude_recent_frames() < 0)
       return Refuse("exclude_recent_frames ", msg.exclude_recent_frames(), " is negative (0 = off)");
@@ -64,7 +91,7 @@ RequestStatus ValidateDescriptor(const vpr::msg::Descriptor& msg, const Vocabula
   return RequestStatus::Ok();
 }
 
-VladDescriptor TakeDescriptor(vpr::msg::Descriptor& msg) {
+VladDescriptor TakeDescriptor(vpr_msgs::msg::Descriptor& msg) {
   VladDescriptor d;
   d.V = static_cast<int>(msg.num_words());
   d.K = static_cast<int>(msg.dim());
@@ -73,20 +100,25 @@ VladDescriptor TakeDescriptor(vpr::msg::Descriptor& msg) {
   return d;
 }
 
-ReferenceInfo ReferenceInfoOf(const vpr::msg::Descriptor& msg) {
+ReferenceInfo ReferenceInfoOf(const vpr_msgs::msg::Descriptor& msg) {
   ReferenceInfo info;
   info.source = msg.source();
   info.frame = msg.frame();
   info.stamp_ns = StampNs(msg);
+  info.frame_id = msg.header().frame_id();
+  info.key = msg.idempotency_key();
   info.metadata = msg.metadata();
+  info.regions = dds::FromWire(msg.regions());
   return info;
 }
 
-int64_t StampNs(const vpr::msg::Descriptor& msg) {
-  return static_cast<int64_t>(msg.stamp().sec()) * 1000000000 + static_cast<int64_t>(msg.stamp().nanosec());
+std::string EffectiveKeyOf(const vpr_msgs::msg::Descriptor& msg) {
+  return msg.idempotency_key().empty() ? DefaultReferenceKey(msg.source(), msg.frame()) : msg.idempotency_key();
 }
 
-std::string DescribeRequest(const vpr::msg::Descriptor& msg) {
+int64_t StampNs(const vpr_msgs::msg::Descriptor& msg) { return dds::Nanoseconds(msg.header().stamp()); }
+
+std::string DescribeRequest(const vpr_msgs::msg::Descriptor& msg) {
   std::ostringstream os;
   os << "source '" << msg.source() << "' frame " << msg.frame() << " from client '" << msg.client_id()
      << "' (sequence " << msg.sequence_number() << ")";

@@ -19,7 +19,7 @@ struct VocabularyIdentity {
   int K = 0;
 };
 
-// Most matches one query may ask for (top_k); more is almost certainly a client bug.
+// Most matches one query may ask for (top_k): the wire's bound on an Answer's matches.
 constexpr uint32_t kMaxTopK = 1000;
 
 // Outcome of a check: ok, or the reason a user can act on.
@@ -30,22 +30,32 @@ struct RequestStatus {
   static RequestStatus Refused(std::string why) { return {std::move(why)}; }
 };
 
-// Checks, in this order: the sample was decoded whole (client/decode_guard.h), role (REFERENCE or
-// QUERY), vocabulary id, V and K, word count, value count,
-// word ids (in [0, V), strictly ascending, hence unique), finite values, then the fields the
-// database bounds (source, metadata lengths) and, for queries, top_k <= kMaxTopK.
-RequestStatus ValidateDescriptor(const vpr::msg::Descriptor& msg, const VocabularyIdentity& vocabulary);
+// Whether the request searches (QUERY, MAP) / adds a reference (ENROL, MAP).
+bool Searches(const vpr_msgs::msg::Descriptor& msg);
+bool Enrols(const vpr_msgs::msg::Descriptor& msg);
+
+// Checks, in this order: the sample was decoded whole (dds/wire_types.h), its kind (ENROL, QUERY or
+// MAP; a PING is answered before any check), vocabulary id, V and K, word count, value count, word
+// ids (in [0, V), strictly ascending, hence unique), finite values, the string bounds of the wire
+// (source, frame_id, metadata, key), the region signature (enrolments), and for searches top_k <=
+// kMaxTopK and the loop-closure exclusions.
+RequestStatus ValidateDescriptor(const vpr_msgs::msg::Descriptor& msg, const VocabularyIdentity& vocabulary);
 
 // The descriptor of a message ValidateDescriptor accepted; words and values are moved out of `msg`.
-VladDescriptor TakeDescriptor(vpr::msg::Descriptor& msg);
+VladDescriptor TakeDescriptor(vpr_msgs::msg::Descriptor& msg);
 
-// What a reference descriptor says of itself: source, frame, stamp, metadata (the id is the database's).
-ReferenceInfo ReferenceInfoOf(const vpr::msg::Descriptor& msg);
+// What an enrolment says of itself: source, frame, stamp, frame_id, idempotency key, metadata and
+// region signature (the id is the database's). Throws vpr::Error on a malformed region signature
+// (which ValidateDescriptor refuses first).
+ReferenceInfo ReferenceInfoOf(const vpr_msgs::msg::Descriptor& msg);
 
-// Capture time of the message in ns since the epoch (builtin_interfaces/Time: sec + nanosec).
-int64_t StampNs(const vpr::msg::Descriptor& msg);
+// The idempotency key the request is stored under: its own, or DefaultReferenceKey(source, frame).
+std::string EffectiveKeyOf(const vpr_msgs::msg::Descriptor& msg);
+
+// Capture time of the message in ns since the epoch (its header's builtin_interfaces/Time).
+int64_t StampNs(const vpr_msgs::msg::Descriptor& msg);
 
 // "source 'cam0' frame 12 from client 'host-1-ab' (sequence 3)": how log lines name a request.
-std::string DescribeRequest(const vpr::msg::Descriptor& msg);
+std::string DescribeRequest(const vpr_msgs::msg::Descriptor& msg);
 
 }  // namespace vpr::matcher

@@ -1,9 +1,12 @@
 #include "status_wire.h"
 
+#include "dds/wire_version.h"
+
 namespace vpr::matcher {
 
-vpr::msg::MatcherStatus ToWire(const StatusSnapshot& s) {
-  vpr::msg::MatcherStatus m;
+vpr_msgs::msg::MatcherStatus ToWire(const StatusSnapshot& s) {
+  vpr_msgs::msg::MatcherStatus m;
+  m.wire_version(dds::kWireVersion);
   m.matcher_id(s.matcher_id);
   m.uptime_ms(s.uptime_ms);
   m.vocabulary_id(s.vocabulary.id);
@@ -19,6 +22,11 @@ vpr::msg::MatcherStatus ToWire(const StatusSnapshot& s) {
   m.shard_index(s.shard.index);
   m.shard_count(s.shard.count);
   m.not_mine(s.counters.not_mine);
+  m.participant(s.participant);
+  m.refused_participants(0);
+  m.refused_samples(s.counters.refused_samples + s.oversized_samples);
+  m.duplicates(s.counters.duplicates);
+  m.journal_bytes(s.journal_bytes);
   return m;
 }
 

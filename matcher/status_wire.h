@@ -1,4 +1,4 @@
-// The matcher's state -> the wire's vpr::msg::MatcherStatus, published every status period.
+// The matcher's state -> the wire's vpr_msgs::msg::MatcherStatus, published every status period.
 #pragma once
 
 #include <cstdint>
@@ -12,14 +12,19 @@ namespace vpr::matcher {
 
 struct StatusSnapshot {
   std::string matcher_id;
+  std::string participant;        // GUID prefix of the matcher's participant, hex
   uint64_t uptime_ms = 0;
   VocabularyIdentity vocabulary;
   uint64_t database_size = 0;
   RequestCounters counters;
-  LatencyPercentiles latency;  // over the recent descriptors (queries and enrolments)
+  uint64_t oversized_samples = 0;  // dropped by Fast DDS for exceeding their type's maximum (middleware_log.h)
+  uint64_t journal_bytes = 0;      // 0 without --database
+  LatencyPercentiles latency;      // over the recent descriptors (queries and enrolments)
   ShardIdentity shard;
 };
 
-vpr::msg::MatcherStatus ToWire(const StatusSnapshot& snapshot);
+// refused_samples = counters.refused_samples + oversized_samples; refused_participants 0 (no
+// access control yet).
+vpr_msgs::msg::MatcherStatus ToWire(const StatusSnapshot& snapshot);
 
 }  // namespace vpr::matcher

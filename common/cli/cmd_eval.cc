@@ -80,11 +80,11 @@ int EvalAnswers(const Flags& flags) {
     const AnswerRecord& r = rows[i];
     VPR_CHECK(r.frame == static_cast<int64_t>(i), "answers file '", path, "': query frames must be 0..", rows.size() - 1,
               " once each (found frame ", r.frame, " at position ", i, ")");
-    VPR_CHECK(r.has_match, "answers file '", path, "': query frame ", r.frame, " has no match (",
+    VPR_CHECK(!r.matches.empty(), "answers file '", path, "': query frame ", r.frame, " has no match (",
               r.error.empty() ? "no answer" : r.error, ")");
-    rankings[i].top = {static_cast<int>(r.reference_frame)};
-    rankings[i].top_scores = {r.score};
-    max_ref = std::max(max_ref, r.reference_frame);
+    rankings[i].top = {static_cast<int>(r.matches.front().frame)};
+    rankings[i].top_scores = {r.matches.front().score};
+    max_ref = std::max(max_ref, r.matches.front().frame);
   }
   const int nq = static_cast<int>(rows.size()), nr = static_cast<int>(max_ref + 1);
   const GroundTruth gt = flags.Has("tolerance") ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))

@@ -1,4 +1,4 @@
-// The text arguments of vpr::msg::Command (Command.idl), parsed the same way by the matcher and by
+// The text arguments of vpr_msgs::msg::Command (idl/vpr_msgs/msg/Command.idl), parsed the same way by the matcher and by
 // every client that checks its input before sending.
 #pragma once
 

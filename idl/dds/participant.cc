@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include "dds/topics.h"
 #include "util/check.h"
 
 #ifndef VPR_SOURCE_DDS_DIR
@@ -19,6 +20,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 void DdsOptions::Check() const {
   VPR_CHECK(domain >= 0 && domain <= 232, "DDS domain id must be in [0, 232], got ", domain);
   VPR_CHECK(!profile.empty(), "DDS participant profile name is empty");
+  CheckNamespace(topic_namespace);
 }
 
 std::string ProfilesFile(const DdsOptions& options) {

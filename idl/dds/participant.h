@@ -22,6 +22,7 @@ struct DdsOptions {
   int domain = 0;              // DDS domain id (tests give each run its own)
   std::string profiles_file;   // Fast DDS XML; empty = $VPR_DDS_PROFILES, else deploy/dds/loopback.xml
   std::string profile = "loopback";  // participant profile in that file: loopback | lan | ds_client | ...
+  std::string topic_namespace{};     // ROS 2 namespace of the vpr topics (dds/topics.h); empty = none
   void Check() const;
 };
 

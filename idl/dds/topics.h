@@ -1,21 +1,30 @@
-// Topic names of the vpr services, in one place. Images use ROS 2's names ("rt/" + the ROS topic),
-// so a ROS 2 camera driver feeds the extractor with no bridge; the vpr topics use the same "rt/"
-// convention so ROS 2 tools list them too. QoS of each: dds/qos.h (docs/dds.md says why).
+// Topic names of the vpr services, in one place (docs/dds.md, "Topics"). ROS 2 topic /[NS/]vpr/X is
+// DDS topic rt/[NS/]vpr/X, so ROS 2 tools list and echo them (type names: vpr_msgs/msg/*). One topic
+// per right (docs/dds.md): who may change the map writes `enrolments`, who may ask where it is
+// `queries`, who may administer `commands`. QoS of each: dds/qos.h.
 #pragma once
 
 #include <string>
 
 namespace vpr::dds {
 
-// Extractor -> matcher: descriptors to enrol or to answer (vpr::msg::Descriptor).
-inline const std::string kDescriptorTopic = "rt/vpr/descriptors";
-// Matcher -> clients: enrolment acks, query answers, errors (vpr::msg::Answer), correlated by
-// (client_id, sequence_number) of the request.
-inline const std::string kAnswerTopic = "rt/vpr/answers";
-// Operator -> matcher: "save", "ping" (vpr::msg::Command), answered on kAnswerTopic.
-inline const std::string kCommandTopic = "rt/vpr/commands";
-// Matcher -> anyone: periodic status (vpr::msg::MatcherStatus), latest kept for late joiners.
-inline const std::string kStatusTopic = "rt/vpr/matcher_status";
+struct TopicNames {
+  std::string enrolments;        // Descriptor (ENROL, MAP, PING): mapper -> matcher
+  std::string queries;           // Descriptor (QUERY, PING): mapper, localiser -> matcher
+  std::string commands;          // Command (save, remove, remove_source, ping): admin -> matcher
+  std::string answers;           // Answer: matcher -> every client
+  std::string matcher_status;    // MatcherStatus: matcher -> anyone
+  std::string extractor_status;  // ExtractorStatus: extractor -> anyone
+};
+
+// The topics under ROS 2 namespace `ns` ("" = none: rt/vpr/...; "robot1" or "/fleet/robot1/" =
+// rt/robot1/vpr/..., rt/fleet/robot1/vpr/...): a leading and a trailing slash are dropped, the rest
+// must follow ROS 2's name rules (tokens of letters, digits and '_' separated by single '/', none
+// starting with a digit, at most 200 bytes). Throws vpr::Error naming the namespace and the rule.
+TopicNames Topics(const std::string& ns = "");
+
+// Throws as Topics does when `ns` is not a valid namespace.
+void CheckNamespace(const std::string& ns);
 
 // ROS 2 camera topics: ROS topic "/<camera>/image_raw" is DDS topic "rt/<camera>/image_raw".
 inline std::string ImageTopic(const std::string& camera) { return "rt/" + camera + "/image_raw"; }

@@ -7,14 +7,14 @@ namespace vpr::client {
 namespace {
 
 // An answer's shard count; 0 (a peer that does not fill it in) means unsharded.
-uint32_t ShardCountOf(const vpr::msg::Answer& a) { return std::max<uint32_t>(1, a.shard_count()); }
+uint32_t ShardCountOf(const vpr_msgs::msg::Answer& a) { return std::max<uint32_t>(1, a.shard_count()); }
 
 bool IsComplete(const Collected& c) {
   if (!c.expectation.every_shard()) return !c.answers.empty();
   if (c.shard_count == 0) return false;
   for (uint32_t s = 0; s < c.shard_count; ++s) {
     const bool present = std::any_of(c.answers.begin(), c.answers.end(),
-                                     [&](const vpr::msg::Answer& a) { return a.shard_index() == s; });
+                                     [&](const vpr_msgs::msg::Answer& a) { return a.shard_index() == s; });
     if (!present) return false;
   }
   return true;
@@ -30,13 +30,13 @@ void AnswerMailbox::Expect(uint64_t sequence_number, Expectation expectation) {
   slots_[sequence_number] = std::move(c);
 }
 
-bool AnswerMailbox::Deliver(vpr::msg::Answer answer) {
+bool AnswerMailbox::Deliver(vpr_msgs::msg::Answer answer) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = slots_.find(answer.sequence_number());
     if (it == slots_.end() || it->second.complete) return false;
     Collected& c = it->second;
-    for (const vpr::msg::Answer& a : c.answers)
+    for (const vpr_msgs::msg::Answer& a : c.answers)
       if (a.shard_index() == answer.shard_index()) return false;
     if (c.shard_count == 0) c.shard_count = ShardCountOf(answer);
     c.answers.push_back(std::move(answer));

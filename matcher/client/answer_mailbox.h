@@ -17,19 +17,19 @@ namespace vpr::client {
 
 // What a request expects back.
 struct Expectation {
-  enum class Request { kEnrolment, kQuery, kCommand };
-  // Enrolments (and any descriptor that is not a query): one answer, from the shard that owns it.
-  // Queries and commands: one from every shard.
+  enum class Request { kEnrolment, kQuery, kMap, kCommand };
+  // Enrolments (and any descriptor that is not a query or map): one answer, from the shard that owns
+  // it. Queries, maps and commands: one from every shard.
   Request request = Request::kEnrolment;
   uint32_t shards = 0;  // every-shard requests: how many; 0 = the shard_count of the first answer
-  int k = 0;            // queries: the k asked for (0 = the matchers' --top-k); used by the merge
+  int k = 0;            // queries and maps: the k asked for (0 = the matchers' --top-k); used by the merge
   bool every_shard() const { return request != Request::kEnrolment; }
 };
 
 // The answers one request got: the first of each shard (by Answer::shard_index), in arrival order.
 struct Collected {
   Expectation expectation;
-  std::vector<vpr::msg::Answer> answers;
+  std::vector<vpr_msgs::msg::Answer> answers;
   uint32_t shard_count = 0;  // shards expected: given, or learned from the first answer (0 read as 1)
   bool complete = false;     // one answer (enrolment), or one from every shard in [0, shard_count)
 };
@@ -45,7 +45,7 @@ class AnswerMailbox {
   // Before sending request `sequence_number`.
   void Expect(uint64_t sequence_number, Expectation expectation = {});
   // False when nobody expects it or its shard already answered (kept otherwise).
-  bool Deliver(vpr::msg::Answer answer);
+  bool Deliver(vpr_msgs::msg::Answer answer);
   // The answers, removed from the mailbox, once complete or at the deadline (then possibly only some
   // shards'); nullopt when none arrived by the deadline. The request is forgotten either way (a
   // later answer to it is dropped).

@@ -38,8 +38,10 @@ client::Millis TimeoutFromFlags(const Flags& flags) {
   return client::Millis(ms);
 }
 
-client::ClientOptions ClientOptionsFromFlags(const Flags& flags, const std::string& vocabulary_id) {
+client::ClientOptions ClientOptionsFromFlags(const Flags& flags, const std::string& vocabulary_id,
+                                             std::vector<client::RequestTopic> topics) {
   client::ClientOptions o;
+  o.topics = std::move(topics);
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
@@ -59,8 +61,10 @@ std::string ShardList(const std::vector<uint32_t>& shards) {
 
 // A connected client: throws the no-matcher error when no shard completes the handshake within the
 // timeout; goes on with a warning when only some do (their answers will be partial).
-std::unique_ptr<client::MatcherClient> Connect(const Flags& flags, const std::string& vocabulary_id) {
-  const client::ClientOptions o = ClientOptionsFromFlags(flags, vocabulary_id);
+// `topics`: the request topics the command writes (and so the rights it needs).
+std::unique_ptr<client::MatcherClient> Connect(const Flags& flags, const std::string& vocabulary_id,
+                                               client::RequestTopic topic) {
+  const client::ClientOptions o = ClientOptionsFromFlags(flags, vocabulary_id, {topic});
   auto c = std::make_unique<client::MatcherClient>(o);
   const client::Millis timeout = TimeoutFromFlags(flags);
   const client::ShardsReady ready = c->Handshake(timeout);
@@ -115,59 +119,75 @@ const std::set<std::string> kInputFlags = {"descriptors", "images", "vocab", "mo
 }  // namespace
 
 int RunEnrol(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help"});
+  const Flags flags(argc, argv, 1, {"help", "allow-duplicate"});
   if (flags.Has("help")) {
     std::printf("usage: vpr enrol (--descriptors FILE | --images DIR --vocab FILE) [--source NAME] [flags]\n"
                 "  Enrols every descriptor as a reference of a running vpr-matcher (frame = position in the\n"
                 "  file or folder, metadata = image name).\n"
                 "  --descriptors FILE  descriptor file made by vpr encode\n"
                 "  --images DIR        image folder, encoded here with the encoder flags below\n"
-                "  --source NAME       source (robot/camera) of the references (default: folder or file name)\n%s%s",
+                "  --source NAME       source (robot/camera) of the references (default: folder or file name)\n"
+                "  --allow-duplicate   enrol even references whose (source, frame) is already stored (default:\n"
+                "                      a repeat is answered with the stored reference's id, so a retry is safe)\n%s%s",
                 kDdsFlagsHelp, kEncoderFlagsHelp);
     return 0;
   }
-  flags.AllowOnly(With(With(kDdsFlags, kInputFlags), {"source"}));
+  flags.AllowOnly(With(With(kDdsFlags, kInputFlags), {"source", "allow-duplicate"}));
   const Inputs in = LoadInputs(flags, false);
   const std::string source = flags.String("source", in.origin);
+  const bool allow_duplicate = flags.Bool("allow-duplicate");
   const client::Millis timeout = TimeoutFromFlags(flags);
-  auto c = Connect(flags, in.vocabulary_id);
+  auto c = Connect(flags, in.vocabulary_id, client::RequestTopic::kEnrolments);
   // Streamed: up to kWindow requests in flight, answers collected in order.
   constexpr size_t kWindow = 64;
   std::vector<uint64_t> sequence(in.descriptors.size());
-  vpr::msg::Answer last;
+  vpr_msgs::msg::Answer last;
   ReferenceId first_id = 0;
+  size_t duplicates = 0;
   std::map<std::pair<uint32_t, std::string>, std::pair<size_t, uint64_t>> per_shard;  // -> (enrolled, db size)
   const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch()).count();
   for (size_t i = 0, collected = 0; collected < in.descriptors.size();) {
     if (i < in.descriptors.size() && i - collected < kWindow) {
-      const client::ReferenceFields f{source, static_cast<int64_t>(i), now_ns, in.names[i]};
+      client::ReferenceFields f;
+      f.source = source;
+      f.frame = static_cast<int64_t>(i);
+      f.stamp_ns = now_ns;
+      f.frame_id = in.names[i];
+      f.metadata = in.names[i];
+      f.allow_duplicate = allow_duplicate;
       sequence[i] = c->SendEnrol(in.descriptors[i], f, timeout);
       ++i;
       continue;
     }
     last = c->WaitAnswer(sequence[collected], timeout);
     try {
-      client::CheckAnswer(last, vpr::msg::ANSWER_ENROLLED);
+      client::CheckAnswer(last, vpr_msgs::msg::ANSWER_ENROLLED);
     } catch (const Error& e) {
       Fail(in.names[collected], ": ", e.what());
     }
     if (collected == 0) first_id = last.reference_id();
+    duplicates += last.duplicate();
     auto& shard = per_shard[{last.shard_index(), last.matcher_id()}];
     ++shard.first;
     shard.second = last.database_size();
     ++collected;
   }
+  // A repeat of a stored (source, frame) is not stored again: the matcher answers with its id.
+  const std::string repeats =
+      duplicates == 0 ? ""
+                      : "; " + std::to_string(duplicates) +
+                            " were already stored (answered with their existing ids, nothing added)";
   if (per_shard.size() <= 1 && last.shard_count() <= 1) {
-    std::printf("enrolled %zu references as source '%s' into matcher '%s' (ids %llu..%llu); database size %llu\n",
+    std::printf("enrolled %zu references as source '%s' into matcher '%s' (ids %llu..%llu)%s; database size %llu\n",
                 in.descriptors.size(), source.c_str(), last.matcher_id().c_str(),
                 static_cast<unsigned long long>(first_id), static_cast<unsigned long long>(last.reference_id()),
-                static_cast<unsigned long long>(last.database_size()));
+                repeats.c_str(), static_cast<unsigned long long>(last.database_size()));
     return 0;
   }
   // Sharded: each reference went to the shard that owns it (docs/dds.md, "Sharding").
-  std::printf("enrolled %zu references as source '%s' into %u shards:\n", in.descriptors.size(), source.c_str(),
-              last.shard_count());
+  std::printf("enrolled %zu references as source '%s' into %u shards%s:\n", in.descriptors.size(), source.c_str(),
+              last.shard_count(), repeats.c_str());
   for (const auto& [key, counts] : per_shard)
     std::printf("  shard %u matcher '%s': %zu enrolled, database size %llu\n", key.first, key.second.c_str(),
                 counts.first, static_cast<unsigned long long>(counts.second));
@@ -209,7 +229,7 @@ int RunQuery(int argc, char** argv) {
   VPR_CHECK((o.exclude_recent_frames == 0 && o.exclude_recent_ns == 0) || !source.empty(),
             "--exclude-recent-frames and --exclude-recent-seconds need --source (whose recent frames to leave out)");
   const client::Millis timeout = TimeoutFromFlags(flags);
-  auto c = Connect(flags, in.vocabulary_id);
+  auto c = Connect(flags, in.vocabulary_id, client::RequestTopic::kQueries);
   int known = 0;
   size_t partial = 0;
   double total_round_trip_ms = 0;
@@ -219,7 +239,12 @@ int RunQuery(int argc, char** argv) {
     try {
       const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                  std::chrono::system_clock::now().time_since_epoch()).count();
-      a = c->Query(in.descriptors[i], o, timeout, client::ReferenceFields{source, static_cast<int64_t>(i), now_ns, ""});
+      client::ReferenceFields f;
+      f.source = source;
+      f.frame = static_cast<int64_t>(i);
+      f.stamp_ns = now_ns;
+      f.frame_id = in.names[i];
+      a = c->Query(in.descriptors[i], o, timeout, f);
     } catch (const Error& e) {
       Fail(in.names[i], ": ", e.what());
     }
@@ -258,52 +283,78 @@ int RunQuery(int argc, char** argv) {
 int RunStatus(int argc, char** argv) {
   const Flags flags(argc, argv, 1, {"help"});
   if (flags.Has("help")) {
-    std::printf("usage: vpr status [flags]\n  Prints the latest status of every vpr-matcher (every shard) on the domain,\n"
-                "  one line each, waiting up to --timeout-ms for all shards to report. A matcher publishes its\n"
-                "  status every --status-period-ms (default 1000): the counts may be that much behind (uptime_ms\n"
-                "  says when the status was taken).\n%s",
+    std::printf("usage: vpr status [--listen-ms MS] [flags]\n"
+                "  Prints the latest status of every vpr-matcher heard on the domain (every shard, and every\n"
+                "  participant: two matchers answering for one shard are both printed, with a warning), then\n"
+                "  every vpr-extractor that publishes its status. Waits up to --timeout-ms for all shards to\n"
+                "  report, then listens --listen-ms more (default 1000) for further matchers and extractors.\n"
+                "  A matcher publishes its status every --status-period-ms (default 1000): the counts may be\n"
+                "  that much behind (uptime_ms says when the status was taken).\n%s",
                 kDdsFlagsHelp);
     return 0;
   }
-  flags.AllowOnly(kDdsFlags);
-  const client::ClientOptions o = ClientOptionsFromFlags(flags, "");
+  flags.AllowOnly(With(kDdsFlags, {"listen-ms"}));
+  client::ClientOptions o = ClientOptionsFromFlags(flags, "", {});  // writes nothing: status rights suffice
+  o.extractor_status = true;
   client::MatcherClient c(o);
   const client::Millis timeout = TimeoutFromFlags(flags);
+  const int listen_ms = flags.Int("listen-ms", 1000);
+  VPR_CHECK(listen_ms >= 0, "--listen-ms must be >= 0, got ", listen_ms);
   c.LatestStatus(timeout);  // throws "no matcher status ..." when there is none
   // Then every shard the statuses name (or --shards), for at most the same timeout.
-  auto shard_count = [&](const std::vector<vpr::msg::MatcherStatus>& all) {
+  auto shard_count = [&](const std::vector<vpr_msgs::msg::MatcherStatus>& all) {
     uint32_t n = o.shards;
     for (const auto& s : all) n = std::max(n, s.shard_count());
     return std::max<uint32_t>(n, 1);
   };
-  auto shards_seen = [&](const std::vector<vpr::msg::MatcherStatus>& all) {
+  auto shards_seen = [&](const std::vector<vpr_msgs::msg::MatcherStatus>& all) {
     std::set<uint32_t> seen;
     for (const auto& s : all) seen.insert(s.shard_index());
     return seen;
   };
-  std::vector<vpr::msg::MatcherStatus> all;
   try {
-    all = c.WaitForStatuses(
-        [&](const std::vector<vpr::msg::MatcherStatus>& s) { return shards_seen(s).size() >= shard_count(s); },
+    c.WaitForStatuses(
+        [&](const std::vector<vpr_msgs::msg::MatcherStatus>& s) { return shards_seen(s).size() >= shard_count(s); },
         timeout);
+    // A second matcher on a shard, or an extractor, may report a moment after: listen a little more.
+    c.WaitForStatuses([](const std::vector<vpr_msgs::msg::MatcherStatus>&) { return false; },
+                      client::Millis(listen_ms));
   } catch (const Error&) {
-    all = c.Statuses();  // some shard is silent: print the others, and say so below
+    // Some shard is silent, or the listening time is over: print what was heard.
   }
+  const std::vector<client::HeardMatcher> all = c.MatcherStatuses();
+  std::vector<vpr_msgs::msg::MatcherStatus> statuses;
+  std::map<uint32_t, std::vector<const client::HeardMatcher*>> by_shard;
   uint64_t total = 0;
-  for (const vpr::msg::MatcherStatus& s : all) {
+  for (const client::HeardMatcher& h : all) {
+    const vpr_msgs::msg::MatcherStatus& s = h.status;
+    statuses.push_back(s);
+    by_shard[s.shard_index()].push_back(&h);
     total += s.database_size();
-    std::printf("matcher %s shard %u of %u: vocabulary %s (V=%u, K=%u), database_size %llu, queries %llu, "
-                "enrolments %llu, not_mine %llu, rejected %llu, latency_ms p50 %.3f p90 %.3f p99 %.3f, uptime_ms %llu\n",
-                s.matcher_id().c_str(), s.shard_index(), std::max<uint32_t>(1, s.shard_count()),
+    std::printf("matcher %s shard %u of %u participant %s: vocabulary %s (V=%u, K=%u), database_size %llu, "
+                "queries %llu, enrolments %llu, duplicates %llu, not_mine %llu, rejected %llu, refused_samples %llu, "
+                "latency_ms p50 %.3f p90 %.3f p99 %.3f, journal_bytes %llu, uptime_ms %llu\n",
+                s.matcher_id().c_str(), s.shard_index(), std::max<uint32_t>(1, s.shard_count()), h.participant.c_str(),
                 s.vocabulary_id().c_str(), s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
                 static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
-                static_cast<unsigned long long>(s.not_mine()), static_cast<unsigned long long>(s.rejected()),
+                static_cast<unsigned long long>(s.duplicates()), static_cast<unsigned long long>(s.not_mine()),
+                static_cast<unsigned long long>(s.rejected()), static_cast<unsigned long long>(s.refused_samples()),
                 s.latency_p50_ms(), s.latency_p90_ms(), s.latency_p99_ms(),
-                static_cast<unsigned long long>(s.uptime_ms()));
+                static_cast<unsigned long long>(s.journal_bytes()), static_cast<unsigned long long>(s.uptime_ms()));
   }
-  const uint32_t n = shard_count(all);
+  // Two matchers for one shard both answer every request; a client keeps whichever answer comes first.
+  for (const auto& [shard, heard] : by_shard) {
+    if (heard.size() < 2) continue;
+    std::string who;
+    for (const client::HeardMatcher* h : heard)
+      who += (who.empty() ? "" : ", ") + ("'" + h->status.matcher_id() + "' (participant " + h->participant + ")");
+    std::printf("warning: %zu matchers answer as shard %u of %u: %s; clients take whichever answers first, so "
+                "answers may come from either: stop the one that should not run, or give each its own --shard-index\n",
+                heard.size(), shard, std::max<uint32_t>(1, heard.front()->status.shard_count()), who.c_str());
+  }
+  const uint32_t n = shard_count(statuses);
   if (n > 1 || all.size() > 1) {
-    const std::set<uint32_t> seen = shards_seen(all);
+    const std::set<uint32_t> seen = shards_seen(statuses);
     std::printf("total: %llu references in %zu of %u shards\n", static_cast<unsigned long long>(total), seen.size(), n);
     std::string missing;
     for (uint32_t i = 0; i < n; ++i)
@@ -311,6 +362,20 @@ int RunStatus(int argc, char** argv) {
     if (!missing.empty())
       std::printf("missing: shards %s sent no status within %lld ms\n", missing.c_str(),
                   static_cast<long long>(timeout.count()));
+  }
+  for (const client::HeardExtractor& h : c.ExtractorStatuses()) {
+    const vpr_msgs::msg::ExtractorStatus& e = h.status;
+    std::printf("extractor %s participant %s: %zu inputs, uptime_ms %llu\n", e.client_id().c_str(),
+                h.participant.c_str(), e.inputs().size(), static_cast<unsigned long long>(e.uptime_ms()));
+    for (const vpr_msgs::msg::InputStatus& in : e.inputs())
+      std::printf("  %s (%s): received %llu, encoded %llu, published %llu, confirmed %llu, dropped %llu, lost %llu, "
+                  "failed %llu, rejected %llu, %.2f Hz%s%s\n",
+                  in.source().c_str(), in.role().c_str(), static_cast<unsigned long long>(in.received()),
+                  static_cast<unsigned long long>(in.encoded()), static_cast<unsigned long long>(in.published()),
+                  static_cast<unsigned long long>(in.confirmed()), static_cast<unsigned long long>(in.dropped()),
+                  static_cast<unsigned long long>(in.lost()), static_cast<unsigned long long>(in.failed()),
+                  static_cast<unsigned long long>(in.rejected()), in.rate_hz(),
+                  in.last_error().empty() ? "" : ", last error: ", in.last_error().c_str());
   }
   return 0;
 }
@@ -324,12 +389,12 @@ int RunSave(int argc, char** argv) {
   }
   flags.AllowOnly(kDdsFlags);
   const client::Millis timeout = TimeoutFromFlags(flags);
-  auto c = Connect(flags, "");
+  auto c = Connect(flags, "", client::RequestTopic::kCommands);
   client::Collected all = c->WaitAnswers(c->SendCommand("save", "", timeout), timeout);
   client::CheckCommandAnswers(all, timeout);  // throws on any refusal, or a shard that did not answer
   std::sort(all.answers.begin(), all.answers.end(),
-            [](const vpr::msg::Answer& a, const vpr::msg::Answer& b) { return a.shard_index() < b.shard_index(); });
-  for (const vpr::msg::Answer& a : all.answers)
+            [](const vpr_msgs::msg::Answer& a, const vpr_msgs::msg::Answer& b) { return a.shard_index() < b.shard_index(); });
+  for (const vpr_msgs::msg::Answer& a : all.answers)
     std::printf("matcher '%s' saved its database (%llu references)\n", a.matcher_id().c_str(),
                 static_cast<unsigned long long>(a.database_size()));
   return 0;
@@ -357,16 +422,16 @@ int RunRemove(int argc, char** argv) {
   }
   for (const std::string& source : sources) VPR_CHECK(!source.empty(), "--source needs a name");
   const client::Millis timeout = TimeoutFromFlags(flags);
-  auto c = Connect(flags, "");
+  auto c = Connect(flags, "", client::RequestTopic::kCommands);
   int not_found = 0;
   for (const ReferenceId id : parsed) {
-    const vpr::msg::Answer a = c->Command("remove", timeout, std::to_string(id));
+    const vpr_msgs::msg::Answer a = c->Command("remove", timeout, std::to_string(id));
     if (a.removed() == 0) ++not_found;
     std::printf("reference %llu: %s; database size %llu\n", static_cast<unsigned long long>(id),
                 a.removed() > 0 ? "removed" : "no such reference", static_cast<unsigned long long>(a.database_size()));
   }
   for (const std::string& source : sources) {
-    const vpr::msg::Answer a = c->Command("remove_source", timeout, source);
+    const vpr_msgs::msg::Answer a = c->Command("remove_source", timeout, source);
     std::printf("source '%s': %llu references removed; database size %llu\n", source.c_str(),
                 static_cast<unsigned long long>(a.removed()), static_cast<unsigned long long>(a.database_size()));
   }

@@ -2,14 +2,10 @@
 
 #include <algorithm>
 
-#include "AnswerPubSubTypes.h"
-#include "CommandPubSubTypes.h"
-#include "DescriptorPubSubTypes.h"
-#include "MatcherStatusPubSubTypes.h"
 #include "client_id.h"
-#include "decode_guard.h"
+#include "dds/guid_text.h"
 #include "dds/qos.h"
-#include "dds/topics.h"
+#include "dds/wire_types.h"
 #include "util/check.h"
 
 namespace vpr::client {
@@ -19,41 +15,59 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-// Every matcher's latest status must fit in the reader's history: with KEEP_LAST 1 (StatusReaderQos)
-// the transient-local samples of several shards reaching a late joiner together overwrite each other.
-fdds::DataReaderQos StatusesReaderQos() {
-  fdds::DataReaderQos q = dds::StatusReaderQos();
-  q.history().depth = 256;
-  return q;
-}
-
-Expectation ExpectationOf(const vpr::msg::Descriptor& message, uint32_t shards) {
+Expectation ExpectationOf(const vpr_msgs::msg::Descriptor& message, uint32_t shards) {
   Expectation e;
-  if (message.role() == vpr::msg::ROLE_QUERY) {
-    e.request = Expectation::Request::kQuery;
-    e.k = static_cast<int>(message.top_k());
-  }
+  if (message.kind() == vpr_msgs::msg::KIND_QUERY) e.request = Expectation::Request::kQuery;
+  if (message.kind() == vpr_msgs::msg::KIND_MAP) e.request = Expectation::Request::kMap;
+  if (e.request != Expectation::Request::kEnrolment) e.k = static_cast<int>(message.top_k());
   e.shards = shards;
   return e;
 }
 
+RequestTopic TopicOf(const vpr_msgs::msg::Descriptor& message) {
+  return message.kind() == vpr_msgs::msg::KIND_QUERY ? RequestTopic::kQueries : RequestTopic::kEnrolments;
+}
+
+// Orders statuses for printing: by shard index, then matcher id, then participant.
+template <typename Map>
+std::vector<HeardMatcher> Sorted(const Map& statuses) {
+  std::vector<HeardMatcher> all;
+  for (const auto& [participant, s] : statuses) all.push_back({participant, s});
+  std::sort(all.begin(), all.end(), [](const HeardMatcher& a, const HeardMatcher& b) {
+    if (a.status.shard_index() != b.status.shard_index()) return a.status.shard_index() < b.status.shard_index();
+    if (a.status.matcher_id() != b.status.matcher_id()) return a.status.matcher_id() < b.status.matcher_id();
+    return a.participant < b.participant;
+  });
+  return all;
+}
+
+std::vector<vpr_msgs::msg::MatcherStatus> StatusesOf(const std::vector<HeardMatcher>& heard) {
+  std::vector<vpr_msgs::msg::MatcherStatus> out;
+  for (const HeardMatcher& h : heard) out.push_back(h.status);
+  return out;
+}
+
 }  // namespace
 
-MatcherClient::MatcherClient(ClientOptions options) : options_(std::move(options)), client_id_(MakeClientId()) {
+MatcherClient::MatcherClient(ClientOptions options)
+    : options_(std::move(options)), client_id_(MakeClientId()), topics_(dds::Topics(options_.dds.topic_namespace)) {
+  for (RequestWriter& w : writers_) w.listener = std::make_unique<EndpointListener>(signal_);
   participant_ = std::make_unique<dds::Participant>(options_.dds, options_.name + "/" + client_id_);
-  fdds::Topic* descriptors =
-      participant_->GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()));
-  fdds::Topic* commands =
-      participant_->GetTopic(dds::kCommandTopic, fdds::TypeSupport(new vpr::msg::CommandPubSubType()));
-  using GuardedAnswer = DecodeGuardedType<vpr::msg::AnswerPubSubType, vpr::msg::Answer>;
-  fdds::Topic* answers = participant_->GetTopic(dds::kAnswerTopic, fdds::TypeSupport(new GuardedAnswer()));
+  fdds::Topic* answers = participant_->GetTopic(topics_.answers, dds::ReaderType<vpr_msgs::msg::Answer>());
   fdds::Topic* status =
-      participant_->GetTopic(dds::kStatusTopic, fdds::TypeSupport(new vpr::msg::MatcherStatusPubSubType()));
-  // Readers first, so that answers to the first request have somewhere to go.
-  answer_reader_ = participant_->CreateReader(answers, dds::ReliableReaderQos(), &answer_listener_);
-  status_reader_ = participant_->CreateReader(status, StatusesReaderQos(), &status_listener_);
-  descriptor_writer_ = participant_->CreateWriter(descriptors, dds::ReliableWriterQos(), &descriptor_listener_);
-  command_writer_ = participant_->CreateWriter(commands, dds::ReliableWriterQos(), &command_listener_);
+      participant_->GetTopic(topics_.matcher_status, dds::ReaderType<vpr_msgs::msg::MatcherStatus>());
+  // Readers first, so that answers to the first request have somewhere to go. Every matcher's latest
+  // status must fit in the status reader's history (unkeyed topic, StatusReaderQos).
+  answer_reader_ =
+      participant_->CreateReader(answers, dds::ReliableReaderQos(dds::kAnswerReaderSamples), &answer_listener_);
+  status_reader_ =
+      participant_->CreateReader(status, dds::StatusReaderQos(dds::kStatusReaderSamples), &status_listener_);
+  if (options_.extractor_status) {
+    fdds::Topic* extractors =
+        participant_->GetTopic(topics_.extractor_status, dds::ReaderType<vpr_msgs::msg::ExtractorStatus>());
+    extractor_status_reader_ =
+        participant_->CreateReader(extractors, dds::StatusReaderQos(dds::kStatusReaderSamples), &status_listener_);
+  }
   receiver_ = std::thread(&MatcherClient::ReceiveLoop, this);
 }
 
@@ -64,9 +78,35 @@ MatcherClient::~MatcherClient() {
   participant_.reset();  // deletes the endpoints while their listeners still exist
 }
 
+const std::string& MatcherClient::TopicName(RequestTopic topic) const {
+  switch (topic) {
+    case RequestTopic::kEnrolments:
+      return topics_.enrolments;
+    case RequestTopic::kQueries:
+      return topics_.queries;
+    case RequestTopic::kCommands:
+      break;
+  }
+  return topics_.commands;
+}
+
+MatcherClient::RequestWriter& MatcherClient::WriterFor(RequestTopic topic) {
+  std::lock_guard<std::mutex> lock(writers_mutex_);
+  RequestWriter& w = writers_[static_cast<int>(topic)];
+  if (w.writer != nullptr) return w;
+  // This client only writes requests, so their slots are sized by each sample (dds/wire_types.h).
+  fdds::Topic* t = topic == RequestTopic::kCommands
+                       ? participant_->GetTopic(TopicName(topic), dds::WriterType<vpr_msgs::msg::Command>())
+                       : participant_->GetTopic(TopicName(topic), dds::WriterType<vpr_msgs::msg::Descriptor>());
+  w.writer = participant_->CreateWriter(t, dds::ReliableWriterQos(), w.listener.get());
+  w.writer_created = true;
+  return w;
+}
+
 void MatcherClient::ReceiveLoop() {
-  vpr::msg::Answer answer;
-  vpr::msg::MatcherStatus status;
+  vpr_msgs::msg::Answer answer;
+  vpr_msgs::msg::MatcherStatus status;
+  vpr_msgs::msg::ExtractorStatus extractor;
   fdds::SampleInfo info;
   while (signal_.WaitForData(stopping_)) {
     // Answers to other clients share the topic; only ours are kept.
@@ -77,10 +117,18 @@ void MatcherClient::ReceiveLoop() {
     }
     bool got_status = false;
     while (status_reader_->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data || dds::IsUndecodable(status)) continue;
       std::lock_guard<std::mutex> lock(status_mutex_);
       latest_status_ = status;
-      statuses_[{status.shard_index(), status.matcher_id()}] = status;
+      statuses_[dds::GuidPrefixText(info.sample_identity.writer_guid().guidPrefix)] = status;
+      got_status = true;
+    }
+    while (extractor_status_reader_ &&
+           extractor_status_reader_->take_next_sample(&extractor, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || dds::IsUndecodable(extractor)) continue;
+      std::lock_guard<std::mutex> lock(status_mutex_);
+      extractor_statuses_[extractor.client_id()] = {dds::GuidPrefixText(info.sample_identity.writer_guid().guidPrefix),
+                                                    extractor};
       got_status = true;
     }
     if (got_status) status_cv_.notify_all();
@@ -89,22 +137,26 @@ void MatcherClient::ReceiveLoop() {
 
 std::string NoMatcherMessage(const dds::DdsOptions& dds, Millis timeout) {
   return detail::Concat("no matcher answered within ", timeout.count(), " ms on domain ", dds.domain,
+                        dds.topic_namespace.empty() ? "" : " (namespace '" + dds.topic_namespace + "')",
                         " (is vpr-matcher running with the same --domain and profile? this client uses profile '",
                         dds.profile, "' of ", dds::ProfilesFile(dds), ")");
 }
 
 void MatcherClient::FailNoMatcher(Millis timeout) const { throw Error(NoMatcherMessage(options_.dds, timeout)); }
 
-uint64_t MatcherClient::Send(vpr::msg::Descriptor& message, uint32_t shards, Deadline deadline, Millis timeout) {
-  EnsureConnected(deadline, timeout);
+uint64_t MatcherClient::Send(vpr_msgs::msg::Descriptor& message, uint32_t shards, Deadline deadline, Millis timeout) {
+  const RequestTopic topic = TopicOf(message);
+  EnsureConnected(topic, deadline, timeout);
   const uint64_t sequence_number = next_sequence_++;
   message.client_id(client_id_);
   message.sequence_number(sequence_number);
   mailbox_.Expect(sequence_number, ExpectationOf(message, shards));
-  if (!descriptor_writer_->write(&message)) {
+  dds::SetLastWriteRefusal("");
+  if (!WriterFor(topic).writer->write(&message)) {
     mailbox_.Forget(sequence_number);
-    Fail("could not send descriptor ", sequence_number, " on ", dds::kDescriptorTopic,
-         ": the writer refused it (matcher not keeping up for 10 s?)");
+    const std::string why = dds::LastWriteRefusal();
+    Fail("could not send descriptor ", sequence_number, " on ", TopicName(topic), ": ",
+         why.empty() ? "the writer refused it (matcher not keeping up for 10 s?)" : why);
   }
   return sequence_number;
 }
@@ -117,26 +169,43 @@ Collected MatcherClient::Await(uint64_t sequence_number, Deadline deadline, Mill
 
 ReferenceId MatcherClient::Enrol(const VladDescriptor& descriptor, const std::string& source, int64_t frame,
                                  int64_t stamp_ns, const std::string& metadata, Millis timeout) {
+  ReferenceFields fields;
+  fields.source = source;
+  fields.frame = frame;
+  fields.stamp_ns = stamp_ns;
+  fields.metadata = metadata;
+  return Enrol(descriptor, fields, timeout);
+}
+
+ReferenceId MatcherClient::Enrol(const VladDescriptor& descriptor, const ReferenceFields& fields, Millis timeout) {
   const Deadline deadline = std::chrono::steady_clock::now() + timeout;
-  vpr::msg::Descriptor message =
-      EnrolmentMessage(descriptor, options_.vocabulary_id, ReferenceFields{source, frame, stamp_ns, metadata});
+  vpr_msgs::msg::Descriptor message = EnrolmentMessage(descriptor, options_.vocabulary_id, fields);
   const Collected c = Await(Send(message, options_.shards, deadline, timeout), deadline, timeout);
-  CheckAnswer(c.answers.front(), vpr::msg::ANSWER_ENROLLED);
+  CheckAnswer(c.answers.front(), vpr_msgs::msg::ANSWER_ENROLLED);
   return c.answers.front().reference_id();
 }
 
 QueryAnswer MatcherClient::Query(const VladDescriptor& descriptor, const QueryOptions& options, Millis timeout,
                                  const ReferenceFields& fields) {
   const Deadline deadline = std::chrono::steady_clock::now() + timeout;
-  vpr::msg::Descriptor message = QueryMessage(descriptor, options_.vocabulary_id, options, fields);
+  vpr_msgs::msg::Descriptor message = QueryMessage(descriptor, options_.vocabulary_id, options, fields);
   const uint64_t sequence_number =
       Send(message, options.shards > 0 ? options.shards : options_.shards, deadline, timeout);
   return MergeQueryAnswers(Await(sequence_number, deadline, timeout), timeout);
 }
 
-vpr::msg::Answer MatcherClient::Command(const std::string& command, Millis timeout, const std::string& argument) {
+QueryAnswer MatcherClient::Map(const VladDescriptor& descriptor, const QueryOptions& options,
+                               const ReferenceFields& fields, bool enrol_new_only, Millis timeout) {
   const Deadline deadline = std::chrono::steady_clock::now() + timeout;
-  EnsureConnected(deadline, timeout);
+  vpr_msgs::msg::Descriptor message = MapMessage(descriptor, options_.vocabulary_id, options, fields, enrol_new_only);
+  const uint64_t sequence_number =
+      Send(message, options.shards > 0 ? options.shards : options_.shards, deadline, timeout);
+  return MergeQueryAnswers(Await(sequence_number, deadline, timeout), timeout);
+}
+
+vpr_msgs::msg::Answer MatcherClient::Command(const std::string& command, Millis timeout, const std::string& argument) {
+  const Deadline deadline = std::chrono::steady_clock::now() + timeout;
+  EnsureConnected(RequestTopic::kCommands, deadline, timeout);
   const uint64_t sequence_number = SendCommand(command, argument, Millis(0));
   return CheckCommandAnswers(Await(sequence_number, deadline, timeout), timeout);
 }
@@ -153,24 +222,31 @@ size_t MatcherClient::RemoveSource(const std::string& source, Millis timeout) {
 
 uint64_t MatcherClient::SendEnrol(const VladDescriptor& descriptor, const ReferenceFields& fields,
                                   Millis match_timeout) {
-  vpr::msg::Descriptor message = EnrolmentMessage(descriptor, options_.vocabulary_id, fields);
+  vpr_msgs::msg::Descriptor message = EnrolmentMessage(descriptor, options_.vocabulary_id, fields);
   return Send(message, options_.shards, std::chrono::steady_clock::now() + match_timeout, match_timeout);
 }
 
 uint64_t MatcherClient::SendQuery(const VladDescriptor& descriptor, const QueryOptions& options, Millis match_timeout,
                                   const ReferenceFields& fields) {
-  vpr::msg::Descriptor message = QueryMessage(descriptor, options_.vocabulary_id, options, fields);
+  vpr_msgs::msg::Descriptor message = QueryMessage(descriptor, options_.vocabulary_id, options, fields);
   return Send(message, options.shards > 0 ? options.shards : options_.shards,
               std::chrono::steady_clock::now() + match_timeout, match_timeout);
 }
 
-uint64_t MatcherClient::SendDescriptor(vpr::msg::Descriptor message, Millis match_timeout) {
+uint64_t MatcherClient::SendMap(const VladDescriptor& descriptor, const QueryOptions& options,
+                                const ReferenceFields& fields, bool enrol_new_only, Millis match_timeout) {
+  vpr_msgs::msg::Descriptor message = MapMessage(descriptor, options_.vocabulary_id, options, fields, enrol_new_only);
+  return Send(message, options.shards > 0 ? options.shards : options_.shards,
+              std::chrono::steady_clock::now() + match_timeout, match_timeout);
+}
+
+uint64_t MatcherClient::SendDescriptor(vpr_msgs::msg::Descriptor message, Millis match_timeout) {
   return Send(message, options_.shards, std::chrono::steady_clock::now() + match_timeout, match_timeout);
 }
 
 uint64_t MatcherClient::SendCommand(const std::string& command, const std::string& argument, Millis match_timeout) {
-  EnsureConnected(std::chrono::steady_clock::now() + match_timeout, match_timeout);
-  vpr::msg::Command message = CommandMessage(command, argument);
+  EnsureConnected(RequestTopic::kCommands, std::chrono::steady_clock::now() + match_timeout, match_timeout);
+  vpr_msgs::msg::Command message = CommandMessage(command, argument);
   const uint64_t sequence_number = next_sequence_++;
   message.client_id(client_id_);
   message.sequence_number(sequence_number);
@@ -178,16 +254,19 @@ uint64_t MatcherClient::SendCommand(const std::string& command, const std::strin
   e.request = Expectation::Request::kCommand;
   e.shards = options_.shards;
   mailbox_.Expect(sequence_number, e);
-  if (!command_writer_->write(&message)) {
+  dds::SetLastWriteRefusal("");
+  if (!WriterFor(RequestTopic::kCommands).writer->write(&message)) {
     mailbox_.Forget(sequence_number);
-    Fail("could not send command '", command, "' on ", dds::kCommandTopic, ": the writer refused it");
+    const std::string why = dds::LastWriteRefusal();
+    Fail("could not send command '", command, "' on ", topics_.commands, ": ",
+         why.empty() ? "the writer refused it" : why);
   }
   return sequence_number;
 }
 
 ReferenceId MatcherClient::WaitEnrolled(uint64_t sequence_number, Millis timeout) {
-  const vpr::msg::Answer answer = WaitAnswer(sequence_number, timeout);
-  CheckAnswer(answer, vpr::msg::ANSWER_ENROLLED);
+  const vpr_msgs::msg::Answer answer = WaitAnswer(sequence_number, timeout);
+  CheckAnswer(answer, vpr_msgs::msg::ANSWER_ENROLLED);
   return answer.reference_id();
 }
 
@@ -195,7 +274,7 @@ QueryAnswer MatcherClient::WaitQuery(uint64_t sequence_number, Millis timeout) {
   return MergeQueryAnswers(WaitAnswers(sequence_number, timeout), timeout);
 }
 
-vpr::msg::Answer MatcherClient::WaitAnswer(uint64_t sequence_number, Millis timeout) {
+vpr_msgs::msg::Answer MatcherClient::WaitAnswer(uint64_t sequence_number, Millis timeout) {
   return CombinedAnswer(WaitAnswers(sequence_number, timeout), timeout);
 }
 
@@ -203,18 +282,18 @@ Collected MatcherClient::WaitAnswers(uint64_t sequence_number, Millis timeout) {
   return Await(sequence_number, std::chrono::steady_clock::now() + timeout, timeout);
 }
 
-std::optional<vpr::msg::Answer> MatcherClient::TryTakeAnswer(uint64_t sequence_number) {
+std::optional<vpr_msgs::msg::Answer> MatcherClient::TryTakeAnswer(uint64_t sequence_number) {
   std::optional<Collected> c = mailbox_.TryTake(sequence_number);
   if (!c) return std::nullopt;
   return CombinedAnswer(*c, Millis(0));
 }
 
-vpr::msg::MatcherStatus MatcherClient::LatestStatus(Millis timeout) {
-  return WaitForStatus([](const vpr::msg::MatcherStatus&) { return true; }, timeout);
+vpr_msgs::msg::MatcherStatus MatcherClient::LatestStatus(Millis timeout) {
+  return WaitForStatus([](const vpr_msgs::msg::MatcherStatus&) { return true; }, timeout);
 }
 
-vpr::msg::MatcherStatus MatcherClient::WaitForStatus(const std::function<bool(const vpr::msg::MatcherStatus&)>& accept,
-                                                     Millis timeout) {
+vpr_msgs::msg::MatcherStatus MatcherClient::WaitForStatus(
+    const std::function<bool(const vpr_msgs::msg::MatcherStatus&)>& accept, Millis timeout) {
   std::unique_lock<std::mutex> lock(status_mutex_);
   const bool ok = status_cv_.wait_for(lock, timeout, [&] { return latest_status_ && accept(*latest_status_); });
   if (ok) return *latest_status_;
@@ -223,23 +302,30 @@ vpr::msg::MatcherStatus MatcherClient::WaitForStatus(const std::function<bool(co
          " (is vpr-matcher running with the same --domain and profile?)");
   Fail("the matcher status did not reach the expected state within ", timeout.count(),
        " ms (latest: database_size ", latest_status_->database_size(), ", queries ", latest_status_->queries(),
-       ", enrolments ", latest_status_->enrolments(), ", rejected ", latest_status_->rejected(), ")");
+       ", enrolments ", latest_status_->enrolments(), ", rejected ", latest_status_->rejected(), ", duplicates ",
+       latest_status_->duplicates(), ", refused_samples ", latest_status_->refused_samples(), ")");
 }
 
-std::vector<vpr::msg::MatcherStatus> MatcherClient::Statuses() const {
+std::vector<HeardMatcher> MatcherClient::MatcherStatuses() const {
   std::lock_guard<std::mutex> lock(status_mutex_);
-  std::vector<vpr::msg::MatcherStatus> all;
-  for (const auto& [key, s] : statuses_) all.push_back(s);
+  return Sorted(statuses_);
+}
+
+std::vector<vpr_msgs::msg::MatcherStatus> MatcherClient::Statuses() const { return StatusesOf(MatcherStatuses()); }
+
+std::vector<HeardExtractor> MatcherClient::ExtractorStatuses() const {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  std::vector<HeardExtractor> all;
+  for (const auto& [client, heard] : extractor_statuses_) all.push_back(heard);
   return all;
 }
 
-std::vector<vpr::msg::MatcherStatus> MatcherClient::WaitForStatuses(
-    const std::function<bool(const std::vector<vpr::msg::MatcherStatus>&)>& accept, Millis timeout) {
-  std::vector<vpr::msg::MatcherStatus> all;
+std::vector<vpr_msgs::msg::MatcherStatus> MatcherClient::WaitForStatuses(
+    const std::function<bool(const std::vector<vpr_msgs::msg::MatcherStatus>&)>& accept, Millis timeout) {
+  std::vector<vpr_msgs::msg::MatcherStatus> all;
   std::unique_lock<std::mutex> lock(status_mutex_);
   const bool ok = status_cv_.wait_for(lock, timeout, [&] {
-    all.clear();
-    for (const auto& [key, s] : statuses_) all.push_back(s);
+    all = StatusesOf(Sorted(statuses_));
     return accept(all);
   });
   if (ok) return all;

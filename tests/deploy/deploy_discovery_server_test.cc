@@ -8,8 +8,7 @@
 #include <condition_variable>
 #include <mutex>
 
-#include "Descriptor.h"
-#include "DescriptorPubSubTypes.h"
+#include "dds/wire_types.h"
 #include "deploy_testing.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
@@ -32,7 +31,7 @@ class Endpoint : public fdds::DataWriterListener, public fdds::DataReaderListene
     Matched(s.current_count);
   }
   void on_data_available(fdds::DataReader* reader) override {
-    vpr::msg::Descriptor d;
+    vpr_msgs::msg::Descriptor d;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -49,7 +48,7 @@ class Endpoint : public fdds::DataWriterListener, public fdds::DataReaderListene
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return received_.size() >= n; });
   }
-  std::vector<vpr::msg::Descriptor> Received() {
+  std::vector<vpr_msgs::msg::Descriptor> Received() {
     std::lock_guard<std::mutex> lock(mutex_);
     return received_;
   }
@@ -63,7 +62,7 @@ class Endpoint : public fdds::DataWriterListener, public fdds::DataReaderListene
   std::mutex mutex_;
   std::condition_variable cv_;
   int matched_ = 0;
-  std::vector<vpr::msg::Descriptor> received_;
+  std::vector<vpr_msgs::msg::Descriptor> received_;
 };
 
 TEST(DiscoveryServer, TwoDsClientsExchangeADescriptorThroughFastDiscoveryServer) {
@@ -91,13 +90,12 @@ TEST(DiscoveryServer, TwoDsClientsExchangeADescriptorThroughFastDiscoveryServer)
     ASSERT_TRUE(sender.UsesProfileTransportsOnly());
     ASSERT_TRUE(receiver.UsesProfileTransportsOnly());
     // A topic name of this run: nothing else on the host can match it.
-    const std::string topic = dds::kDescriptorTopic + "_deploy_" + std::to_string(::getpid());
+    const std::string topic = dds::Topics().queries + "_deploy_" + std::to_string(::getpid());
     fdds::DataWriter* writer = sender.CreateWriter(
-        sender.GetTopic(topic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType())), dds::ReliableWriterQos(),
-        &writer_end);
+        sender.GetTopic(topic, dds::WriterType<vpr_msgs::msg::Descriptor>()), dds::ReliableWriterQos(), &writer_end);
     fdds::DataReader* reader = receiver.CreateReader(
-        receiver.GetTopic(topic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType())), dds::ReliableReaderQos(),
-        &reader_end);
+        receiver.GetTopic(topic, dds::ReaderType<vpr_msgs::msg::Descriptor>()),
+        dds::ReliableReaderQos(dds::kQueryReaderSamples), &reader_end);
     const auto start = std::chrono::steady_clock::now();
     ASSERT_TRUE(writer_end.WaitMatched(kTimeout)) << server.Output();
     ASSERT_TRUE(reader_end.WaitMatched(kTimeout)) << server.Output();
@@ -105,7 +103,8 @@ TEST(DiscoveryServer, TwoDsClientsExchangeADescriptorThroughFastDiscoveryServer)
               << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() << " ms"
               << std::endl;
 
-    vpr::msg::Descriptor d;
+    vpr_msgs::msg::Descriptor d;
+    d.wire_version(dds::kWireVersion);
     d.client_id("deploy-test");
     d.sequence_number(7);
     d.source("ds_cam");
@@ -113,12 +112,12 @@ TEST(DiscoveryServer, TwoDsClientsExchangeADescriptorThroughFastDiscoveryServer)
     d.vocabulary_id("0badc0de");
     d.num_words(4);
     d.dim(2);
-    d.role(vpr::msg::ROLE_QUERY);
+    d.kind(vpr_msgs::msg::KIND_QUERY);
     d.words({1, 3});
     d.values({0.5f, -0.5f, 0.25f, 0.75f});
     ASSERT_TRUE(writer->write(&d));
     ASSERT_TRUE(reader_end.WaitSamples(1, kTimeout));
-    const std::vector<vpr::msg::Descriptor> got = reader_end.Received();
+    const std::vector<vpr_msgs::msg::Descriptor> got = reader_end.Received();
     ASSERT_EQ(got.size(), 1u);
     EXPECT_EQ(got[0].client_id(), "deploy-test");
     EXPECT_EQ(got[0].sequence_number(), 7u);

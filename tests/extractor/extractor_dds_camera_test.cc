@@ -112,7 +112,7 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
   ASSERT_TRUE(sink.BlockFor(4, kTimeout)) << extractor.Output();
 
   EXPECT_EQ(extractor.Interrupt(), 0) << extractor.Output();
-  const std::vector<vpr::msg::Descriptor> got = sink.Received();
+  const std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   ASSERT_EQ(got.size(), 4u);
   // Expected: the library on the very pixels the extractor got (PNG is lossless; the JPEG is decoded
   // here by OpenCV as it is there).
@@ -123,13 +123,14 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
                                                                     {6, vocab_->Encode(jpeg_decoded)}};
   const int32_t stamps[] = {100, 101, 102, 103, 104, 105, 106};
   for (size_t i = 0; i < expected.size(); ++i) {
-    const vpr::msg::Descriptor& d = got[i];
+    const vpr_msgs::msg::Descriptor& d = got[i];
     EXPECT_EQ(d.source(), "test_cam");
     EXPECT_EQ(d.frame(), expected[i].first);
-    EXPECT_EQ(d.role(), vpr::msg::ROLE_QUERY);
+    EXPECT_EQ(d.kind(), vpr_msgs::msg::KIND_QUERY);
     EXPECT_EQ(d.vocabulary_id(), vocab_->vocabulary.id());
-    EXPECT_EQ(d.stamp().sec(), stamps[expected[i].first]);
-    EXPECT_EQ(d.stamp().nanosec(), d.frame() == 0 || d.frame() == 4 ? 250u : 0u);
+    EXPECT_EQ(d.header().stamp().sec(), stamps[expected[i].first]);
+    EXPECT_EQ(d.header().stamp().nanosec(), d.frame() == 0 || d.frame() == 4 ? 250u : 0u);
+    EXPECT_EQ(d.header().frame_id(), "test_camera_optical") << "the camera header's frame_id is carried";
     ExpectSameDescriptor(d, expected[i].second, "frame " + std::to_string(expected[i].first));
   }
   const std::string out = extractor.Output();
@@ -182,7 +183,7 @@ TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
 
   // What was not dropped arrived, each the offline encoding of the image its frame number names.
   ASSERT_TRUE(sink.BlockFor(published, kTimeout));
-  const std::vector<vpr::msg::Descriptor> got = sink.Received();
+  const std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   EXPECT_EQ(got.size(), published);
   std::vector<VladDescriptor> expected;
   for (const cv::Mat& m : small) expected.push_back(vocab_->Encode(m));
@@ -191,7 +192,7 @@ TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
     ASSERT_GE(d.frame(), 0);
     ASSERT_LT(d.frame(), kBurst);
     EXPECT_TRUE(frames.insert(d.frame()).second) << "frame " << d.frame() << " twice";
-    EXPECT_EQ(d.stamp().sec(), 1000 + d.frame());
+    EXPECT_EQ(d.header().stamp().sec(), 1000 + d.frame());
     ExpectSameDescriptor(d, expected[d.frame() % 3], "frame " + std::to_string(d.frame()));
   }
 }

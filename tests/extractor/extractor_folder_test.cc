@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/answers_csv.h"
 #include "testing/child_process.h"
 #include "testing/dds_endpoints.h"
 #include "testing/extractor_fixture.h"
@@ -64,7 +65,7 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   ASSERT_EQ(*code, 0) << extractor.Output();
   // It exits only once every descriptor was acknowledged, so all 5 are here.
   ASSERT_TRUE(sink.BlockFor(5, Millis(10000))) << extractor.Output();
-  const std::vector<vpr::msg::Descriptor> got = sink.Received();
+  const std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   EXPECT_EQ(got.size(), 5u);
 
   const std::vector<VladDescriptor> ref_expected = vocab_->EncodeFiles(ref_files_);
@@ -73,17 +74,20 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   const std::vector<std::string> query_names = {"q0.png", "q1.jpg", "q3.png"};
   std::set<std::pair<std::string, int64_t>> seen;
   std::set<uint64_t> sequence_numbers;
-  for (const vpr::msg::Descriptor& d : got) {
+  for (const vpr_msgs::msg::Descriptor& d : got) {
     const std::string what = d.source() + " frame " + std::to_string(d.frame());
     EXPECT_TRUE(seen.insert({d.source(), d.frame()}).second) << "duplicate " << what;
     EXPECT_TRUE(sequence_numbers.insert(d.sequence_number()).second) << "duplicate sequence number";
     EXPECT_EQ(d.client_id(), got.front().client_id());
     EXPECT_EQ(d.client_id().rfind("vpr-extractor-", 0), 0u) << d.client_id();
     EXPECT_EQ(d.vocabulary_id(), vocab_->vocabulary.id());
+    EXPECT_EQ(d.wire_version(), 1u);
     if (d.source() == "refs") {
       ASSERT_TRUE(d.frame() == 0 || d.frame() == 1) << what;
-      EXPECT_EQ(d.role(), vpr::msg::ROLE_REFERENCE);
+      EXPECT_EQ(d.kind(), vpr_msgs::msg::KIND_ENROL);
       EXPECT_EQ(d.metadata(), d.frame() == 0 ? "{\"file\":\"a.png\"}" : "{\"file\":\"b.png\"}");
+      EXPECT_EQ(d.header().frame_id(), d.frame() == 0 ? "a.png" : "b.png");
+      EXPECT_EQ(sink.TopicOf(d.sequence_number()), dds::Topics().enrolments);
       EXPECT_EQ(d.top_k(), 0u);  // query parameters are for queries only
       EXPECT_TRUE(d.include_sources().empty());
       EXPECT_EQ(d.exclude_recent_frames(), 0);
@@ -91,8 +95,10 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
     } else {
       ASSERT_EQ(d.source(), "queries");
       ASSERT_TRUE(query_index.count(d.frame())) << what;
-      EXPECT_EQ(d.role(), vpr::msg::ROLE_QUERY);
+      EXPECT_EQ(d.kind(), vpr_msgs::msg::KIND_QUERY);
       EXPECT_EQ(d.metadata(), "{\"file\":\"" + query_names[query_index.at(d.frame())] + "\"}");
+      EXPECT_EQ(d.header().frame_id(), query_names[query_index.at(d.frame())]);
+      EXPECT_EQ(sink.TopicOf(d.sequence_number()), dds::Topics().queries);
       EXPECT_EQ(d.top_k(), 3u);
       EXPECT_EQ(d.include_sources(), std::vector<std::string>{"refs"});
       EXPECT_EQ(d.exclude_sources(), std::vector<std::string>{"queries"});
@@ -114,34 +120,39 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
 }
 
 // A fake matcher: enrolments are acknowledged; query frame f gets reference 1000+f of source "refs",
-// frame 10*f, score 0.5 + f/10, known_place for even f; frame 3 gets an error.
-vpr::msg::Answer FakeAnswer(const vpr::msg::Descriptor& d) {
-  vpr::msg::Answer a;
+// frame 10*f (stamp 100+f s, frame_id "r<10f>.png"), score 0.5 + f/10, known_place for even f,
+// decided on "cosine"; frame 3 gets an error.
+vpr_msgs::msg::Answer FakeAnswer(const vpr_msgs::msg::Descriptor& d) {
+  vpr_msgs::msg::Answer a;
   a.client_id(d.client_id());
   a.sequence_number(d.sequence_number());
-  if (d.role() == vpr::msg::ROLE_REFERENCE) {
-    a.kind(vpr::msg::ANSWER_ENROLLED);
+  if (d.kind() == vpr_msgs::msg::KIND_ENROL) {
+    a.kind(vpr_msgs::msg::ANSWER_ENROLLED);
     a.reference_id(7);
   } else if (d.frame() == 3) {
-    a.kind(vpr::msg::ANSWER_ERROR);
+    a.kind(vpr_msgs::msg::ANSWER_ERROR);
     a.error("database busy, try again");
   } else {
-    a.kind(vpr::msg::ANSWER_MATCHES);
-    vpr::msg::Match best, second;
+    a.kind(vpr_msgs::msg::ANSWER_MATCHES);
+    vpr_msgs::msg::Match best, second;
     best.reference_id(1000 + d.frame());
     best.source("refs");
     best.frame(10 * d.frame());
+    best.header().stamp().sec(static_cast<int32_t>(100 + d.frame()));
+    best.header().frame_id("r" + std::to_string(10 * d.frame()) + ".png");
     best.score(0.5f + d.frame() / 10.f);
     second.reference_id(1);
     second.source("other");
     second.score(0.01f);
     a.matches({best, second});
     a.known_place(d.frame() % 2 == 0);
+    a.decided_on("cosine");
+    a.decision_value(best.score());
   }
   return a;
 }
 
-TEST_F(ExtractorFolder, AnswersCsvHoldsTheBestMatchOfEveryQuery) {
+TEST_F(ExtractorFolder, AnswersCsvHoldsEveryMatchOfEveryQuery) {
   const int domain = TestDomain();
   DescriptorSink matcher(domain, FakeAnswer);
   const std::string csv = tmp_.File("answers.csv");
@@ -156,13 +167,30 @@ TEST_F(ExtractorFolder, AnswersCsvHoldsTheBestMatchOfEveryQuery) {
   std::ifstream in(csv);
   std::stringstream text;
   text << in.rdbuf();
-  // Sorted by frame; the corrupt frame 2 was never sent, so it has no line.
+  // Sorted by frame, one line per match; the corrupt frame 2 was never sent, so it has no line. The
+  // query's frame_id is its file name, its stamp 0 (unknown for folders); the error line leaves the
+  // match and decision columns empty.
   EXPECT_EQ(text.str(),
-            "source,frame,reference_id,reference_source,reference_frame,score,known_place,error\n"
-            "qs,0,1000,refs,0,0.5,1,\n"  // %.9g: every float round-trips
-            "qs,1,1001,refs,10,0.600000024,0,\n"  // 0.6f is 0.60000002384...
-            "qs,3,,,,,,\"database busy, try again\"\n")
+            AnswersCsvHeader() + "\n" +
+                "qs,0,0,q0.png,1,1000,refs,0,100000000000,r0.png,0.5,1,cosine,0.5,0,0,,,,,,,\n"  // %.9g: floats round-trip
+                "qs,0,0,q0.png,2,1,other,0,0,,0.00999999978,1,cosine,0.5,0,0,,,,,,,\n"
+                "qs,1,0,q1.jpg,1,1001,refs,10,101000000000,r10.png,0.600000024,0,cosine,0.600000024,0,0,,,,,,,\n"
+                "qs,1,0,q1.jpg,2,1,other,0,0,,0.00999999978,0,cosine,0.600000024,0,0,,,,,,,\n"
+                "qs,3,0,q3.png,,,,,,,,,,,,,,,,,,,\"database busy, try again\"\n")
       << extractor.Output();
+  // Read back as `vpr eval --answers` does: one record per query, its matches in rank order.
+  const std::vector<AnswerRecord> back = ReadAnswersCsv(csv);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[0].frame_id, "q0.png");
+  ASSERT_EQ(back[0].matches.size(), 2u);
+  EXPECT_EQ(back[0].matches[0].reference_id, 1000u);
+  EXPECT_EQ(back[0].matches[0].stamp_ns, 100000000000);
+  EXPECT_EQ(back[0].matches[1].source, "other");
+  EXPECT_EQ(static_cast<float>(back[1].matches[0].score), 0.6f) << "%.9g gives the float back exactly";
+  EXPECT_TRUE(back[0].answered && back[0].known_place && !back[1].known_place);
+  EXPECT_FALSE(back[2].answered);
+  EXPECT_TRUE(back[2].matches.empty());
+  EXPECT_EQ(back[2].error, "database busy, try again");
 }
 
 TEST_F(ExtractorFolder, FailsClearlyWhenNoMatcherAppears) {
@@ -210,17 +238,17 @@ TEST_F(ExtractorFolder, VideoFileGivesEveryFrameWithItsIndexAndPosition) {
   ASSERT_TRUE(code.has_value()) << extractor.Output();
   ASSERT_EQ(*code, 0) << extractor.Output();
   ASSERT_TRUE(sink.BlockFor(3, Millis(10000))) << extractor.Output();
-  std::vector<vpr::msg::Descriptor> got = sink.Received();
+  std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   ASSERT_EQ(got.size(), 3u);
   std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.frame() < b.frame(); });
   for (int64_t f = 0; f < 3; ++f) {
-    const vpr::msg::Descriptor& d = got[f];
+    const vpr_msgs::msg::Descriptor& d = got[f];
     EXPECT_EQ(d.source(), "clip");  // the file's stem
     EXPECT_EQ(d.frame(), f);
-    EXPECT_EQ(d.role(), vpr::msg::ROLE_REFERENCE);
+    EXPECT_EQ(d.kind(), vpr_msgs::msg::KIND_ENROL);
     // 10 frames/s: frame f starts at f * 100 ms of the video.
-    EXPECT_EQ(d.stamp().sec(), 0);
-    EXPECT_EQ(d.stamp().nanosec(), static_cast<uint32_t>(f * 100000000));
+    EXPECT_EQ(d.header().stamp().sec(), 0);
+    EXPECT_EQ(d.header().stamp().nanosec(), static_cast<uint32_t>(f * 100000000));
     ExpectSameDescriptor(d, expected[f], "video frame " + std::to_string(f));
   }
   EXPECT_NE(extractor.Output().find("clip (video, reference): received 3, encoded 3, published 3"), std::string::npos)

@@ -5,12 +5,12 @@
 vpr_add_gtest(matcher_latency_stats_test latency_stats_test.cc LIBS vpr_matcher_core)
 vpr_add_gtest(matcher_request_validation_test request_validation_test.cc LIBS vpr_matcher_core)
 vpr_add_gtest(matcher_request_handler_test request_handler_test.cc LIBS vpr_matcher_core vpr_matcher_client)
+vpr_add_gtest(matcher_enrolment_handler_test enrolment_handler_test.cc LIBS vpr_matcher_core vpr_matcher_client)
 vpr_add_gtest(matcher_answer_mailbox_test answer_mailbox_test.cc LIBS vpr_matcher_client)
 vpr_add_gtest(matcher_request_wire_test request_wire_test.cc LIBS vpr_matcher_client)
-vpr_add_gtest(matcher_decode_guard_test decode_guard_test.cc LIBS vpr_matcher_core vpr_matcher_client)
 vpr_add_gtest(matcher_shard_identity_test shard_identity_test.cc LIBS vpr_matcher_core)
 vpr_add_gtest(matcher_shard_merge_test shard_merge_test.cc LIBS vpr_matcher_client)
-foreach(t latency_stats request_validation request_handler answer_mailbox request_wire decode_guard shard_identity
+foreach(t latency_stats request_validation request_handler enrolment_handler answer_mailbox request_wire shard_identity
           shard_merge)
   target_include_directories(matcher_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()

@@ -10,16 +10,16 @@ namespace {
 using std::chrono::milliseconds;
 using std::chrono::steady_clock;
 
-vpr::msg::Answer AnswerFor(uint64_t seq, uint64_t reference_id) {
-  vpr::msg::Answer a;
+vpr_msgs::msg::Answer AnswerFor(uint64_t seq, uint64_t reference_id) {
+  vpr_msgs::msg::Answer a;
   a.sequence_number(seq);
   a.reference_id(reference_id);
   return a;
 }
 
 // An answer of shard `index` of `count` to request `seq`.
-vpr::msg::Answer ShardAnswer(uint64_t seq, uint32_t index, uint32_t count) {
-  vpr::msg::Answer a = AnswerFor(seq, 100 + index);
+vpr_msgs::msg::Answer ShardAnswer(uint64_t seq, uint32_t index, uint32_t count) {
+  vpr_msgs::msg::Answer a = AnswerFor(seq, 100 + index);
   a.shard_index(index);
   a.shard_count(count);
   return a;

@@ -74,8 +74,8 @@ TEST_F(MatcherCrashTest, Kill9MidStreamLosesNoAcknowledgedChange) {
         ++stream_sent;
         continue;
       }
-      const vpr::msg::Answer a = c->WaitAnswer(sequence[collected], kTimeout);
-      ASSERT_EQ(a.kind(), vpr::msg::ANSWER_ENROLLED) << a.error();
+      const vpr_msgs::msg::Answer a = c->WaitAnswer(sequence[collected], kTimeout);
+      ASSERT_EQ(a.kind(), vpr_msgs::msg::ANSWER_ENROLLED) << a.error();
       acknowledged[a.reference_id()] = sent.at({"robot", static_cast<int64_t>(collected)}).descriptor;
       ++collected;
       ++stream_acknowledged;
@@ -87,9 +87,9 @@ TEST_F(MatcherCrashTest, Kill9MidStreamLosesNoAcknowledgedChange) {
     // An answer the matcher wrote before dying may still be on its way: it counts as acknowledged.
     std::this_thread::sleep_for(Millis(1000));
     for (; collected < sequence.size(); ++collected) {
-      const std::optional<vpr::msg::Answer> a = c->TryTakeAnswer(sequence[collected]);
+      const std::optional<vpr_msgs::msg::Answer> a = c->TryTakeAnswer(sequence[collected]);
       if (!a) continue;
-      ASSERT_EQ(a->kind(), vpr::msg::ANSWER_ENROLLED) << a->error();
+      ASSERT_EQ(a->kind(), vpr_msgs::msg::ANSWER_ENROLLED) << a->error();
       acknowledged[a->reference_id()] = sent.at({"robot", static_cast<int64_t>(collected)}).descriptor;
       ++stream_acknowledged;
     }

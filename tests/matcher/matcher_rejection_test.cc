@@ -13,25 +13,25 @@ namespace {
 
 struct Malformation {
   std::string name;
-  std::function<void(vpr::msg::Descriptor&)> apply;
+  std::function<void(vpr_msgs::msg::Descriptor&)> apply;
   std::string reason_part;  // what the matcher's reason must say
 };
 
 std::vector<Malformation> Malformations() {
   return {
-      {"wrong vocabulary id", [](vpr::msg::Descriptor& m) { m.vocabulary_id("deadbeef"); }, "vocabulary 'deadbeef'"},
-      {"wrong V", [](vpr::msg::Descriptor& m) { m.num_words(33); }, "V=33"},
-      {"wrong K", [](vpr::msg::Descriptor& m) { m.dim(7); }, "K=7"},
-      {"unsorted words", [](vpr::msg::Descriptor& m) { std::swap(m.words()[0], m.words()[1]); }, "not sorted"},
-      {"duplicate words", [](vpr::msg::Descriptor& m) { m.words()[1] = m.words()[0]; }, "duplicate word id"},
-      {"word out of range", [](vpr::msg::Descriptor& m) { m.words().back() = 32; }, "out of range"},
-      {"negative word", [](vpr::msg::Descriptor& m) { m.words()[0] = -1; }, "out of range"},
-      {"NaN value", [](vpr::msg::Descriptor& m) { m.values()[3] = std::nanf(""); }, "non-finite"},
+      {"wrong vocabulary id", [](vpr_msgs::msg::Descriptor& m) { m.vocabulary_id("deadbeef"); }, "vocabulary 'deadbeef'"},
+      {"wrong V", [](vpr_msgs::msg::Descriptor& m) { m.num_words(33); }, "V=33"},
+      {"wrong K", [](vpr_msgs::msg::Descriptor& m) { m.dim(7); }, "K=7"},
+      {"unsorted words", [](vpr_msgs::msg::Descriptor& m) { std::swap(m.words()[0], m.words()[1]); }, "not sorted"},
+      {"duplicate words", [](vpr_msgs::msg::Descriptor& m) { m.words()[1] = m.words()[0]; }, "duplicate word id"},
+      {"word out of range", [](vpr_msgs::msg::Descriptor& m) { m.words().back() = 32; }, "out of range"},
+      {"negative word", [](vpr_msgs::msg::Descriptor& m) { m.words()[0] = -1; }, "out of range"},
+      {"NaN value", [](vpr_msgs::msg::Descriptor& m) { m.values()[3] = std::nanf(""); }, "non-finite"},
       {"infinite value",
-       [](vpr::msg::Descriptor& m) { m.values()[0] = std::numeric_limits<float>::infinity(); }, "non-finite"},
-      {"missing value", [](vpr::msg::Descriptor& m) { m.values().pop_back(); }, "values for"},
-      {"extra value", [](vpr::msg::Descriptor& m) { m.values().push_back(0.5f); }, "values for"},
-      {"unknown role", [](vpr::msg::Descriptor& m) { m.role(7); }, "unknown role 7"},
+       [](vpr_msgs::msg::Descriptor& m) { m.values()[0] = std::numeric_limits<float>::infinity(); }, "non-finite"},
+      {"missing value", [](vpr_msgs::msg::Descriptor& m) { m.values().pop_back(); }, "values for"},
+      {"extra value", [](vpr_msgs::msg::Descriptor& m) { m.values().push_back(0.5f); }, "values for"},
+      {"unknown role", [](vpr_msgs::msg::Descriptor& m) { m.kind(7); }, "unknown kind 7"},
   };
 }
 
@@ -61,18 +61,18 @@ TEST_F(MatcherRejectionTest, RefusesMalformedDescriptorsAndKeepsAnswering) {
       SCOPED_TRACE(bad.name + (as_query ? " (query)" : " (enrolment)"));
       const VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng);
       const int64_t frame = 1000 + refused;
-      vpr::msg::Descriptor m = as_query ? client::QueryMessage(d, vocabulary_.id, k3, {"bad-cam", frame, 0, ""})
+      vpr_msgs::msg::Descriptor m = as_query ? client::QueryMessage(d, vocabulary_.id, k3, {"bad-cam", frame, 0, ""})
                                         : client::EnrolmentMessage(d, vocabulary_.id, {"bad-cam", frame, 0, ""});
       bad.apply(m);
-      const vpr::msg::Answer a = c->WaitAnswer(c->SendDescriptor(m, kTimeout), kTimeout);
+      const vpr_msgs::msg::Answer a = c->WaitAnswer(c->SendDescriptor(m, kTimeout), kTimeout);
       ++refused;
-      EXPECT_EQ(a.kind(), vpr::msg::ANSWER_ERROR);
+      EXPECT_EQ(a.kind(), vpr_msgs::msg::ANSWER_ERROR);
       EXPECT_NE(a.error().find(bad.reason_part), std::string::npos) << "reason: " << a.error();
       EXPECT_EQ(a.reference_id(), 0u);
       EXPECT_TRUE(a.matches().empty());
       EXPECT_EQ(a.database_size(), 6u);
       // The synchronous calls turn it into a vpr::Error carrying the reason.
-      EXPECT_VPR_ERROR(client::CheckAnswer(a, vpr::msg::ANSWER_ENROLLED), "refused", bad.reason_part);
+      EXPECT_VPR_ERROR(client::CheckAnswer(a, vpr_msgs::msg::ANSWER_ENROLLED), "refused", bad.reason_part);
     }
   }
   // Still answering, and exactly as before.
@@ -82,8 +82,8 @@ TEST_F(MatcherRejectionTest, RefusesMalformedDescriptorsAndKeepsAnswering) {
   EXPECT_EQ(c->Enrol(RandomDescriptor(vocabulary_.V, vocabulary_.K, 5, rng), "good", 6, 0, "", kTimeout), 7u)
       << "a refused enrolment consumed a reference id";
 
-  const vpr::msg::MatcherStatus s = c->WaitForStatus(
-      [&](const vpr::msg::MatcherStatus& m) { return m.rejected() == static_cast<uint64_t>(refused); }, kTimeout);
+  const vpr_msgs::msg::MatcherStatus s = c->WaitForStatus(
+      [&](const vpr_msgs::msg::MatcherStatus& m) { return m.rejected() == static_cast<uint64_t>(refused); }, kTimeout);
   EXPECT_EQ(s.enrolments(), 7u);
   EXPECT_EQ(s.database_size(), 7u);
   // One log line per refusal naming the source, frame and client.
@@ -101,8 +101,8 @@ TEST_F(MatcherRejectionTest, RefusesUnknownCommandsAndSaveWithoutDatabase) {
   EXPECT_VPR_ERROR(c->Command("save", kTimeout), "--database");
   c->Command("ping", kTimeout);
   // The unknown command is a refusal; a save that cannot be done is not the request's fault.
-  const vpr::msg::MatcherStatus s =
-      c->WaitForStatus([](const vpr::msg::MatcherStatus& m) { return m.rejected() >= 1; }, kTimeout);
+  const vpr_msgs::msg::MatcherStatus s =
+      c->WaitForStatus([](const vpr_msgs::msg::MatcherStatus& m) { return m.rejected() >= 1; }, kTimeout);
   EXPECT_EQ(s.rejected(), 1u);
   EXPECT_NE(MatcherLog().find("unknown command 'explode'"), std::string::npos);
 }

@@ -45,7 +45,7 @@ TEST_F(MatcherServiceTest, AnswersQueriesWithTheOfflineTopK) {
     EXPECT_EQ(expected.front().id, target);
     ExpectMatches(a, expected, enrolled_);
     EXPECT_EQ(a.known_place, expected.front().score >= 0.5f);
-    EXPECT_FLOAT_EQ(a.new_place_threshold, 0.5f);
+    EXPECT_FLOAT_EQ(a.threshold, 0.5f);
     EXPECT_EQ(a.matcher_id, matcher_id_);
     EXPECT_EQ(a.database_size, 40u);
     EXPECT_GE(a.match_ms, 0.f);
@@ -271,13 +271,13 @@ TEST_F(MatcherServiceTest, PublishesStatusWithTheCounts) {
   std::mt19937 rng(4);
   EnrolRandom(*c, 3, "cam", rng);
   for (int i = 0; i < 2; ++i) c->Query(Perturbed(references_.at(1), 0.01f, rng), {}, kTimeout);
-  vpr::msg::Descriptor bad = client::QueryMessage(references_.at(1), vocabulary_.id, {});
+  vpr_msgs::msg::Descriptor bad = client::QueryMessage(references_.at(1), vocabulary_.id, {});
   bad.vocabulary_id("00000000");
-  EXPECT_EQ(c->WaitAnswer(c->SendDescriptor(bad, kTimeout), kTimeout).kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(c->WaitAnswer(c->SendDescriptor(bad, kTimeout), kTimeout).kind(), vpr_msgs::msg::ANSWER_ERROR);
   c->Command("ping", kTimeout);
 
-  const vpr::msg::MatcherStatus s = c->WaitForStatus(
-      [](const vpr::msg::MatcherStatus& m) { return m.enrolments() == 3 && m.queries() == 2 && m.rejected() == 1; },
+  const vpr_msgs::msg::MatcherStatus s = c->WaitForStatus(
+      [](const vpr_msgs::msg::MatcherStatus& m) { return m.enrolments() == 3 && m.queries() == 2 && m.rejected() == 1; },
       kTimeout);
   EXPECT_EQ(s.matcher_id(), matcher_id_);
   EXPECT_EQ(s.vocabulary_id(), vocabulary_.id);

@@ -162,7 +162,7 @@ TEST_F(MatcherShardingTest, ThreeShardsAnswerExactlyAsOneMatcher) {
 
   // Statuses: each shard holds exactly its share and ignored the rest.
   const auto statuses = sharded->WaitForStatuses(
-      [&](const std::vector<vpr::msg::MatcherStatus>& all) {
+      [&](const std::vector<vpr_msgs::msg::MatcherStatus>& all) {
         if (all.size() != kShards) return false;
         for (const auto& s : all)
           if (s.shard_count() != kShards || s.database_size() != owned.at(s.shard_index()) ||
@@ -180,20 +180,25 @@ TEST_F(MatcherShardingTest, ThreeShardsAnswerExactlyAsOneMatcher) {
     total += s.database_size();
   }
   EXPECT_EQ(total, refs.size());
-  // `vpr status`: one line per shard, and the total.
+  // `vpr status`: one line per shard (with the participant each status came from), and the total.
   ChildProcess vpr_status(VPR_CLI_EXE, {"status", "--domain", std::to_string(domain_), "--timeout-ms", "15000"},
                           dir_.File("vpr_status.log"));
   ASSERT_EQ(vpr_status.WaitExit(kTimeout * 2), std::optional<int>(0)) << vpr_status.Log();
   const std::string status = vpr_status.Log();
   for (uint32_t i = 0; i < kShards; ++i) {
-    const std::string line = "matcher shard-" + std::to_string(i) + " shard " + std::to_string(i) +
-                             " of 3: vocabulary " + vocabulary_.id + " (V=32, K=8), database_size " +
+    const std::string head = "matcher shard-" + std::to_string(i) + " shard " + std::to_string(i) + " of 3 participant ";
+    const std::string line = ": vocabulary " + vocabulary_.id + " (V=32, K=8), database_size " +
                              std::to_string(owned.at(i)) + ", queries 50, enrolments " + std::to_string(owned.at(i)) +
-                             ", not_mine " + std::to_string(refs.size() - owned.at(i)) + ", rejected 0, ";
-    EXPECT_NE(status.find(line), std::string::npos) << "no '" << line << "' in\n" << status;
+                             ", duplicates 0, not_mine " + std::to_string(refs.size() - owned.at(i)) +
+                             ", rejected 0, refused_samples 0, ";
+    const size_t at = status.find(head);
+    ASSERT_NE(at, std::string::npos) << "no '" << head << "' in\n" << status;
+    EXPECT_EQ(status.find(line, at), status.find(':', at + head.size())) << "no '" << line << "' after '" << head
+                                                                          << "' in\n" << status;
   }
   EXPECT_NE(status.find("total: 300 references in 3 of 3 shards\n"), std::string::npos) << status;
   EXPECT_EQ(status.find("missing"), std::string::npos) << status;
+  EXPECT_EQ(status.find("warning"), std::string::npos) << status;
 
   // Every shard saves its own file, holding only its references.
   sharded->Command("save", kTimeout);
@@ -322,7 +327,9 @@ TEST_F(MatcherShardingTest, RestartKeepsIdsAndRefusesAnotherShardsFile) {
   // A file saved by an unsharded matcher (no shard record) is refused by a shard.
   {
     std::unique_ptr<ReferenceDatabase> db = CreateDatabase({vocabulary_.id, vocabulary_.V, vocabulary_.K, 1});
-    db->Add({0, "cam", 0, 0, ""}, RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng));
+    ReferenceInfo info;
+    info.source = "cam";
+    db->Add(info, RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng));
     WriteDatabase(dir_.File("unsharded.vprdb"), *db);
     ChildProcess& m = StartShard(0, dir_.File("unsharded.vprdb"), kShards, "unsharded.log");
     ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Log();

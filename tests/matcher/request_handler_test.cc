@@ -6,78 +6,18 @@
 #include <thread>
 
 #include "db/database_file.h"
-#include "matcher_test_support.h"
-#include "request_wire.h"
-#include "testing/test_support.h"
+#include "request_handler_fixture.h"
 
 namespace vpr::matcher {
 namespace {
-
-using matcher_testing::ExpectedShard;
-using matcher_testing::ExpectedTopK;
-using matcher_testing::Perturbed;
-using matcher_testing::RandomDescriptor;
-
-constexpr int kV = 16;
-constexpr int kK = 4;
-
-class RequestHandlerTest : public ::testing::Test {
- protected:
-  explicit RequestHandlerTest(std::string snapshot = "", ShardIdentity shard = {}) {
-    DatabaseOptions o{"1234abcd", kV, kK, 1};
-    database_ = CreateDatabase(o);
-    writer_ = std::make_unique<DatabaseWriter>(*database_, snapshot);
-    HandlerOptions h;
-    h.matcher_id = "unit";
-    h.default_top_k = 3;
-    h.new_place_threshold = 0.6f;
-    h.shard = shard;
-    h.log = [this](const std::string& line) {
-      std::lock_guard<std::mutex> lock(log_mutex_);
-      log_.push_back(line);
-    };
-    handler_ = std::make_unique<RequestHandler>(VocabularyIdentity{"1234abcd", kV, kK}, *database_, *writer_, h);
-  }
-
-  vpr::msg::Answer Enrol(const VladDescriptor& d, const std::string& source, int64_t frame, uint64_t seq = 1) {
-    vpr::msg::Descriptor m = client::EnrolmentMessage(d, "1234abcd", {source, frame, 42, source + "#" + std::to_string(frame)});
-    m.client_id("c1");
-    m.sequence_number(seq);
-    return handler_->HandleDescriptor(m, Clock::now());
-  }
-  // As the service does: only a descriptor this shard takes is handled; nullopt for the others.
-  std::optional<vpr::msg::Answer> Offer(const VladDescriptor& d, const std::string& source, int64_t frame) {
-    vpr::msg::Descriptor m = client::EnrolmentMessage(d, "1234abcd", {source, frame, 0, ""});
-    if (!handler_->IsMine(m)) return std::nullopt;
-    return handler_->HandleDescriptor(m, Clock::now());
-  }
-  vpr::msg::Answer Query(const VladDescriptor& d, const client::QueryOptions& o, uint64_t seq = 1) {
-    vpr::msg::Descriptor m = client::QueryMessage(d, "1234abcd", o, {"q", 0, 0, ""});
-    m.client_id("c2");
-    m.sequence_number(seq);
-    return handler_->HandleDescriptor(m, Clock::now());
-  }
-  vpr::msg::Answer Run(const std::string& command, const std::string& argument = "") {
-    vpr::msg::Command c = client::CommandMessage(command, argument);
-    c.client_id("op");
-    c.sequence_number(77);
-    return handler_->HandleCommand(c, Clock::now());
-  }
-
-  std::unique_ptr<ReferenceDatabase> database_;
-  std::unique_ptr<DatabaseWriter> writer_;
-  std::unique_ptr<RequestHandler> handler_;
-  std::mutex log_mutex_;
-  std::vector<std::string> log_;
-};
 
 TEST_F(RequestHandlerTest, EnrolsAndAnswersWithTheOfflineTopK) {
   std::mt19937 rng(1);
   std::map<ReferenceId, VladDescriptor> refs;
   for (int i = 0; i < 12; ++i) {
     const VladDescriptor d = RandomDescriptor(kV, kK, 5, rng);
-    const vpr::msg::Answer a = Enrol(d, i < 6 ? "a" : "b", i, 100 + i);
-    ASSERT_EQ(a.kind(), vpr::msg::ANSWER_ENROLLED) << a.error();
+    const vpr_msgs::msg::Answer a = Enrol(d, i < 6 ? "a" : "b", i, 100 + i);
+    ASSERT_EQ(a.kind(), vpr_msgs::msg::ANSWER_ENROLLED) << a.error();
     EXPECT_EQ(a.reference_id(), static_cast<ReferenceId>(i + 1));
     EXPECT_EQ(a.client_id(), "c1");
     EXPECT_EQ(a.sequence_number(), 100u + i);
@@ -86,8 +26,8 @@ TEST_F(RequestHandlerTest, EnrolsAndAnswersWithTheOfflineTopK) {
     refs[a.reference_id()] = d;
   }
   const VladDescriptor q = Perturbed(refs[8], 0.01f, rng);
-  const vpr::msg::Answer a = Query(q, {}, 5);  // k = 0: the default 3
-  ASSERT_EQ(a.kind(), vpr::msg::ANSWER_MATCHES) << a.error();
+  const vpr_msgs::msg::Answer a = Query(q, {}, 5);  // k = 0: the default 3
+  ASSERT_EQ(a.kind(), vpr_msgs::msg::ANSWER_MATCHES) << a.error();
   EXPECT_EQ(a.client_id(), "c2");
   EXPECT_EQ(a.sequence_number(), 5u);
   const auto expected = ExpectedTopK(q, refs, 3);
@@ -102,12 +42,12 @@ TEST_F(RequestHandlerTest, EnrolsAndAnswersWithTheOfflineTopK) {
     EXPECT_EQ(a.matches()[r].metadata(), a.matches()[r].source() + "#" + std::to_string(frame));
   }
   EXPECT_EQ(a.known_place(), expected[0].score >= 0.6f);
-  EXPECT_FLOAT_EQ(a.new_place_threshold(), 0.6f);
+  EXPECT_FLOAT_EQ(a.threshold(), 0.6f);
 
   client::QueryOptions only_a;
   only_a.k = 10;
   only_a.include_sources = {"a"};
-  const vpr::msg::Answer fa = Query(q, only_a);
+  const vpr_msgs::msg::Answer fa = Query(q, only_a);
   const auto ea = ExpectedTopK(q, refs, 10, [](ReferenceId id) { return id <= 6; });
   ASSERT_EQ(fa.matches().size(), ea.size());
   for (size_t r = 0; r < ea.size(); ++r) EXPECT_EQ(fa.matches()[r].reference_id(), ea[r].id);
@@ -121,19 +61,19 @@ TEST_F(RequestHandlerTest, EnrolsAndAnswersWithTheOfflineTopK) {
 
 TEST_F(RequestHandlerTest, EmptyDatabaseIsANewPlace) {
   std::mt19937 rng(2);
-  const vpr::msg::Answer a = Query(RandomDescriptor(kV, kK, 3, rng), {});
-  EXPECT_EQ(a.kind(), vpr::msg::ANSWER_MATCHES);
+  const vpr_msgs::msg::Answer a = Query(RandomDescriptor(kV, kK, 3, rng), {});
+  EXPECT_EQ(a.kind(), vpr_msgs::msg::ANSWER_MATCHES);
   EXPECT_TRUE(a.matches().empty());
   EXPECT_FALSE(a.known_place());
 }
 
 TEST_F(RequestHandlerTest, RefusesWithoutTouchingTheDatabase) {
   std::mt19937 rng(3);
-  ASSERT_EQ(Enrol(RandomDescriptor(kV, kK, 4, rng), "a", 0).kind(), vpr::msg::ANSWER_ENROLLED);
+  ASSERT_EQ(Enrol(RandomDescriptor(kV, kK, 4, rng), "a", 0).kind(), vpr_msgs::msg::ANSWER_ENROLLED);
   VladDescriptor bad = RandomDescriptor(kV, kK, 4, rng);
   bad.values[1] = std::nanf("");
-  const vpr::msg::Answer a = Enrol(bad, "cam9", 31, 8);
-  EXPECT_EQ(a.kind(), vpr::msg::ANSWER_ERROR);
+  const vpr_msgs::msg::Answer a = Enrol(bad, "cam9", 31, 8);
+  EXPECT_EQ(a.kind(), vpr_msgs::msg::ANSWER_ERROR);
   EXPECT_EQ(a.error(), "non-finite value nan at index 1");
   EXPECT_EQ(a.sequence_number(), 8u);
   EXPECT_EQ(database_->size(), 1u);
@@ -160,12 +100,12 @@ TEST_F(RequestHandlerTest, EnrolmentsHandledTogetherAnswerInOrderAndRefuseOnlyTh
     batch.push_back(std::move(r));
   }
   batch[1].request.values()[2] = std::nanf("");
-  batch[3].request.role(7);
-  const std::vector<vpr::msg::Answer> answers = handler_->HandleEnrolments(batch);
+  batch[3].request.kind(7);
+  const std::vector<vpr_msgs::msg::Answer> answers = handler_->HandleEnrolments(batch);
   ASSERT_EQ(answers.size(), 5u);
   const std::vector<std::pair<size_t, ReferenceId>> enrolled = {{0, 1}, {2, 2}, {4, 3}};
   for (const auto& [i, id] : enrolled) {
-    EXPECT_EQ(answers[i].kind(), vpr::msg::ANSWER_ENROLLED) << i << ": " << answers[i].error();
+    EXPECT_EQ(answers[i].kind(), vpr_msgs::msg::ANSWER_ENROLLED) << i << ": " << answers[i].error();
     EXPECT_EQ(answers[i].reference_id(), id);
     EXPECT_EQ(answers[i].sequence_number(), 10u + i);
     EXPECT_EQ(answers[i].database_size(), 3u);
@@ -176,23 +116,23 @@ TEST_F(RequestHandlerTest, EnrolmentsHandledTogetherAnswerInOrderAndRefuseOnlyTh
     ASSERT_TRUE(database_->GetInfo(id, &info));
     EXPECT_EQ(info.frame, static_cast<int64_t>(i));
   }
-  EXPECT_EQ(answers[1].kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(answers[1].kind(), vpr_msgs::msg::ANSWER_ERROR);
   EXPECT_EQ(answers[1].error(), "non-finite value nan at index 2");
   EXPECT_EQ(answers[1].sequence_number(), 11u);
-  EXPECT_EQ(answers[3].kind(), vpr::msg::ANSWER_ERROR);
-  EXPECT_NE(answers[3].error().find("unknown role 7"), std::string::npos) << answers[3].error();
+  EXPECT_EQ(answers[3].kind(), vpr_msgs::msg::ANSWER_ERROR);
+  EXPECT_NE(answers[3].error().find("unknown kind 7"), std::string::npos) << answers[3].error();
   EXPECT_EQ(database_->size(), 3u);
   EXPECT_EQ(handler_->counters().enrolments, 3u);
   EXPECT_EQ(handler_->counters().rejected, 2u);
 }
 
 TEST_F(RequestHandlerTest, RunsCommands) {
-  EXPECT_EQ(Run("ping").kind(), vpr::msg::ANSWER_DONE);
-  const vpr::msg::Answer save = Run("save");  // no snapshot path
-  EXPECT_EQ(save.kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(Run("ping").kind(), vpr_msgs::msg::ANSWER_DONE);
+  const vpr_msgs::msg::Answer save = Run("save");  // no snapshot path
+  EXPECT_EQ(save.kind(), vpr_msgs::msg::ANSWER_ERROR);
   EXPECT_NE(save.error().find("--database"), std::string::npos) << save.error();
-  const vpr::msg::Answer unknown = Run("reboot");
-  EXPECT_EQ(unknown.kind(), vpr::msg::ANSWER_ERROR);
+  const vpr_msgs::msg::Answer unknown = Run("reboot");
+  EXPECT_EQ(unknown.kind(), vpr_msgs::msg::ANSWER_ERROR);
   EXPECT_EQ(unknown.error(), "unknown command 'reboot' (known: save, ping, remove, remove_source)");
   EXPECT_EQ(unknown.client_id(), "op");
   EXPECT_EQ(unknown.sequence_number(), 77u);
@@ -206,8 +146,8 @@ TEST_F(RequestHandlerTest, RemovesById) {
     const VladDescriptor d = RandomDescriptor(kV, kK, 5, rng);
     refs[Enrol(d, i < 3 ? "a" : "b", i).reference_id()] = d;
   }
-  const vpr::msg::Answer gone = Run("remove", "2");
-  EXPECT_EQ(gone.kind(), vpr::msg::ANSWER_DONE) << gone.error();
+  const vpr_msgs::msg::Answer gone = Run("remove", "2");
+  EXPECT_EQ(gone.kind(), vpr_msgs::msg::ANSWER_DONE) << gone.error();
   EXPECT_EQ(gone.removed(), 1u);
   EXPECT_EQ(gone.database_size(), 5u);
   ASSERT_FALSE(log_.empty());
@@ -220,7 +160,7 @@ TEST_F(RequestHandlerTest, RemovesById) {
   const VladDescriptor q = Perturbed(refs.begin()->second, 0.0f, rng);
   client::QueryOptions all;
   all.k = 10;
-  const vpr::msg::Answer a = Query(q, all);
+  const vpr_msgs::msg::Answer a = Query(q, all);
   const auto expected = ExpectedTopK(q, refs, 10);
   ASSERT_EQ(a.matches().size(), 5u);
   for (size_t r = 0; r < expected.size(); ++r) EXPECT_EQ(a.matches()[r].reference_id(), expected[r].id);
@@ -229,8 +169,8 @@ TEST_F(RequestHandlerTest, RemovesById) {
 TEST_F(RequestHandlerTest, RemovesASourceAndRefusesBadArguments) {
   std::mt19937 rng(7);
   for (int i = 0; i < 7; ++i) Enrol(RandomDescriptor(kV, kK, 5, rng), i < 4 ? "old-run" : "new-run", i);
-  const vpr::msg::Answer a = Run("remove_source", "old-run");
-  EXPECT_EQ(a.kind(), vpr::msg::ANSWER_DONE) << a.error();
+  const vpr_msgs::msg::Answer a = Run("remove_source", "old-run");
+  EXPECT_EQ(a.kind(), vpr_msgs::msg::ANSWER_DONE) << a.error();
   EXPECT_EQ(a.removed(), 4u);
   EXPECT_EQ(database_->size(), 3u);
   EXPECT_EQ(Run("remove_source", "old-run").removed(), 0u);
@@ -246,14 +186,14 @@ TEST_F(RequestHandlerTest, RemovesASourceAndRefusesBadArguments) {
       {{"remove_source", std::string(kMaxSourceLength + 1, 's')}, "exceeds the limit of 4096"},
   };
   for (const auto& [command, reason] : bad) {
-    const vpr::msg::Answer r = Run(command.first, command.second);
-    EXPECT_EQ(r.kind(), vpr::msg::ANSWER_ERROR) << command.first << " " << command.second;
+    const vpr_msgs::msg::Answer r = Run(command.first, command.second);
+    EXPECT_EQ(r.kind(), vpr_msgs::msg::ANSWER_ERROR) << command.first << " " << command.second;
     EXPECT_NE(r.error().find(reason), std::string::npos) << r.error();
   }
   EXPECT_EQ(database_->size(), 3u);
   EXPECT_EQ(handler_->counters().rejected, bad.size());
   // The largest id parses (and names no reference).
-  EXPECT_EQ(Run("remove", "18446744073709551615").kind(), vpr::msg::ANSWER_DONE);
+  EXPECT_EQ(Run("remove", "18446744073709551615").kind(), vpr_msgs::msg::ANSWER_DONE);
 }
 
 class RequestHandlerSnapshotTest : public RequestHandlerTest {
@@ -272,7 +212,7 @@ TEST_F(RequestHandlerSnapshotTest, SaveWritesWhatWasEnrolled) {
     ds.push_back(RandomDescriptor(kV, kK, 4, rng));
     Enrol(ds.back(), "s", i);
   }
-  ASSERT_EQ(Run("save").kind(), vpr::msg::ANSWER_DONE);
+  ASSERT_EQ(Run("save").kind(), vpr_msgs::msg::ANSWER_DONE);
   const auto loaded = ReadDatabase(SnapshotPath(), "1234abcd", 1);
   ASSERT_EQ(loaded->size(), 4u);
   VladDescriptor got;
@@ -293,7 +233,7 @@ TEST_F(RequestHandlerTest, QueriesRunWhileEnrolmentsAreApplied) {
   for (int t = 0; t < 2; ++t)
     queriers.emplace_back([&] {
       for (int i = 0; i < 100; ++i)
-        if (Query(ds[i], {}).kind() != vpr::msg::ANSWER_MATCHES) ++errors;
+        if (Query(ds[i], {}).kind() != vpr_msgs::msg::ANSWER_MATCHES) ++errors;
     });
   enroller.join();
   for (auto& t : queriers) t.join();
@@ -308,7 +248,7 @@ TEST_F(RequestHandlerTest, QueriesRunWhileEnrolmentsAreApplied) {
 TEST_F(RequestHandlerTest, UnshardedTakesEveryEnrolmentAsShardZeroOfOne) {
   std::mt19937 rng(6);
   for (int frame = 0; frame < 20; ++frame) ASSERT_TRUE(Offer(RandomDescriptor(kV, kK, 3, rng), "cam", frame));
-  const vpr::msg::Answer a = Enrol(RandomDescriptor(kV, kK, 3, rng), "cam", 99);
+  const vpr_msgs::msg::Answer a = Enrol(RandomDescriptor(kV, kK, 3, rng), "cam", 99);
   EXPECT_EQ(a.reference_id(), 21u);
   EXPECT_EQ(a.shard_index(), 0u);
   EXPECT_EQ(a.shard_count(), 1u);
@@ -327,14 +267,14 @@ TEST_F(RequestHandlerShardTest, TakesOnlyItsEnrolmentsAndAnswersWithGlobalIds) {
   int others = 0;
   for (int64_t frame = 0; frame < 40; ++frame) {
     const VladDescriptor d = RandomDescriptor(kV, kK, 5, rng);
-    const std::optional<vpr::msg::Answer> a = Offer(d, "cam", frame);
+    const std::optional<vpr_msgs::msg::Answer> a = Offer(d, "cam", frame);
     // The rule, computed independently: CRC-32("cam\n<frame>") % 3 == 1.
     ASSERT_EQ(a.has_value(), ExpectedShard("cam", frame, 3) == 1) << "frame " << frame;
     if (!a) {
       ++others;
       continue;
     }
-    ASSERT_EQ(a->kind(), vpr::msg::ANSWER_ENROLLED) << a->error();
+    ASSERT_EQ(a->kind(), vpr_msgs::msg::ANSWER_ENROLLED) << a->error();
     // The n-th reference of shard 1 of 3 gets global id n * 3 + 1.
     EXPECT_EQ(a->reference_id(), (mine.size() + 1) * 3 + 1);
     EXPECT_EQ(a->shard_index(), 1u);
@@ -362,10 +302,10 @@ TEST_F(RequestHandlerShardTest, TakesOnlyItsEnrolmentsAndAnswersWithGlobalIds) {
   // Every shard takes every query; the matches carry global ids.
   const ReferenceId target = std::next(mine.begin(), 2)->first;
   const VladDescriptor q = Perturbed(mine.at(target), 0.01f, rng);
-  vpr::msg::Descriptor qm = client::QueryMessage(q, "1234abcd", {}, {"q", 0, 0, ""});
+  vpr_msgs::msg::Descriptor qm = client::QueryMessage(q, "1234abcd", {}, {"q", 0, 0, ""});
   EXPECT_TRUE(handler_->IsMine(qm));
-  const vpr::msg::Answer a = Query(q, {});
-  ASSERT_EQ(a.kind(), vpr::msg::ANSWER_MATCHES) << a.error();
+  const vpr_msgs::msg::Answer a = Query(q, {});
+  ASSERT_EQ(a.kind(), vpr_msgs::msg::ANSWER_MATCHES) << a.error();
   EXPECT_EQ(a.top_k(), 3u);  // the default k it searched with
   EXPECT_EQ(a.shard_index(), 1u);
   EXPECT_EQ(a.shard_count(), 3u);
@@ -388,8 +328,8 @@ TEST_F(RequestHandlerShardTest, RemovesOnlyTheGlobalIdsOfThisShard) {
   // Ids of shards 0 and 2 (9 = local 3 of shard 0, 8 = local 2 of shard 2) and 1 (local 0: no such
   // reference anywhere) are answered done, nothing removed, so the client hears every shard.
   for (const char* other : {"9", "8", "1"}) {
-    const vpr::msg::Answer a = Run("remove", other);
-    EXPECT_EQ(a.kind(), vpr::msg::ANSWER_DONE) << other << ": " << a.error();
+    const vpr_msgs::msg::Answer a = Run("remove", other);
+    EXPECT_EQ(a.kind(), vpr_msgs::msg::ANSWER_DONE) << other << ": " << a.error();
     EXPECT_EQ(a.removed(), 0u) << other;
   }
   EXPECT_EQ(database_->size(), 3u);

@@ -13,8 +13,8 @@ namespace {
 const VocabularyIdentity kVocabulary{"0a1b2c3d", 8, 2};
 
 // Words 1 and 4 of V=8, K=2.
-vpr::msg::Descriptor Good(uint8_t role = vpr::msg::ROLE_REFERENCE) {
-  vpr::msg::Descriptor m;
+vpr_msgs::msg::Descriptor Good(uint8_t kind = vpr_msgs::msg::KIND_ENROL) {
+  vpr_msgs::msg::Descriptor m;
   m.client_id("host-1-abc");
   m.sequence_number(9);
   m.source("cam0");
@@ -22,31 +22,37 @@ vpr::msg::Descriptor Good(uint8_t role = vpr::msg::ROLE_REFERENCE) {
   m.vocabulary_id("0a1b2c3d");
   m.num_words(8);
   m.dim(2);
-  m.role(role);
+  m.kind(kind);
   m.words({1, 4});
   m.values({0.5f, -0.5f, 0.25f, 1.f});
   return m;
 }
 
-std::string Reason(const vpr::msg::Descriptor& m) { return ValidateDescriptor(m, kVocabulary).reason; }
+std::string Reason(const vpr_msgs::msg::Descriptor& m) { return ValidateDescriptor(m, kVocabulary).reason; }
 
-TEST(RequestValidation, AcceptsWellFormedReferencesAndQueries) {
+TEST(RequestValidation, AcceptsWellFormedEnrolmentsQueriesAndMaps) {
   EXPECT_TRUE(ValidateDescriptor(Good(), kVocabulary).ok());
-  EXPECT_TRUE(ValidateDescriptor(Good(vpr::msg::ROLE_QUERY), kVocabulary).ok());
-  vpr::msg::Descriptor empty = Good();  // an image with no regions: all-zero, still a descriptor
+  EXPECT_TRUE(ValidateDescriptor(Good(vpr_msgs::msg::KIND_QUERY), kVocabulary).ok());
+  EXPECT_TRUE(ValidateDescriptor(Good(vpr_msgs::msg::KIND_MAP), kVocabulary).ok());
+  EXPECT_TRUE(Enrols(Good(vpr_msgs::msg::KIND_MAP)) && Searches(Good(vpr_msgs::msg::KIND_MAP)));
+  EXPECT_TRUE(Enrols(Good()) && !Searches(Good()));
+  EXPECT_TRUE(!Enrols(Good(vpr_msgs::msg::KIND_QUERY)) && Searches(Good(vpr_msgs::msg::KIND_QUERY)));
+  vpr_msgs::msg::Descriptor empty = Good();  // an image with no regions: all-zero, still a descriptor
   empty.words({});
   empty.values({});
   EXPECT_TRUE(ValidateDescriptor(empty, kVocabulary).ok());
-  vpr::msg::Descriptor full = Good();  // every word
+  vpr_msgs::msg::Descriptor full = Good();  // every word
   full.words({0, 1, 2, 3, 4, 5, 6, 7});
   full.values(std::vector<float>(16, 0.1f));
   EXPECT_TRUE(ValidateDescriptor(full, kVocabulary).ok());
 }
 
 TEST(RequestValidation, NamesEachProblem) {
-  vpr::msg::Descriptor m = Good();
-  m.role(5);
-  EXPECT_EQ(Reason(m), "unknown role 5 (expected 0 = reference or 1 = query)");
+  vpr_msgs::msg::Descriptor m = Good();
+  m.kind(5);
+  EXPECT_EQ(Reason(m), "unknown kind 5 (expected 0 = enrol, 1 = query, 2 = map, 3 = ping)");
+  m = Good(vpr_msgs::msg::KIND_PING);  // a ping is answered before validation: it is no descriptor
+  EXPECT_EQ(Reason(m), "unknown kind 3 (expected 0 = enrol, 1 = query, 2 = map, 3 = ping)");
 
   m = Good();
   m.vocabulary_id("ffffffff");
@@ -90,18 +96,18 @@ TEST(RequestValidation, NamesEachProblem) {
 }
 
 TEST(RequestValidation, BoundsTopKOfQueriesOnly) {
-  vpr::msg::Descriptor q = Good(vpr::msg::ROLE_QUERY);
+  vpr_msgs::msg::Descriptor q = Good(vpr_msgs::msg::KIND_QUERY);
   q.top_k(kMaxTopK);
   EXPECT_TRUE(ValidateDescriptor(q, kVocabulary).ok());
   q.top_k(kMaxTopK + 1);
   EXPECT_EQ(Reason(q), "top_k 1001 exceeds the limit of 1000");
-  vpr::msg::Descriptor r = Good();
+  vpr_msgs::msg::Descriptor r = Good();
   r.top_k(kMaxTopK + 1);  // ignored for enrolments
   EXPECT_TRUE(ValidateDescriptor(r, kVocabulary).ok());
 }
 
 TEST(RequestValidation, RecentFrameExclusionsMustBeNonNegativeAndNameTheSource) {
-  vpr::msg::Descriptor q = Good(vpr::msg::ROLE_QUERY);
+  vpr_msgs::msg::Descriptor q = Good(vpr_msgs::msg::KIND_QUERY);
   q.exclude_recent_frames(5);
   q.exclude_recent_ns(2000000000);
   EXPECT_TRUE(ValidateDescriptor(q, kVocabulary).ok());
@@ -113,24 +119,50 @@ TEST(RequestValidation, RecentFrameExclusionsMustBeNonNegativeAndNameTheSource) 
   q.exclude_recent_ns(1);
   q.source("");
   EXPECT_EQ(Reason(q), "a query excluding its own recent frames must name its source");
-  vpr::msg::Descriptor r = Good();
+  vpr_msgs::msg::Descriptor r = Good();
   r.exclude_recent_frames(-1);  // ignored for enrolments
   EXPECT_TRUE(ValidateDescriptor(r, kVocabulary).ok());
 }
 
-TEST(RequestValidation, BoundsSourceAndMetadataAsTheDatabaseDoes) {
-  vpr::msg::Descriptor m = Good();
-  m.source(std::string(kMaxSourceLength, 's'));
+TEST(RequestValidation, BoundsTheStringsAsTheWireDoes) {
+  vpr_msgs::msg::Descriptor m = Good();
+  m.source(std::string(256, 's'));
+  m.header().frame_id(std::string(256, 'f'));
+  m.metadata(std::string(65536, 'm'));
+  m.idempotency_key(std::string(256, 'k'));
   EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
-  m.source(std::string(kMaxSourceLength + 1, 's'));
-  EXPECT_EQ(Reason(m), "source name of 4097 bytes exceeds the limit of 4096");
+  m.source(std::string(257, 's'));
+  EXPECT_EQ(Reason(m), "source name of 257 bytes exceeds the limit of 256");
   m = Good();
-  m.metadata(std::string(kMaxMetadataLength + 1, 'm'));
-  EXPECT_EQ(Reason(m), "metadata of 1048577 bytes exceeds the limit of 1048576");
+  m.header().frame_id(std::string(300, 'f'));
+  EXPECT_EQ(Reason(m), "frame_id of 300 bytes exceeds the limit of 256");
+  m = Good();
+  m.metadata(std::string(65537, 'm'));
+  EXPECT_EQ(Reason(m), "metadata of 65537 bytes exceeds the limit of 65536");
+  m = Good();
+  m.idempotency_key(std::string(257, 'k'));
+  EXPECT_EQ(Reason(m), "idempotency key of 257 bytes exceeds the limit of 256");
+}
+
+TEST(RequestValidation, EnrolmentsMustCarryAWellFormedRegionSignature) {
+  vpr_msgs::msg::Descriptor m = Good();
+  m.regions().count(2);
+  m.regions().code_bytes(1);
+  m.regions().boxes({0, 1, 0, 1, 2, 3, 2, 3});
+  m.regions().codes({7, 9});
+  EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
+  m.regions().codes({7});
+  EXPECT_EQ(Reason(m), "region signature: 1 code bytes for 2 regions of 1 bytes");
+  m.regions().codes({7, 9});
+  m.regions().boxes({0, 1, 0, 1, 3, 2, 2, 3});  // region 1: rows 3..2
+  EXPECT_EQ(Reason(m), "region signature: region 1 has an empty box (rows 3..2, columns 2..3)");
+  // A query's regions are not looked at (it keeps none).
+  m.kind(vpr_msgs::msg::KIND_QUERY);
+  EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
 }
 
 TEST(RequestValidation, TakesTheDescriptorOutOfTheMessage) {
-  vpr::msg::Descriptor m = Good();
+  vpr_msgs::msg::Descriptor m = Good();
   const VladDescriptor d = TakeDescriptor(m);
   EXPECT_EQ(d.V, 8);
   EXPECT_EQ(d.K, 2);
@@ -140,21 +172,35 @@ TEST(RequestValidation, TakesTheDescriptorOutOfTheMessage) {
 }
 
 TEST(RequestValidation, StampAndDescription) {
-  vpr::msg::Descriptor m = Good();
-  m.stamp().sec(2);
-  m.stamp().nanosec(5);
+  vpr_msgs::msg::Descriptor m = Good();
+  m.header().stamp().sec(2);
+  m.header().stamp().nanosec(5);
   EXPECT_EQ(StampNs(m), 2000000005);
-  m.stamp().sec(-1);
-  m.stamp().nanosec(999999999);
+  m.header().stamp().sec(-1);
+  m.header().stamp().nanosec(999999999);
   EXPECT_EQ(StampNs(m), -1);
   EXPECT_EQ(DescribeRequest(m), "source 'cam0' frame 12 from client 'host-1-abc' (sequence 9)");
   m.metadata("{\"x\":1}");
-  const ReferenceInfo info = ReferenceInfoOf(m);
+  m.header().frame_id("front_optical");
+  m.regions().count(1);
+  m.regions().code_bytes(2);
+  m.regions().boxes({1, 3, 0, 2});
+  m.regions().codes({5, 6});
+  ReferenceInfo info = ReferenceInfoOf(m);
   EXPECT_EQ(info.id, 0u);
   EXPECT_EQ(info.source, "cam0");
   EXPECT_EQ(info.frame, 12);
   EXPECT_EQ(info.stamp_ns, -1);
+  EXPECT_EQ(info.frame_id, "front_optical");
   EXPECT_EQ(info.metadata, "{\"x\":1}");
+  EXPECT_EQ(info.key, "");  // the database stores the default key
+  EXPECT_EQ(info.regions.count, 1);
+  EXPECT_EQ(info.regions.boxes, (std::vector<uint8_t>{1, 3, 0, 2}));
+  EXPECT_EQ(info.regions.codes, (std::vector<uint8_t>{5, 6}));
+  EXPECT_EQ(EffectiveKeyOf(m), "cam0\n12");
+  m.idempotency_key("run-3/12");
+  EXPECT_EQ(ReferenceInfoOf(m).key, "run-3/12");
+  EXPECT_EQ(EffectiveKeyOf(m), "run-3/12");
 }
 
 }  // namespace

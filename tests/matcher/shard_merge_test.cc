@@ -11,8 +11,8 @@ namespace {
 
 using std::chrono::milliseconds;
 
-vpr::msg::Match M(ReferenceId id, float score) {
-  vpr::msg::Match m;
+vpr_msgs::msg::Match M(ReferenceId id, float score) {
+  vpr_msgs::msg::Match m;
   m.reference_id(id);
   m.score(score);
   m.source("s" + std::to_string(id));
@@ -21,16 +21,16 @@ vpr::msg::Match M(ReferenceId id, float score) {
 }
 
 // Shard `index` of 3 answering request 9 with `matches` (searched with top_k 4, threshold 0.92).
-vpr::msg::Answer Shard(uint32_t index, std::vector<vpr::msg::Match> matches, uint64_t database_size = 10) {
-  vpr::msg::Answer a;
+vpr_msgs::msg::Answer Shard(uint32_t index, std::vector<vpr_msgs::msg::Match> matches, uint64_t database_size = 10) {
+  vpr_msgs::msg::Answer a;
   a.client_id("c");
   a.sequence_number(9);
-  a.kind(vpr::msg::ANSWER_MATCHES);
+  a.kind(vpr_msgs::msg::ANSWER_MATCHES);
   a.matcher_id("m" + std::to_string(index));
   a.shard_index(index);
   a.shard_count(3);
   a.top_k(4);
-  a.new_place_threshold(0.92f);
+  a.threshold(0.92f);
   a.database_size(database_size);
   a.match_ms(1.f + index);
   a.matches(std::move(matches));
@@ -38,14 +38,14 @@ vpr::msg::Answer Shard(uint32_t index, std::vector<vpr::msg::Match> matches, uin
   return a;
 }
 
-vpr::msg::Answer Refusal(uint32_t index, const std::string& why) {
-  vpr::msg::Answer a = Shard(index, {});
-  a.kind(vpr::msg::ANSWER_ERROR);
+vpr_msgs::msg::Answer Refusal(uint32_t index, const std::string& why) {
+  vpr_msgs::msg::Answer a = Shard(index, {});
+  a.kind(vpr_msgs::msg::ANSWER_ERROR);
   a.error(why);
   return a;
 }
 
-Collected Query(std::vector<vpr::msg::Answer> answers, int k) {
+Collected Query(std::vector<vpr_msgs::msg::Answer> answers, int k) {
   Collected c;
   c.expectation.request = Expectation::Request::kQuery;
   c.expectation.k = k;
@@ -109,13 +109,13 @@ TEST(ShardMerge, AShardsRefusalIsSurfacedWithTheOthersMerge) {
 TEST(ShardMerge, EveryShardRefusingThrowsTheRefusal) {
   const Collected c = Query({Refusal(1, "bad vocabulary"), Refusal(0, "bad vocabulary")}, 3);
   EXPECT_VPR_ERROR(MergeQueryAnswers(c, milliseconds(500)), "matcher 'm0' refused request 9: bad vocabulary");
-  const vpr::msg::Answer combined = CombinedAnswer(c, milliseconds(500));
-  EXPECT_EQ(combined.kind(), vpr::msg::ANSWER_ERROR);
+  const vpr_msgs::msg::Answer combined = CombinedAnswer(c, milliseconds(500));
+  EXPECT_EQ(combined.kind(), vpr_msgs::msg::ANSWER_ERROR);
   EXPECT_EQ(combined.error(), "bad vocabulary");
 }
 
 TEST(ShardMerge, AnUnshardedAnswerIsPassedThrough) {
-  vpr::msg::Answer a = Shard(0, {M(1, 0.5f), M(2, 0.4f)});
+  vpr_msgs::msg::Answer a = Shard(0, {M(1, 0.5f), M(2, 0.4f)});
   a.shard_count(1);
   a.known_place(true);  // the matcher's own verdict is kept
   Collected c = Query({a}, 0);
@@ -130,15 +130,15 @@ TEST(ShardMerge, AnUnshardedAnswerIsPassedThrough) {
 
 TEST(ShardMerge, CommandsNeedEveryShardDone) {
   auto done = [](uint32_t index) {
-    vpr::msg::Answer a = Shard(index, {}, 5 + index);
-    a.kind(vpr::msg::ANSWER_DONE);
+    vpr_msgs::msg::Answer a = Shard(index, {}, 5 + index);
+    a.kind(vpr_msgs::msg::ANSWER_DONE);
     return a;
   };
   Collected c;
   c.expectation.request = Expectation::Request::kCommand;
   c.shard_count = 3;
   c.answers = {done(2), done(0), done(1)};
-  const vpr::msg::Answer a = CheckCommandAnswers(c, milliseconds(400));
+  const vpr_msgs::msg::Answer a = CheckCommandAnswers(c, milliseconds(400));
   EXPECT_EQ(a.matcher_id(), "m0");
   EXPECT_EQ(a.database_size(), 18u);  // 5 + 6 + 7
   c.answers = {done(2), done(0)};

@@ -14,6 +14,7 @@
 
 #include "io/image_folder.h"
 #include "testing/child_process.h"
+#include "dds/topics.h"
 #include "testing/dds_endpoints.h"
 #include "testing/extractor_fixture.h"
 #include "testing/test_support.h"
@@ -55,7 +56,8 @@ class ExtractorCycloneCamera : public ::testing::Test {
     // The sink's reader matching the extractor's writer (DescriptorSink::WaitDiscovery) does not
     // mean the writer has matched the reader: discovery is asymmetric, and a volatile writer drops
     // what it writes before (seen: 2 of 8 descriptors lost when the writer matched late).
-    ASSERT_TRUE(extractor.WaitForOutput("a subscriber (matcher) matched on rt/vpr/descriptors", kTimeout))
+    const std::string topic = role == vpr_msgs::msg::KIND_QUERY ? dds::Topics().queries : dds::Topics().enrolments;
+    ASSERT_TRUE(extractor.WaitForOutput("a subscriber (matcher) matched on " + topic, kTimeout))
         << extractor.Output();
     ASSERT_TRUE(std::ofstream(start_file_).good());  // the camera's go signal
     const bool all = sink.BlockFor(kImages, kTimeout);
@@ -70,18 +72,18 @@ class ExtractorCycloneCamera : public ::testing::Test {
                      << camera.Output() << out;
     EXPECT_EQ(c, (std::vector<uint64_t>{kImages, kImages, kImages, 0, 0, 0})) << out;
 
-    std::vector<vpr::msg::Descriptor> got = sink.Received();
+    std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
     ASSERT_EQ(got.size(), static_cast<size_t>(kImages));
     // Workers may publish out of order; the frame numbers must be the camera's order.
     std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.frame() < b.frame(); });
     const std::vector<VladDescriptor> expected = vocab_->EncodeFiles(files_);
     for (int i = 0; i < kImages; ++i) {
-      const vpr::msg::Descriptor& d = got[static_cast<size_t>(i)];
+      const vpr_msgs::msg::Descriptor& d = got[static_cast<size_t>(i)];
       EXPECT_EQ(d.frame(), i);
-      EXPECT_EQ(d.stamp().sec(), i + 1) << "frame " << i << " is not the camera's image " << i;
-      EXPECT_EQ(d.stamp().nanosec(), 0u);
+      EXPECT_EQ(d.header().stamp().sec(), i + 1) << "frame " << i << " is not the camera's image " << i;
+      EXPECT_EQ(d.header().stamp().nanosec(), 0u);
       EXPECT_EQ(d.source(), cam);
-      EXPECT_EQ(d.role(), role);
+      EXPECT_EQ(d.kind(), role);
       EXPECT_EQ(d.vocabulary_id(), vocab_->vocabulary.id());
       ExpectSameDescriptor(d, expected[static_cast<size_t>(i)], files_[static_cast<size_t>(i)]);
     }
@@ -120,7 +122,7 @@ TEST_F(ExtractorCycloneCamera, BestEffortCameraStartedLastGivesTheOfflineQueries
       << camera.Output() << extractor.Output();
   std::cout << "[ measured ] cyclone camera and vpr-extractor matched " << MsSince(start)
             << " ms after the camera started" << std::endl;
-  PublishAndCheck(camera, extractor, sink, "cyc_front", "query", vpr::msg::ROLE_QUERY);
+  PublishAndCheck(camera, extractor, sink, "cyc_front", "query", vpr_msgs::msg::KIND_QUERY);
 }
 
 // The camera is up first (it takes the lowest participant index), reliable, then the extractor
@@ -141,7 +143,7 @@ TEST_F(ExtractorCycloneCamera, ReliableCameraStartedFirstGivesTheOfflineReferenc
   std::cout << "[ measured ] after the extractor started: its descriptor writer matched the sink at " << sink_ms
             << " ms, the cyclone camera matched it at " << camera_ms << " ms, it matched the camera at "
             << MsSince(start) << " ms" << std::endl;
-  PublishAndCheck(camera, extractor, sink, "cyc_rear", "reference", vpr::msg::ROLE_REFERENCE);
+  PublishAndCheck(camera, extractor, sink, "cyc_rear", "reference", vpr_msgs::msg::KIND_ENROL);
 }
 
 }  // namespace

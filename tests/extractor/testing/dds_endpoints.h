@@ -5,52 +5,47 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <fastdds/dds/topic/TopicDescription.hpp>
 #include <functional>
 #include <map>
 #include <mutex>
 #include <string>
 #include <vector>
 
-#include "Answer.h"
-#include "AnswerPubSubTypes.h"
-#include "Command.h"
-#include "CommandPubSubTypes.h"
-#include "CompressedImage.h"
-#include "CompressedImagePubSubTypes.h"
-#include "Descriptor.h"
-#include "DescriptorPubSubTypes.h"
-#include "Image.h"
-#include "ImagePubSubTypes.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
+#include "dds/wire_types.h"
 
 namespace vpr::extractor_testing {
 
 namespace fdds = eprosima::fastdds::dds;
 using Millis = std::chrono::milliseconds;
 
-// Receives every Descriptor on rt/vpr/descriptors. With `answer` set it also publishes, for each
-// descriptor, the Answer that function returns (a fake matcher), and answers every Command with
-// ANSWER_DONE (the client library's handshake pings before it sends).
+// Receives every Descriptor on rt/vpr/enrolments and rt/vpr/queries. With `answer` set it also
+// publishes, for each descriptor, the Answer that function returns (a fake matcher), and answers
+// every ping (a Descriptor of kind PING, or a Command) with ANSWER_DONE (the client library's
+// handshake pings before it sends).
 class DescriptorSink : public fdds::DataReaderListener {
  public:
-  using AnswerFn = std::function<vpr::msg::Answer(const vpr::msg::Descriptor&)>;
+  using AnswerFn = std::function<vpr_msgs::msg::Answer(const vpr_msgs::msg::Descriptor&)>;
 
   explicit DescriptorSink(int domain, AnswerFn answer = nullptr)
       : participant_(dds::DdsOptions{domain, "", "loopback"}, "extractor-test-sink"), answer_(std::move(answer)) {
+    const dds::TopicNames topics = dds::Topics();
     if (answer_) {
-      fdds::Topic* t = participant_.GetTopic(dds::kAnswerTopic, fdds::TypeSupport(new vpr::msg::AnswerPubSubType()));
+      fdds::Topic* t = participant_.GetTopic(topics.answers, dds::WriterType<vpr_msgs::msg::Answer>());
       answer_writer_ = participant_.CreateWriter(t, dds::ReliableWriterQos());
-      fdds::Topic* c = participant_.GetTopic(dds::kCommandTopic, fdds::TypeSupport(new vpr::msg::CommandPubSubType()));
-      command_reader_ = participant_.CreateReader(c, dds::ReliableReaderQos(), this);
+      fdds::Topic* c = participant_.GetTopic(topics.commands, dds::ReaderType<vpr_msgs::msg::Command>());
+      command_reader_ = participant_.CreateReader(c, dds::ReliableReaderQos(dds::kCommandReaderSamples), this);
     }
-    fdds::Topic* t =
-        participant_.GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()));
-    reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(), this);
+    for (const std::string& name : {topics.enrolments, topics.queries}) {
+      fdds::Topic* t = participant_.GetTopic(name, dds::ReaderType<vpr_msgs::msg::Descriptor>());
+      readers_.push_back(participant_.CreateReader(t, dds::ReliableReaderQos(dds::kEnrolmentReaderSamples), this));
+    }
   }
   ~DescriptorSink() override {
-    reader_->set_listener(nullptr);
+    for (fdds::DataReader* r : readers_) r->set_listener(nullptr);
     if (command_reader_) command_reader_->set_listener(nullptr);
   }
 
@@ -61,47 +56,68 @@ class DescriptorSink : public fdds::DataReaderListener {
     std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return received_.size() >= n; });
   }
-  // Waits until the writer of the extractor matched this reader.
+  // Waits until a writer of the extractor matched one of the descriptor readers.
   bool WaitDiscovery(Millis timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] { return matched_ > 0; });
+    return cv_.wait_for(lock, timeout, [&] {
+      for (const auto& [reader, n] : matched_)
+        if (n > 0) return true;
+      return false;
+    });
   }
-  std::vector<vpr::msg::Descriptor> Received() const {
+  std::vector<vpr_msgs::msg::Descriptor> Received() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return received_;
+  }
+  // The topic the descriptor of `sequence_number` arrived on ("" when none did).
+  std::string TopicOf(uint64_t sequence_number) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = topic_of_.find(sequence_number);
+    return it == topic_of_.end() ? "" : it->second;
   }
 
   void on_data_available(fdds::DataReader* reader) override {
     if (reader == command_reader_) {
-      vpr::msg::Command c;
+      vpr_msgs::msg::Command c;
       fdds::SampleInfo info;
       while (reader->take_next_sample(&c, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
-        vpr::msg::Answer a;
+        vpr_msgs::msg::Answer a;
         a.client_id(c.client_id());
         a.sequence_number(c.sequence_number());
-        a.kind(vpr::msg::ANSWER_DONE);
+        a.kind(vpr_msgs::msg::ANSWER_DONE);
         answer_writer_->write(&a);
       }
       return;
     }
-    vpr::msg::Descriptor d;
+    vpr_msgs::msg::Descriptor d;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&d, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (d.kind() == vpr_msgs::msg::KIND_PING) {
+        if (answer_) {
+          vpr_msgs::msg::Answer a;
+          a.client_id(d.client_id());
+          a.sequence_number(d.sequence_number());
+          a.kind(vpr_msgs::msg::ANSWER_DONE);
+          answer_writer_->write(&a);
+        }
+        continue;
+      }
       if (answer_) {
-        vpr::msg::Answer a = answer_(d);
+        vpr_msgs::msg::Answer a = answer_(d);
         answer_writer_->write(&a);
       }
       std::lock_guard<std::mutex> lock(mutex_);
       received_.push_back(d);
+      topic_of_[d.sequence_number()] = reader->get_topicdescription()->get_name();
       cv_.notify_all();
     }
   }
   void on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& s) override {
     if (reader == command_reader_) return;
     std::lock_guard<std::mutex> lock(mutex_);
-    matched_ = s.current_count;
+    matched_[reader] = s.current_count;
     cv_.notify_all();
   }
 
@@ -109,12 +125,13 @@ class DescriptorSink : public fdds::DataReaderListener {
   dds::Participant participant_;
   AnswerFn answer_;
   fdds::DataWriter* answer_writer_ = nullptr;
-  fdds::DataReader* reader_ = nullptr;
+  std::vector<fdds::DataReader*> readers_;  // enrolments, queries
   fdds::DataReader* command_reader_ = nullptr;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::vector<vpr::msg::Descriptor> received_;
-  int matched_ = 0;
+  std::vector<vpr_msgs::msg::Descriptor> received_;
+  std::map<uint64_t, std::string> topic_of_;  // by sequence number
+  std::map<fdds::DataReader*, int> matched_;
 };
 
 // A ROS 2 camera: sensor_msgs/Image on rt/<camera>/image_raw and CompressedImage on
@@ -124,9 +141,9 @@ class CameraPublisher : public fdds::DataWriterListener {
   CameraPublisher(int domain, const std::string& camera)
       : participant_(dds::DdsOptions{domain, "", "loopback"}, "extractor-test-camera") {
     fdds::Topic* raw =
-        participant_.GetTopic(dds::ImageTopic(camera), fdds::TypeSupport(new sensor_msgs::msg::ImagePubSubType()));
-    fdds::Topic* compressed = participant_.GetTopic(
-        dds::CompressedImageTopic(camera), fdds::TypeSupport(new sensor_msgs::msg::CompressedImagePubSubType()));
+        participant_.GetTopic(dds::ImageTopic(camera), dds::WriterType<sensor_msgs::msg::Image>());
+    fdds::Topic* compressed = participant_.GetTopic(dds::CompressedImageTopic(camera),
+                                                    dds::WriterType<sensor_msgs::msg::CompressedImage>());
     raw_ = participant_.CreateWriter(raw, dds::ImageWriterQos(true), this);
     compressed_ = participant_.CreateWriter(compressed, dds::ImageWriterQos(true), this);
   }

@@ -101,7 +101,7 @@ struct TrainedVocabulary {
 };
 
 // The wire descriptor `msg` carries exactly `expected`: same shape and words, values within 1e-6.
-inline void ExpectSameDescriptor(const vpr::msg::Descriptor& msg, const VladDescriptor& expected,
+inline void ExpectSameDescriptor(const vpr_msgs::msg::Descriptor& msg, const VladDescriptor& expected,
                                  const std::string& what) {
   SCOPED_TRACE(what);
   EXPECT_EQ(msg.num_words(), static_cast<uint32_t>(expected.V));

@@ -1,0 +1,26 @@
+// The extractor's counters -> the wire's vpr_msgs::msg::ExtractorStatus (rt/vpr/extractor_status,
+// StatusWriterQos: latched like the matcher's status). The seam for publishing it: a status thread
+// builds this every period and writes it on Topics(ns).extractor_status with a
+// dds::WriterType<vpr_msgs::msg::ExtractorStatus>() writer; `vpr status` prints what it hears.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ExtractorStatus.h"
+#include "extractor/descriptor_publisher.h"
+#include "extractor/source_stats.h"
+
+namespace vpr::extractor {
+
+// Per input (source id and role of `inputs`, counters of `stats` at the same index): received, encoded,
+// published, dropped, lost, failed; confirmed and rejected stay 0 until the extractor reads the
+// matcher's acknowledgements of its enrolments; `rates_hz` (encoded per second recently, one per
+// input, or empty: 0) and `last_errors` (or empty) as given. At most the wire's 64 inputs.
+vpr_msgs::msg::ExtractorStatus ExtractorStatusMessage(const std::string& client_id, uint64_t uptime_ms,
+                                                      const std::vector<FrameInfo>& inputs, const SourceStats& stats,
+                                                      const std::vector<float>& rates_hz = {},
+                                                      const std::vector<std::string>& last_errors = {});
+
+}  // namespace vpr::extractor
