@@ -3,9 +3,9 @@
 //   the type's maximum size and drops a larger sample before the application sees it (the writer's
 //   change is marked irrelevant: no resend loop; measured in docs/dds.md). Each sample is then checked
 //   against its layout (dds/cdr_check.h) before the generated code decodes it: one over a field's
-//   bound, cut inside a field, or short without being of an older version is not decoded but marked
-//   (IsUndecodable), keeping the fields before the bad one (client id, sequence number) so that the
-//   sender can be told why.
+//   bound, cut inside a field, or short without being of an older version is not decoded but handed
+//   on marked (IsUndecodable), keeping the fields before the bad one (client id, sequence number) so
+//   that the reader can count it and tell the sender why.
 // - WriterType<T>(): for a participant that writes T and never reads it: the history slots are sized
 //   by each sample (a 66 MB maximum per Answer preallocated in every slot would only waste address
 //   space), and a sample over a bound is refused by write() (LastWriteRefusal says why).
@@ -107,11 +107,16 @@ class GuardedType : public WireTypeTraits<Message>::PubSubType {
     return true;
   }
 
-  // Fast DDS 2.9 ignores what this returns (the sample reaches the reader either way): hence the mark.
+  // Always true: Fast DDS 2.9.1 silently drops a sample whose deserialize returns false (it is
+  // removed from the reader's history, ReadTakeCommand::add_sample), so a refused sample is handed
+  // on marked instead, for the reader to count it and tell its sender why.
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     Message& m = *static_cast<Message*>(data);
     const CdrCheck c = CheckCdr(WireTypeTraits<Message>::Layout(), payload->data, payload->length, kWireVersion);
-    if (c.outcome == CdrCheck::Outcome::kWhole) return Decode(payload, m);
+    if (c.outcome == CdrCheck::Outcome::kWhole) {
+      if (!Decode(payload, m)) MarkUndecodable(m, "the generated decoder failed on a sample the layout check passed");
+      return true;
+    }
     m = Message();  // an older sample's missing fields, and a refused one's, take their defaults
     if (c.outcome == CdrCheck::Outcome::kOlder) {
       Decode(payload, m);  // the decoder stops where the older sample ends
@@ -123,7 +128,7 @@ class GuardedType : public WireTypeTraits<Message>::PubSubType {
     Decode(payload, m);
     payload->length = whole;
     MarkUndecodable(m, c.reason);
-    return false;
+    return true;
   }
 
  private:

@@ -66,7 +66,7 @@ TEST(WireTypes, ASampleOverABoundIsMarkedWithItsIdentityAndNeverDecodedFurther) 
   w.Count(50000000).String("refs");
   vpr_msgs::msg::Descriptor d;
   d.metadata("left over from the previous sample");
-  EXPECT_FALSE(Decode(w.bytes(), &d));
+  EXPECT_TRUE(Decode(w.bytes(), &d)) << "handed on (Fast DDS drops what returns false), marked";
   EXPECT_TRUE(IsUndecodable(d));
   EXPECT_EQ(d.kind(), kUndecodableKind);
   EXPECT_EQ(UndecodableReason(d), "field 'include_sources': 50000000 entries, over the bound of 64");
@@ -93,7 +93,7 @@ TEST(WireTypes, AnOlderShorterSampleDecodesWithDefaultsForWhatItLacks) {
   // The same sample claiming version 1 is cut, not older.
   CdrWriter cut;
   cut.U32(1).String("new-client").U64(3).String("save");
-  EXPECT_FALSE(Decode(cut.bytes(), &c));
+  EXPECT_TRUE(Decode(cut.bytes(), &c));
   EXPECT_TRUE(IsUndecodable(c));
   EXPECT_EQ(c.client_id(), "new-client");
   EXPECT_EQ(UndecodableReason(c),
