@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <mutex>
 
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "bench_setup.h"
 #include "bench_stats.h"
 #include "dds/participant.h"

@@ -5,7 +5,7 @@
 
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "extractor/log.h"
 
 namespace vpr::extractor {

@@ -2,7 +2,7 @@
 
 #include "client_id.h"
 #include "dds/qos.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "extractor/log.h"
 
 namespace vpr::extractor {
@@ -48,7 +48,7 @@ DescriptorPublisher::DescriptorPublisher(dds::Participant& participant, const dd
     auto w = std::make_unique<Writer>();
     w->topic = topic;
     w->listener = std::make_unique<Listener>(*this, *w);
-    // The extractor only writes descriptors: slots sized by each sample (dds/wire_types.h).
+    // The extractor only writes descriptors: slots sized by each sample (dds/decode_guard.h).
     fdds::Topic* t = participant.GetTopic(topic, dds::WriterType<vpr_msgs::msg::Descriptor>());
     w->writer = participant.CreateWriter(t, dds::ReliableWriterQos(), w->listener.get());
     writers_.push_back(std::move(w));

@@ -51,13 +51,13 @@ set_target_properties(vpr_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(vpr_idl
   dds/cdr_check.cc
   dds/command_wire.cc
+  dds/decode_guard.cc
   dds/descriptor_wire.cc
   dds/middleware_log.cc
   dds/participant.cc
   dds/qos.cc
   dds/topics.cc
   dds/wire_layout.cc
-  dds/wire_types.cc
 )
 target_include_directories(vpr_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpr_idl PUBLIC vpr_idl_types vpr_common PRIVATE vpr_warnings)

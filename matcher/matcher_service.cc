@@ -9,7 +9,7 @@
 #include "dds/middleware_log.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "io/vocabulary_file.h"
 #include "shard_record.h"
 #include "status_wire.h"
@@ -91,7 +91,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
   participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
   participant_guid_ = dds::GuidPrefixText(participant_->get()->guid().guidPrefix);
   const dds::TopicNames topics = dds::Topics(options_.dds.topic_namespace);
-  // What the matcher reads is bounded and checked before it is decoded (dds/wire_types.h); what it
+  // What the matcher reads is bounded and checked before it is decoded (dds/decode_guard.h); what it
   // writes takes the memory of each sample only.
   fdds::Topic* enrolments =
       participant_->GetTopic(topics.enrolments, dds::ReaderType<vpr_msgs::msg::Descriptor>());

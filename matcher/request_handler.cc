@@ -4,7 +4,7 @@
 
 #include "answer_wire.h"
 #include "dds/command_wire.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "util/check.h"
 
 namespace vpr::matcher {

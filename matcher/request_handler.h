@@ -45,7 +45,7 @@ struct RequestCounters {
   uint64_t rejected = 0;         // requests refused (answered ANSWER_ERROR)
   uint64_t not_mine = 0;         // enrolments ignored because another shard owns them
   uint64_t duplicates = 0;       // enrolments answered with the id already stored under their key
-  uint64_t refused_samples = 0;  // samples that broke a wire bound or did not decode (dds/wire_types.h)
+  uint64_t refused_samples = 0;  // samples that broke a wire bound or did not decode (dds/decode_guard.h)
 };
 
 // Thread-safety: HandleQuery and HandleCommand may run on several threads at once; HandleEnrolments

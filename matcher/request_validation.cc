@@ -7,7 +7,7 @@
 #include "dds/descriptor_wire.h"
 #include "dds/wire_bounds.h"
 #include "dds/wire_time.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "util/check.h"
 
 namespace vpr::matcher {

@@ -1,4 +1,4 @@
-// Fast DDS's own log entries, routed through vpr. A bounded reader (dds/wire_types.h) that receives a
+// Fast DDS's own log entries, routed through vpr. A bounded reader (dds/decode_guard.h) that receives a
 // sample larger than its type's maximum drops it inside Fast DDS, which only logs an error ("Change
 // payload size of N bytes is larger than the history payload size of M bytes"); the application never
 // sees the sample. Routed here, those entries are counted (a matcher reports them in its status's

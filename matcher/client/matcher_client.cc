@@ -5,7 +5,7 @@
 #include "client_id.h"
 #include "dds/guid_text.h"
 #include "dds/qos.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "util/check.h"
 
 namespace vpr::client {
@@ -94,7 +94,7 @@ MatcherClient::RequestWriter& MatcherClient::WriterFor(RequestTopic topic) {
   std::lock_guard<std::mutex> lock(writers_mutex_);
   RequestWriter& w = writers_[static_cast<int>(topic)];
   if (w.writer != nullptr) return w;
-  // This client only writes requests, so their slots are sized by each sample (dds/wire_types.h).
+  // This client only writes requests, so their slots are sized by each sample (dds/decode_guard.h).
   fdds::Topic* t = topic == RequestTopic::kCommands
                        ? participant_->GetTopic(TopicName(topic), dds::WriterType<vpr_msgs::msg::Command>())
                        : participant_->GetTopic(TopicName(topic), dds::WriterType<vpr_msgs::msg::Descriptor>());

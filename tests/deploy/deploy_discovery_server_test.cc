@@ -8,7 +8,7 @@
 #include <condition_variable>
 #include <mutex>
 
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "deploy_testing.h"
 #include "dds/participant.h"
 #include "dds/qos.h"

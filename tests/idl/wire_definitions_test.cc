@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "dds/wire_layout.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "definition_parsers.h"
 
 #ifndef VPR_SOURCE_DIR

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "db/durable_database.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 #include "request_handler_fixture.h"
 
 namespace vpr::matcher {

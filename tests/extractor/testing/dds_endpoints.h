@@ -15,7 +15,7 @@
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 
 namespace vpr::extractor_testing {
 

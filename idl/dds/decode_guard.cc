@@ -1,4 +1,4 @@
-#include "dds/wire_types.h"
+#include "dds/decode_guard.h"
 
 namespace vpr::dds {
 

@@ -1,6 +1,7 @@
-// The checked type supports (dds/wire_types.h) on hand-serialised payloads: what the generated code
-// decodes, what it is never given, how a refused sample is marked, and what a writer refuses.
-#include "dds/wire_types.h"
+// The decode guard and the checked type supports (dds/decode_guard.h) on hand-serialised payloads:
+// what the generated code decodes, what it is never given, how a refused sample is marked, and what
+// a writer refuses.
+#include "dds/decode_guard.h"
 
 #include <gtest/gtest.h>
 
@@ -40,7 +41,7 @@ CdrWriter DescriptorHead(const std::string& client, uint64_t sequence) {
   return w;
 }
 
-TEST(WireTypes, DecodesAHandSerialisedDescriptor) {
+TEST(DecodeGuard, DecodesAHandSerialisedDescriptor) {
   CdrWriter w = DescriptorHead("robot-1", 9);
   w.Count(2).String("refs").String("maps").Count(0).I64(30).I64(0);
   vpr_msgs::msg::Descriptor d;
@@ -59,7 +60,7 @@ TEST(WireTypes, DecodesAHandSerialisedDescriptor) {
   EXPECT_EQ(d.exclude_recent_frames(), 30);
 }
 
-TEST(WireTypes, ASampleOverABoundIsMarkedWithItsIdentityAndNeverDecodedFurther) {
+TEST(DecodeGuard, ASampleOverABoundIsMarkedWithItsIdentityAndNeverDecodedFurther) {
   // 50 million include_sources claimed in a sample of ~150 bytes: the generated decoder would resize
   // the vector to that count before noticing; the check stops it at the count.
   CdrWriter w = DescriptorHead("robot-2", 11);
@@ -78,7 +79,7 @@ TEST(WireTypes, ASampleOverABoundIsMarkedWithItsIdentityAndNeverDecodedFurther) 
   EXPECT_TRUE(d.include_sources().empty());
 }
 
-TEST(WireTypes, AnOlderShorterSampleDecodesWithDefaultsForWhatItLacks) {
+TEST(DecodeGuard, AnOlderShorterSampleDecodesWithDefaultsForWhatItLacks) {
   // A Command written by an (imagined) version 0 that had no `argument`.
   CdrWriter w;
   w.U32(0).String("old-client").U64(3).String("save");
@@ -100,7 +101,7 @@ TEST(WireTypes, AnOlderShorterSampleDecodesWithDefaultsForWhatItLacks) {
             "the sample ends before field 'argument' although its wire_version 1 is not older than this reader's 1");
 }
 
-TEST(WireTypes, ANewerLongerSampleDecodesItsKnownPrefix) {
+TEST(DecodeGuard, ANewerLongerSampleDecodesItsKnownPrefix) {
   CdrWriter w;
   w.U32(2).String("new-client").U64(4).String("remove").String("17");
   w.U32(1).String("a field of version 2");
@@ -112,7 +113,7 @@ TEST(WireTypes, ANewerLongerSampleDecodesItsKnownPrefix) {
   EXPECT_EQ(c.argument(), "17");
 }
 
-TEST(WireTypes, WritersRefuseWhatBreaksABoundAndSayWhy) {
+TEST(DecodeGuard, WritersRefuseWhatBreaksABoundAndSayWhy) {
   vpr_msgs::msg::Descriptor d;
   d.wire_version(1);
   d.source(std::string(300, 's'));
@@ -142,7 +143,7 @@ TEST(WireTypes, WritersRefuseWhatBreaksABoundAndSayWhy) {
   EXPECT_EQ(back, d);
 }
 
-TEST(WireTypes, ASampleSizedWriterStartsSmall) {
+TEST(DecodeGuard, ASampleSizedWriterStartsSmall) {
   // A reader's slot is the type's maximum (66 MB for an Answer); a writer's starts at 64 KiB.
   EXPECT_GT(ReaderType<vpr_msgs::msg::Answer>()->m_typeSize, 66000000u);
   EXPECT_EQ(WriterType<vpr_msgs::msg::Answer>()->m_typeSize, kSampleSizedInitialBytes);
@@ -150,7 +151,7 @@ TEST(WireTypes, ASampleSizedWriterStartsSmall) {
       << "a Command is smaller than 64 KiB anyway";
 }
 
-TEST(WireTypes, ReadersHoldAtMostTheirExplicitSamplesAndShareNoSegments) {
+TEST(DecodeGuard, ReadersHoldAtMostTheirExplicitSamplesAndShareNoSegments) {
   const auto q = ReliableReaderQos(kEnrolmentReaderSamples);
   EXPECT_EQ(q.resource_limits().max_samples, 128);
   EXPECT_EQ(q.resource_limits().max_samples_per_instance, 128);

@@ -1,4 +1,5 @@
-// The type support every vpr participant registers for a wire type (docs/dds.md, "Bounds"):
+// The decode guard: the type support every vpr participant registers for a wire type (docs/dds.md,
+// "Bounds"):
 // - ReaderType<T>(): the generated type is bounded, so Fast DDS 2.9 gives each reader history slot
 //   the type's maximum size and drops a larger sample before the application sees it (the writer's
 //   change is marked irrelevant: no resend loop; measured in docs/dds.md). Each sample is then checked
