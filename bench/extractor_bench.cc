@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <mutex>
 
-#include "dds/decode_guard.h"
 #include "bench_setup.h"
 #include "bench_stats.h"
+#include "dds/decode_guard.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <exception>
 
+#include "dds/decode_guard.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/decode_guard.h"
 #include "extractor/log.h"
 
 namespace vpr::extractor {

@@ -1,8 +1,8 @@
 #include "extractor/descriptor_publisher.h"
 
 #include "client_id.h"
-#include "dds/qos.h"
 #include "dds/decode_guard.h"
+#include "dds/qos.h"
 #include "extractor/log.h"
 
 namespace vpr::extractor {

@@ -5,11 +5,11 @@
 
 #include "answer_wire.h"
 #include "db/database_file.h"
+#include "dds/decode_guard.h"
 #include "dds/guid_text.h"
 #include "dds/middleware_log.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/decode_guard.h"
 #include "io/vocabulary_file.h"
 #include "shard_record.h"
 #include "status_wire.h"

@@ -4,10 +4,10 @@
 #include <sstream>
 
 #include "db/reference_database.h"
+#include "dds/decode_guard.h"
 #include "dds/descriptor_wire.h"
 #include "dds/wire_bounds.h"
 #include "dds/wire_time.h"
-#include "dds/decode_guard.h"
 #include "util/check.h"
 
 namespace vpr::matcher {

@@ -3,9 +3,9 @@
 #include <algorithm>
 
 #include "client_id.h"
+#include "dds/decode_guard.h"
 #include "dds/guid_text.h"
 #include "dds/qos.h"
-#include "dds/decode_guard.h"
 #include "util/check.h"
 
 namespace vpr::client {

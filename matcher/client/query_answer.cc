@@ -1,7 +1,7 @@
 #include "query_answer.h"
 
-#include "dds/wire_time.h"
 #include "dds/decode_guard.h"
+#include "dds/wire_time.h"
 #include "util/check.h"
 
 namespace vpr::client {

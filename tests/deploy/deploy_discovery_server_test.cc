@@ -9,10 +9,10 @@
 #include <mutex>
 
 #include "dds/decode_guard.h"
-#include "deploy_testing.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
+#include "deploy_testing.h"
 #include "testing/child_process.h"
 
 namespace vpr::deploy_testing {

@@ -6,8 +6,8 @@
 
 #include <filesystem>
 
-#include "dds/wire_layout.h"
 #include "dds/decode_guard.h"
+#include "dds/wire_layout.h"
 #include "definition_parsers.h"
 
 #ifndef VPR_SOURCE_DIR

@@ -7,11 +7,11 @@
 
 #include <fstream>
 
+#include "dds/decode_guard.h"
 #include "dds/guid_text.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/decode_guard.h"
 #include "dds/wire_version.h"
 #include "io/descriptor_file.h"
 #include "matcher_fixture.h"

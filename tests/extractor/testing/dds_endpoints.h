@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "dds/decode_guard.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "dds/decode_guard.h"
 
 namespace vpr::extractor_testing {
 
