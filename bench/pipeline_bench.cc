@@ -11,7 +11,6 @@
 #include "bench_stats.h"
 #include "io/image_folder.h"
 #include "pipeline_stages.h"
-#include "score_prototype.h"
 #include "util/check.h"
 #include "util/flags.h"
 #include "vlad/kmeans.h"
@@ -19,11 +18,9 @@
 namespace vpr::bench {
 namespace {
 
-// The setting the speed targets were set for (the library's defaults may have moved on since; the
-// header line names them, and --model/--blob/--regions time any other).
+// The shipped default model; its spec's default blob, the library's N (RegionOptions) and V
+// (KMeansOptions) complete the setting the speed targets are stated for (docs/results.md).
 constexpr const char* kDefaultModel = "squeezenet1.1_places365";
-constexpr const char* kDefaultModelBlob = "fire6/concat";
-constexpr int kDefaultRegions = 200;
 
 const char* kHelp =
     "usage: vpr_bench_pipeline [flags]\n"
@@ -33,11 +30,11 @@ const char* kHelp =
     "  --repeats R         passes over the images for the stage timings (default 1)\n"
     "  --vocab FILE        vocabulary to use (default: train one, see --train-images)\n"
     "  --train-images DIR  vocabulary training images (default .../day_right)\n"
-    "  --words V           vocabulary size when training (default 128, the setting of the targets)\n"
+    "  --words V           vocabulary size when training (default 256, the library's)\n"
     "  --iterations I      k-means iterations at most when training (default 100)\n"
     "  --model NAME        model spec (default squeezenet1.1_places365)\n"
-    "  --blob NAME         feature blob (default fire6/concat with the default model, else the spec's)\n"
-    "  --regions N         regions per image (default 200)\n"
+    "  --blob NAME         feature blob (default: the model spec's, fire7/concat for the default model)\n"
+    "  --regions N         regions per image (default 400, the library's)\n"
     "  --pairs P           descriptor pairs timed for Score (default 20000)\n"
     "  --clock wall|cpu    clock of the stage timings 1-7 (default wall; cpu = this thread's CPU time, which\n"
     "                      leaves out time spent waiting for a core held by another process, not cache\n"
@@ -58,8 +55,7 @@ std::string OpenCvParallelFramework() {
 void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt, int opencv_threads,
                  const std::vector<VladDescriptor>& d, const IndexPairs& pairs, int V, int top_n) {
   const ScoreTiming score = MeasureScore(d, pairs, Score);
-  const ScoreTiming score_prototype = MeasureScore(d, pairs, ScorePrototype);
-  const auto [shared_words, score_diff] = ScoreAgreement(d, pairs);
+  const double shared_words = SharedWords(d, pairs);
   double words = 0.0;
   for (const auto& x : d) words += static_cast<double>(x.words.size()) / static_cast<double>(d.size());
 
@@ -68,34 +64,24 @@ void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt
   PrintStatsHeader("ms");
   const Stats decode = Summarize(s.decode), pre = Summarize(s.preprocess), fwd = Summarize(s.forward);
   const Stats reg = Summarize(s.regions), feat = Summarize(s.features), vlad = Summarize(s.vlad);
-  const Stats together = Summarize(s.together), find_all = Summarize(s.find_all);
-  const Stats find_all_prototype = Summarize(s.find_all_prototype);
+  const Stats together = Summarize(s.together);
   PrintStatsRow("1 decode (cv::imread)", decode);
   PrintStatsRow("2 resize + blob (FeatureNetwork::Preprocess)", pre);
   PrintStatsRow("3 forward (FeatureNetwork::Forward)", fwd);
   PrintStatsRow("4 regions (DetectRegions)", reg);
-  PrintStatsRow("  4a of which FindAllRegions", find_all);
-  PrintStatsRow("  4b of which SelectTopRegions", Summarize(s.select_top));
-  PrintStatsRow("  4a' FindAllRegions, bench prototype", find_all_prototype, 1.0, 3,
-                s.prototype_mismatches ? "DIFFERENT OUTPUT on " + std::to_string(s.prototype_mismatches) + " images"
-                                       : "(same regions as 4a)");
+  PrintStatsRow("  4' every region labelled (FindAllRegions+SelectTop)", Summarize(s.every_region), 1.0, 3,
+                s.mismatches ? "" : "(same regions as 4)");
   PrintStatsRow("5 regional features (RegionalFeatures)", feat);
   PrintStatsRow("6 VLAD (EncodeVlad)", vlad);
   PrintStatsRow("  6a of which Vocabulary::Assign", Summarize(s.assign));
-  char note[160];
-  std::snprintf(note, sizeof note, "(max |difference| %.2g)", s.vlad_prototype_difference);
-  const Stats vlad_prototype = Summarize(s.vlad_prototype);
-  PrintStatsRow("  6' EncodeVlad, bench prototype", vlad_prototype, 1.0, 3, note);
   PrintStatsRow("7 regions+features+VLAD (PlaceEncoder::Encode)", together);
+  char note[160];
   std::snprintf(note, sizeof note, "(%zu pairs, %.1f shared words; untimed loop %.2f us/pair)", pairs.size(),
                 shared_words, score.batched_us);
   PrintStatsRow("8 Score per pair, in MICROseconds, wall", Summarize(score.samples), 1e3, 2, note);
-  std::snprintf(note, sizeof note, "(untimed loop %.2f us/pair; max |difference| %.2g)", score_prototype.batched_us,
-                score_diff);
-  PrintStatsRow("  8' Score, bench prototype, MICROseconds", Summarize(score_prototype.samples), 1e3, 2, note);
   PrintStatsRow("3' forward, OpenCV DEFAULT threads (" + std::to_string(opencv_threads) + "), wall", forward_mt);
   std::printf("  regions: %.0f found per image on average, %d kept; descriptors: %.1f of %d words non-empty%s\n",
-              s.regions_found / static_cast<double>(s.find_all.size()), top_n, words, V,
+              s.regions_found / static_cast<double>(s.every_region.size()), top_n, words, V,
               s.mismatches ? "; WARNING: Encode() or FindAllRegions+SelectTopRegions differed from the stages" : "");
 
   std::printf("\nSummary (medians, single-threaded, %s):\n", ToString(clock));
@@ -111,11 +97,6 @@ void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt
               (front + together.median) / front);
   std::printf("  with OpenCV's default threads in forward: (forward' + regions + VLAD) / forward' = %.3f\n",
               (forward_mt.median + together.median) / forward_mt.median);
-  const double projected =
-      together.median - (find_all.median - find_all_prototype.median) - (vlad.median - vlad_prototype.median);
-  std::printf("  projected with the bench prototypes (stage 7 - 4a + 4a' - 6 + 6'): regions + VLAD = %.3f ms, "
-              "(forward + regions + VLAD) / forward = %.3f\n",
-              projected, (fwd.median + projected) / fwd.median);
 }
 
 void PrintThroughput(const ModelSpec& spec, const std::string& blob, const std::vector<std::string>& images,
@@ -154,14 +135,14 @@ int Run(int argc, char** argv) {
   VocabularySource source;
   source.file = flags.String("vocab", "");
   source.train_images = flags.String("train-images", GardensPointDir("day_right"));
-  source.words = flags.Int("words", source.words);
+  source.words = flags.Int("words", KMeansOptions{}.clusters);
   source.iterations = flags.Int("iterations", source.iterations);
   RegionOptions regions;
   const int library_top_n = regions.top_n;
-  regions.top_n = flags.Int("regions", kDefaultRegions);
+  regions.top_n = flags.Int("regions", library_top_n);
   regions.Check();
   const ModelSpec spec = FindModelSpec(flags.String("model", kDefaultModel));
-  const std::string blob = flags.String("blob", flags.Has("model") ? spec.default_blob : kDefaultModelBlob);
+  const std::string blob = flags.String("blob", spec.default_blob);
 
   // Only the shared defaults may be absent (skip); a folder named on the command line must exist.
   std::vector<std::string> dirs;

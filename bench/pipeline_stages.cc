@@ -8,16 +8,25 @@
 
 #include "bench_stats.h"
 #include "pipeline/traverse_encoder.h"
-#include "regions_prototype.h"
-#include "score_prototype.h"
 #include "util/check.h"
-#include "vlad_prototype.h"
 
 namespace vpr::bench {
 
 namespace {
 bool SameDescriptor(const VladDescriptor& a, const VladDescriptor& b) {
   return a.words == b.words && a.values == b.values;
+}
+
+// The same regions in the same order, every field equal.
+bool SameRegions(const std::vector<Region>& a, const std::vector<Region>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Region &x = a[i], &y = b[i];
+    if (x.map != y.map || x.first_pixel != y.first_pixel || x.level != y.level || x.pixels != y.pixels ||
+        x.energy != y.energy || x.r0 != y.r0 || x.r1 != y.r1 || x.c0 != y.c0 || x.c1 != y.c1)
+      return false;
+  }
+  return true;
 }
 }  // namespace
 
@@ -48,25 +57,15 @@ StageSamples MeasureStages(FeatureNetwork& net, const PlaceEncoder& encoder, con
                                          encoder.vlad_options());
       s.vlad.push_back(clock.ElapsedMs());
       clock.Restart();
-      const VladDescriptor staged_prototype = EncodeVladPrototype(
-          encoder.vocabulary(), features.data(), static_cast<int>(regions.size()), encoder.vlad_options());
-      s.vlad_prototype.push_back(clock.ElapsedMs());
-      s.vlad_prototype_difference = std::max(s.vlad_prototype_difference, MaxDifference(staged, staged_prototype));
-      clock.Restart();
       VladDescriptor whole = encoder.Encode(maps);
       s.together.push_back(clock.ElapsedMs());
       s.mismatches += !SameDescriptor(staged, whole);
       clock.Restart();
       std::vector<Region> all = FindAllRegions(maps, encoder.region_options().step);
-      s.find_all.push_back(clock.ElapsedMs());
-      s.regions_found += static_cast<double>(all.size());
-      clock.Restart();
-      const std::vector<Region> all_prototype = FindAllRegionsPrototype(maps, encoder.region_options().step);
-      s.find_all_prototype.push_back(clock.ElapsedMs());
-      s.prototype_mismatches += !SameRegions(all, all_prototype);
-      clock.Restart();
+      const size_t found = all.size();
       const std::vector<Region> top = SelectTopRegions(std::move(all), encoder.region_options().top_n);
-      s.select_top.push_back(clock.ElapsedMs());
+      s.every_region.push_back(clock.ElapsedMs());
+      s.regions_found += static_cast<double>(found);
       clock.Restart();
       const std::vector<int32_t> assigned =
           encoder.vocabulary().Assign(features.data(), static_cast<int>(regions.size()));
@@ -114,13 +113,11 @@ ScoreTiming MeasureScore(const std::vector<VladDescriptor>& d, const IndexPairs&
   return t;
 }
 
-std::pair<double, double> ScoreAgreement(const std::vector<VladDescriptor>& d, const IndexPairs& pairs) {
-  double shared = 0.0, max_diff = 0.0;
-  for (const auto& [i, j] : pairs) {
+double SharedWords(const std::vector<VladDescriptor>& d, const IndexPairs& pairs) {
+  double shared = 0.0;
+  for (const auto& [i, j] : pairs)
     for (WordId w : d[i].words) shared += std::binary_search(d[j].words.begin(), d[j].words.end(), w);
-    max_diff = std::max(max_diff, static_cast<double>(std::fabs(Score(d[i], d[j]) - ScorePrototype(d[i], d[j]))));
-  }
-  return {shared / static_cast<double>(pairs.size()), max_diff};
+  return shared / static_cast<double>(pairs.size());
 }
 
 double EncodeThroughput(const ModelSpec& spec, const std::string& blob, const std::vector<std::string>& images,

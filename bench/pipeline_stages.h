@@ -14,13 +14,10 @@ namespace vpr::bench {
 // One sample per image and pass, in ms, with whatever cv::setNumThreads the caller set.
 struct StageSamples {
   std::vector<double> decode, preprocess, forward, regions, features, vlad, together;
-  std::vector<double> find_all, select_top, assign;  // parts of stages 4 and 6, timed again on their own
-  std::vector<double> find_all_prototype;             // bench/regions_prototype.h
-  std::vector<double> vlad_prototype;                 // bench/vlad_prototype.h
-  double vlad_prototype_difference = 0.0;             // largest |prototype - library| descriptor value
-  double regions_found = 0.0;                         // FindAllRegions output, summed over the samples
-  int mismatches = 0;            // Encode() or FindAll+SelectTop != the stage-by-stage results (a bug)
-  int prototype_mismatches = 0;  // prototype regions != library regions
+  std::vector<double> every_region;  // FindAllRegions + SelectTopRegions: the rule with every region labelled
+  std::vector<double> assign;        // Vocabulary::Assign, part of stage 6, timed again on its own
+  double regions_found = 0.0;        // FindAllRegions output, summed over the samples
+  int mismatches = 0;  // Encode() or FindAllRegions + SelectTopRegions != the stage-by-stage results (a bug)
   std::vector<VladDescriptor> descriptors;  // first pass, image order
 };
 
@@ -44,8 +41,8 @@ struct ScoreTiming {
 };
 ScoreTiming MeasureScore(const std::vector<VladDescriptor>& d, const IndexPairs& pairs, ScoreFunction score);
 
-// Mean number of words the two descriptors of a pair share, and the largest |Score - ScorePrototype|.
-std::pair<double, double> ScoreAgreement(const std::vector<VladDescriptor>& d, const IndexPairs& pairs);
+// Mean number of words the two descriptors of a pair share.
+double SharedWords(const std::vector<VladDescriptor>& d, const IndexPairs& pairs);
 
 // Images per second of the library's EncodeImages over `images` (network loading included), with
 // `workers` threads (0 = all cores) and cv::setNumThreads(opencv_threads).

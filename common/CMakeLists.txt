@@ -27,7 +27,10 @@ add_library(vpr_common
   io/vocabulary_file.cc
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
+  regions/level_image.cc
   regions/region_detector.cc
+  regions/region_labelling.cc
+  regions/regional_features.cc
   rerank/region_signature.cc
   util/flags.cc
   util/progress.cc

@@ -18,18 +18,21 @@ struct RegionOptions {
   void Check() const;
 };
 
-// All regions of all maps, in no particular order. Stateless and thread-safe.
+// All regions of all maps, in map order, then raster order of their first pixel. Stateless and
+// thread-safe. DetectRegions does not call it: it labels only the levels that can hold the top N.
 std::vector<Region> FindAllRegions(const FeatureMaps& maps, float step);
 
 // The first `top_n` regions by energy descending; ties: lower map index, then earlier first pixel.
 // Fewer when fewer exist.
 std::vector<Region> SelectTopRegions(std::vector<Region> regions, int top_n);
 
-// FindAllRegions + SelectTopRegions.
+// The same regions, field for field and in the same order, as SelectTopRegions(FindAllRegions(maps,
+// q), N). Stateless and thread-safe.
 std::vector<Region> DetectRegions(const FeatureMaps& maps, const RegionOptions& options);
 
 // Regional features: row i (K floats) is the sum of the K-dim local descriptors over every position of
-// regions[i]'s bounding box. Returned row-major, regions.size() x K.
+// regions[i]'s bounding box, summed in double in raster order and rounded once to float. Returned
+// row-major, regions.size() x K.
 std::vector<float> RegionalFeatures(const FeatureMaps& maps, const std::vector<Region>& regions);
 
 }  // namespace vpr

@@ -11,7 +11,8 @@ namespace vpr {
 // `centroid_sq_norms` holds ||c_u||^2 for each centroid (see SquaredNorms).
 // Distances are screened with one matrix product (||c||^2 - 2 f.c), then the few candidates within the
 // product's rounding bound of the best are compared exactly in double, so the answer equals a direct
-// evaluation of ||f - c||^2. Optional `distances` receives the exact squared distance of each row.
+// evaluation of ||f - c||^2 (a lone candidate is the answer without it). Optional `distances` receives
+// the exact squared distance of each row. Throws on a row holding a non-finite value.
 std::vector<int32_t> NearestWords(const float* centroids, const std::vector<double>& centroid_sq_norms, int V,
                                   int K, const float* features, int n, std::vector<double>* distances = nullptr);
 

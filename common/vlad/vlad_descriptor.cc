@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "util/check.h"
+#include "vlad/fixed_order_dot.h"
 
 namespace vpr {
 
@@ -39,11 +40,7 @@ float Score(const VladDescriptor& a, const VladDescriptor& b) {
     } else if (b.words[j] < a.words[i]) {
       ++j;
     } else {
-      const float* x = &a.values[i * K];
-      const float* y = &b.values[j * K];
-      float s = 0.f;
-      for (int k = 0; k < K; ++k) s += x[k] * y[k];
-      total += s;
+      total += FixedOrderDot(&a.values[i * K], &b.values[j * K], K);
       ++i;
       ++j;
     }

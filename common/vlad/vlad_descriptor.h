@@ -26,8 +26,9 @@ struct VladDescriptor {
   void Validate() const;
 };
 
-// Similarity of two descriptors: their dense dot product, computed over shared words only.
-// Throws when V or K differ.
+// Similarity of two descriptors: their dense dot product, computed over shared words only, word by
+// word in ascending order, each word's block by FixedOrderDot (vlad/fixed_order_dot.h): bit for bit
+// the score the reference database gives the pair in fp32. Throws when V or K differ.
 float Score(const VladDescriptor& a, const VladDescriptor& b);
 
 }  // namespace vpr

@@ -1,5 +1,6 @@
 #include "vlad/vlad_encoder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -29,6 +30,20 @@ void ScaleToUnit(double* v, size_t count) {
   const double inv = 1.0 / std::sqrt(s);
   for (size_t i = 0; i < count; ++i) v[i] *= inv;
 }
+
+
+// Signed power sign(s)|s|^gamma of every value; sqrt for the default gamma = 0.5 (correctly rounded,
+// and ~10x cheaper than std::pow, which it equals to the last bit or one double ulp).
+void SignedPower(std::vector<double>& values, float power) {
+  if (power == 1.0f) return;
+  if (power == 0.5f) {
+    for (double& v : values) v = v < 0 ? -std::sqrt(-v) : std::sqrt(v);
+    return;
+  }
+  const double gamma = power;
+  for (double& v : values) v = v < 0 ? -std::pow(-v, gamma) : std::pow(v, gamma);
+}
+
 }  // namespace
 
 VladDescriptor EncodeVlad(const Vocabulary& vocabulary, const float* features, int n, const VladOptions& options,
@@ -36,44 +51,42 @@ VladDescriptor EncodeVlad(const Vocabulary& vocabulary, const float* features, i
   options.Check();
   VPR_CHECK(n >= 0, "VLAD: negative feature count");
   const int V = vocabulary.V(), K = vocabulary.K();
-  for (size_t i = 0; i < static_cast<size_t>(n) * K; ++i)
-    VPR_CHECK(std::isfinite(features[i]), "VLAD: regional feature ", i / K, " holds a non-finite value");
+  const size_t total = static_cast<size_t>(n) * K;
+  bool finite = true;  // one flag, not a check per value, keeps the loop vectorised
+  for (size_t i = 0; i < total; ++i) finite &= std::isfinite(features[i]);
+  if (!finite) {
+    const size_t i = std::find_if(features, features + total, [](float v) { return !std::isfinite(v); }) - features;
+    Fail("VLAD: regional feature ", i / K, " holds a non-finite value");
+  }
   const std::vector<int32_t> assigned = vocabulary.Assign(features, n);
 
-  // Residual sums in double, dense over words (V*K doubles is small); then compact.
-  std::vector<double> sums(static_cast<size_t>(V) * K, 0.0);
-  std::vector<int> count(V, 0);
-  for (int i = 0; i < n; ++i) {
-    const int u = assigned[i];
-    const float* f = features + static_cast<size_t>(i) * K;
-    const float* c = vocabulary.word(u);
-    double* s = &sums[static_cast<size_t>(u) * K];
-    for (int k = 0; k < K; ++k) s[k] += static_cast<double>(f[k]) - c[k];
-    ++count[u];
-  }
+  // The block of each word in use, in ascending word order (the descriptor's order).
   VladDescriptor d;
   d.V = V;
   d.K = K;
-  std::vector<double> values;  // normalised in double, stored as float
-  for (int u = 0; u < V; ++u) {
-    if (count[u] == 0) continue;
-    d.words.push_back(u);
-    const double* s = &sums[static_cast<size_t>(u) * K];
-    for (int k = 0; k < K; ++k) {
-      const double p = std::pow(std::fabs(s[k]), static_cast<double>(options.power));
-      values.push_back(s[k] < 0 ? -p : p);
+  std::vector<int> block(V, -1);
+  for (int32_t u : assigned) block[u] = 0;
+  for (int u = 0; u < V; ++u)
+    if (block[u] == 0) {
+      block[u] = static_cast<int>(d.words.size());
+      d.words.push_back(u);
     }
+  // Residual sums in double, region by region (the order fixes the rounding), into the used blocks
+  // only; then normalised in double and stored as float.
+  std::vector<double> values(d.words.size() * K, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const float* f = features + static_cast<size_t>(i) * K;
+    const float* c = vocabulary.word(assigned[i]);
+    double* s = &values[static_cast<size_t>(block[assigned[i]]) * K];
+    for (int k = 0; k < K; ++k) s[k] += static_cast<double>(f[k]) - c[k];
   }
+  SignedPower(values, options.power);
   if (options.normalization == VladNormalization::kIntra) {
     for (size_t i = 0; i < d.words.size(); ++i) ScaleToUnit(&values[i * K], K);
   }
   ScaleToUnit(values.data(), values.size());
   d.values.assign(values.begin(), values.end());
-  if (all_zero) {
-    bool zero = true;
-    for (double v : values) zero = zero && v == 0.0;
-    *all_zero = zero;
-  }
+  if (all_zero) *all_zero = std::all_of(values.begin(), values.end(), [](double v) { return v == 0.0; });
   return d;
 }
 
