@@ -34,6 +34,7 @@ add_library(vpr_common
   rerank/region_signature.cc
   util/flags.cc
   util/progress.cc
+  vlad/distinct_rows.cc
   vlad/kmeans.cc
   vlad/nearest_word.cc
   vlad/vlad_descriptor.cc
@@ -50,6 +51,9 @@ target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
 # are inlined here; the warning is in the compiler's headers, not in this code.
 set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# std::sqrt may set errno only for a negative argument, which EncodeVlad never passes; without
+# -fno-math-errno GCC keeps a scalar call per value for it instead of vectorising (vsqrtpd).
+set_source_files_properties(vlad/vlad_encoder.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The same false warning inside _mm512_cvtph_ps (db/half_float.h's Widen32, used by the fp16 kernel).
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 

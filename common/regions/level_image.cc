@@ -32,13 +32,12 @@ inline float Quotient(float a, float step) { return std::trunc(a / step); }
 
 }  // namespace
 
-LevelImage QuantiseLevels(const FeatureMaps& maps, float step) {
+void QuantiseLevels(const FeatureMaps& maps, float step, LevelImage& out) {
   VPR_CHECK(maps.K > 0 && maps.H > 0 && maps.W > 0, "regions: empty feature maps (", maps.K, "x", maps.H, "x",
             maps.W, ")");
   VPR_CHECK(maps.data.size() == static_cast<size_t>(maps.K) * maps.H * maps.W,
             "regions: feature map data holds ", maps.data.size(), " values, expected K*H*W");
   VPR_CHECK(std::isfinite(step) && step > 0.f, "regions: quantisation step q must be positive, got ", step);
-  LevelImage out;
   out.K = maps.K;
   out.H = maps.H;
   out.W = maps.W;
@@ -64,7 +63,6 @@ LevelImage QuantiseLevels(const FeatureMaps& maps, float step) {
     out.max_level[k] = max_level;
   }
   if (!all_good) FailOnFirstBadActivation(maps, step);
-  return out;
 }
 
 int64_t CountPixelsAtOrAbove(const LevelImage& levels, int32_t min_level) {

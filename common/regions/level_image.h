@@ -22,10 +22,11 @@ struct LevelImage {
   const int32_t* map(int k) const { return level.data() + static_cast<size_t>(k) * H * W; }
 };
 
-// Levels of every map. Throws, naming the map and pixel, on a non-finite activation or a level
-// outside the int range (q far too small for these activations), and on empty or inconsistent maps
-// or a step that is not a positive number.
-LevelImage QuantiseLevels(const FeatureMaps& maps, float step);
+// Levels of every map into `out` (its buffers reused: DetectRegions keeps one per thread, so that
+// encoding an image does not allocate and free them each time). Throws, naming the map and pixel, on
+// a non-finite activation or a level outside the int range (q far too small for these activations),
+// and on empty or inconsistent maps or a step that is not a positive number.
+void QuantiseLevels(const FeatureMaps& maps, float step, LevelImage& out);
 
 // Number of pixels whose level is at least `min_level` (> 0), over every map.
 int64_t CountPixelsAtOrAbove(const LevelImage& levels, int32_t min_level);

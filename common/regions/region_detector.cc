@@ -26,7 +26,8 @@ bool EnergyOrder(const Region& a, const Region& b) {
 }  // namespace
 
 std::vector<Region> FindAllRegions(const FeatureMaps& maps, float step) {
-  LevelImage levels = QuantiseLevels(maps, step);
+  LevelImage levels;
+  QuantiseLevels(maps, step, levels);
   std::vector<Region> regions;
   regions.reserve(static_cast<size_t>(maps.K) * 8);
   TakeRegionsAtOrAbove(levels, maps, kEveryLevel, regions);
@@ -45,7 +46,8 @@ std::vector<Region> SelectTopRegions(std::vector<Region> regions, int top_n) {
 
 std::vector<Region> DetectRegions(const FeatureMaps& maps, const RegionOptions& options) {
   options.Check();
-  LevelImage levels = QuantiseLevels(maps, options.step);
+  thread_local LevelImage levels;  // ~K*H*W ints, reused by every image this thread encodes
+  QuantiseLevels(maps, options.step, levels);
   const size_t N = static_cast<size_t>(options.top_n);
   std::vector<Region> found;
   found.reserve(2 * N);

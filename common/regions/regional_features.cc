@@ -15,9 +15,11 @@ std::vector<float> RegionalFeatures(const FeatureMaps& maps, const std::vector<R
   VPR_CHECK(maps.data.size() == static_cast<size_t>(K) * HW, "regions: feature map data holds ", maps.data.size(),
             " values, expected K*H*W");
   // The local descriptors position-major (HW x K), so that a box sum adds K contiguous floats per
-  // position. Transposed a block of maps at a time, so the rows being read stay in L1.
+  // position; one buffer per thread, reused by every image it encodes. Transposed a block of maps at
+  // a time, so the rows being read stay in L1.
   constexpr int kMapBlock = 64;
-  std::vector<float> local(static_cast<size_t>(HW) * K);
+  thread_local std::vector<float> local;
+  local.resize(static_cast<size_t>(HW) * K);
   for (int k0 = 0; k0 < K; k0 += kMapBlock) {
     const int k1 = std::min(K, k0 + kMapBlock);
     for (int p = 0; p < HW; ++p) {

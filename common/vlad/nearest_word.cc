@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "util/check.h"
+#include "vlad/distinct_rows.h"
 
 namespace vpr {
 
@@ -20,6 +21,10 @@ double ExactSquaredDistance(const float* a, const float* b, int K) {
   }
   return s;
 }
+
+// Feature rows per matrix product: bounds the product's buffers (kRowBlock x (K + V) floats, and
+// Eigen's packed blocks) whatever n is, so encoding an image allocates no more than ~0.5 MB at a time.
+constexpr int kRowBlock = 96;
 
 // The loops below keep kLanes independent partial results, so that they vectorise without -ffast-math.
 constexpr int kLanes = 8;
@@ -36,6 +41,30 @@ double LanewiseSquaredNorm(const float* x, int K) {
   return s;
 }
 
+// ||a - b||^2 in double with kLanes partial sums: the terms of ExactSquaredDistance, added in another
+// order.
+double LanewiseSquaredDistance(const float* a, const float* b, int K) {
+  double lane[kLanes] = {};
+  int k = 0;
+  for (; k + kLanes <= K; k += kLanes)
+    for (int l = 0; l < kLanes; ++l) {
+      const double d = static_cast<double>(a[k + l]) - static_cast<double>(b[k + l]);
+      lane[l] += d * d;
+    }
+  double s = 0.0;
+  for (; k < K; ++k) {
+    const double d = static_cast<double>(a[k]) - static_cast<double>(b[k]);
+    s += d * d;
+  }
+  for (double v : lane) s += v;
+  return s;
+}
+
+// Relative margin x such that, for two sums of K non-negative doubles in any two orders, lane-wise
+// sums L1 > L2 (1 + x) imply in-order sums S1 > S2. Each order is within g = (K+1) 2^-53 / (1 - ...)
+// of the exact sum, so x = ((1+g)/(1-g))^2 - 1 ~ 4g would do; 8g leaves room.
+double SummationBound(int K) { return 8.0 * (K + 1) * std::numeric_limits<double>::epsilon() / 2.0 * 1.01; }
+
 // Smallest of v[0..count), NaN ignored (infinity when all are NaN); the minimum of numbers does not
 // depend on the order they are compared in.
 double LanewiseMinimum(const double* v, int count) {
@@ -49,6 +78,54 @@ double LanewiseMinimum(const double* v, int count) {
   for (double x : lane) m = x < m ? x : m;
   return m;
 }
+struct Nearest {
+  int32_t word = -1;
+  double distance = 0.0;  // exact squared distance; only evaluated when `exact` was asked for
+};
+
+// The nearest of the V centroids to f from the row g of its float dot products with them: every word
+// within the products' rounding bound of the best is a candidate; a lone candidate is the answer, more
+// are compared exactly in double (always when `exact`).
+Nearest FromScreen(const float* f, double f_norm, const float* g, const float* centroids,
+                   const std::vector<double>& centroid_sq_norms, double c_max, int V, int K, bool exact,
+                   std::vector<double>& approx, std::vector<int>& candidates) {
+  for (int u = 0; u < V; ++u) approx[u] = centroid_sq_norms[u] - 2.0 * static_cast<double>(g[u]);
+  // Bound on the float product's error: |f.c| <= ||f|| ||c||, relative error ~ K * 2^-24.
+  const double limit = LanewiseMinimum(approx.data(), V) + 4.0 * K * 6.0e-8 * (f_norm + c_max) + 1e-30;
+  int count = 0;
+  for (int u = 0; u < V; ++u)
+    if (!(approx[u] > limit)) candidates[count++] = u;
+  if (count > 1) {
+    // Lane-wise distances first: a candidate farther than the nearest by more than both orders'
+    // rounding can bound cannot be nearest in the in-order sum either, so only near-ties go on.
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < count; ++j) {
+      approx[j] = LanewiseSquaredDistance(f, centroids + static_cast<size_t>(candidates[j]) * K, K);
+      nearest = std::min(nearest, approx[j]);
+    }
+    const double tie_band = nearest * (1.0 + SummationBound(K));
+    int kept = 0;
+    for (int j = 0; j < count; ++j)
+      if (approx[j] <= tie_band) candidates[kept++] = candidates[j];
+    count = kept;
+  }
+  Nearest best;
+  if (count == 1 && !exact) {
+    best.word = candidates[0];
+    return best;
+  }
+  best.distance = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < count; ++j) {
+    const int u = candidates[j];
+    const double d = ExactSquaredDistance(f, centroids + static_cast<size_t>(u) * K, K);
+    if (d < best.distance) {  // strict: ties keep the lower index
+      best.distance = d;
+      best.word = u;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<double> SquaredNorms(const float* data, int rows, int cols) {
@@ -67,44 +144,38 @@ std::vector<int32_t> NearestWords(const float* centroids, const std::vector<doub
   std::vector<int32_t> words(n, 0);
   if (distances) distances->assign(n, 0.0);
   if (n == 0) return words;
-  Eigen::Map<const RowMatrixF> F(features, n, K);
+  std::vector<double> f_norms(n);
+  for (int i = 0; i < n; ++i) {
+    f_norms[i] = LanewiseSquaredNorm(features + static_cast<size_t>(i) * K, K);
+    // A non-finite row has no nearest word: never return an invalid one.
+    VPR_CHECK(std::isfinite(f_norms[i]), "nearest word: feature row ", i, " holds a non-finite value");
+  }
+  // Rows with the same bits have the same nearest word: each is screened once, in blocks of
+  // kRowBlock rows gathered for one matrix product.
+  const DistinctRows distinct = FindDistinctRows(features, n, K);
+  const int m = static_cast<int>(distinct.first.size());
   Eigen::Map<const RowMatrixF> C(centroids, V, K);
-  const RowMatrixF G = F * C.transpose();  // n x V dot products
   double c_max = 0.0;
   for (double c : centroid_sq_norms) c_max = std::max(c_max, c);
+  RowMatrixF F(std::min(m, kRowBlock), K), G(std::min(m, kRowBlock), V);
   std::vector<double> approx(V);
   std::vector<int> candidates(V);
+  std::vector<Nearest> nearest(m);
+  for (int j0 = 0; j0 < m; j0 += kRowBlock) {
+    const int rows = std::min(kRowBlock, m - j0);
+    for (int r = 0; r < rows; ++r)
+      std::copy_n(features + static_cast<size_t>(distinct.first[j0 + r]) * K, K, F.data() + static_cast<size_t>(r) * K);
+    G.topRows(rows).noalias() = F.topRows(rows) * C.transpose();  // rows x V dot products
+    for (int r = 0; r < rows; ++r) {
+      const int i = distinct.first[j0 + r];
+      nearest[j0 + r] = FromScreen(features + static_cast<size_t>(i) * K, f_norms[i], G.data() + static_cast<size_t>(r) * V,
+                                   centroids, centroid_sq_norms, c_max, V, K, distances != nullptr, approx, candidates);
+      VPR_CHECK(nearest[j0 + r].word >= 0, "nearest word: feature row ", i, " holds a non-finite value");
+    }
+  }
   for (int i = 0; i < n; ++i) {
-    const float* f = features + static_cast<size_t>(i) * K;
-    const double f_norm = LanewiseSquaredNorm(f, K);
-    // A non-finite row has no nearest word: never return an invalid one.
-    VPR_CHECK(std::isfinite(f_norm), "nearest word: feature row ", i, " holds a non-finite value");
-    const float* g = G.data() + static_cast<size_t>(i) * V;
-    for (int u = 0; u < V; ++u) approx[u] = centroid_sq_norms[u] - 2.0 * static_cast<double>(g[u]);
-    // Bound on the float product's error: |f.c| <= ||f|| ||c||, relative error ~ K * 2^-24.
-    const double limit = LanewiseMinimum(approx.data(), V) + 4.0 * K * 6.0e-8 * (f_norm + c_max) + 1e-30;
-    int count = 0;
-    for (int u = 0; u < V; ++u)
-      if (!(approx[u] > limit)) candidates[count++] = u;
-    // One candidate is the nearest word (the bound keeps every word as near as the nearest); only a
-    // caller that wants the distance needs it evaluated.
-    if (count == 1 && !distances) {
-      words[i] = candidates[0];
-      continue;
-    }
-    int best_u = -1;
-    double best_exact = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < count; ++j) {
-      const int u = candidates[j];
-      const double d = ExactSquaredDistance(f, centroids + static_cast<size_t>(u) * K, K);
-      if (d < best_exact) {  // strict: ties keep the lower index
-        best_exact = d;
-        best_u = u;
-      }
-    }
-    VPR_CHECK(best_u >= 0, "nearest word: feature row ", i, " holds a non-finite value");
-    words[i] = best_u;
-    if (distances) (*distances)[i] = best_exact;
+    words[i] = nearest[distinct.of[i]].word;
+    if (distances) (*distances)[i] = nearest[distinct.of[i]].distance;
   }
   return words;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "util/check.h"
@@ -37,7 +38,10 @@ void ScaleToUnit(double* v, size_t count) {
 void SignedPower(std::vector<double>& values, float power) {
   if (power == 1.0f) return;
   if (power == 0.5f) {
-    for (double& v : values) v = v < 0 ? -std::sqrt(-v) : std::sqrt(v);
+    for (double& v : values) {
+      const double root = std::sqrt(std::fabs(v));
+      v = v < 0 ? -root : root;
+    }
     return;
   }
   const double gamma = power;
@@ -52,9 +56,10 @@ VladDescriptor EncodeVlad(const Vocabulary& vocabulary, const float* features, i
   VPR_CHECK(n >= 0, "VLAD: negative feature count");
   const int V = vocabulary.V(), K = vocabulary.K();
   const size_t total = static_cast<size_t>(n) * K;
-  bool finite = true;  // one flag, not a check per value, keeps the loop vectorised
-  for (size_t i = 0; i < total; ++i) finite &= std::isfinite(features[i]);
-  if (!finite) {
+  // One flag, not a check per value, keeps the loop vectorised; |x| <= max is false for NaN and inf.
+  int non_finite = 0;
+  for (size_t i = 0; i < total; ++i) non_finite |= !(std::fabs(features[i]) <= std::numeric_limits<float>::max());
+  if (non_finite) {
     const size_t i = std::find_if(features, features + total, [](float v) { return !std::isfinite(v); }) - features;
     Fail("VLAD: regional feature ", i / K, " holds a non-finite value");
   }
