@@ -8,7 +8,8 @@ namespace vpr {
 // l + 16, then l + 8, 4, 2, 1), then the K % 32 tail added in order. Independent lanes let the compiler
 // vectorise it without -ffast-math; a single chain of dependent adds runs at one add per FP latency.
 // The order is that of db/word_block.cc's RowDot, so Score() equals the database's fp32 scores bit
-// for bit (tests/common/vlad/vlad_descriptor_test.cc checks it).
+// for bit (tests/common/vlad/vlad_descriptor_test.cc checks it): the same source with the same flags
+// also makes the same choice of fusing a * b + acc into one rounding (-ffp-contract, -march).
 inline float FixedOrderDot(const float* a, const float* b, int K) {
   constexpr int kLanes = 32;
   float acc[kLanes] = {};

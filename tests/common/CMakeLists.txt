@@ -5,8 +5,13 @@ vpr_add_gtest(common_descriptor_file_test io/descriptor_file_test.cc LIBS ZLIB::
 vpr_add_gtest(common_image_folder_test io/image_folder_test.cc)
 
 vpr_add_gtest(common_region_detector_test regions/region_detector_test.cc)
+vpr_add_gtest(common_region_detector_reference_test regions/region_detector_reference_test.cc)
+vpr_add_gtest(common_level_image_test regions/level_image_test.cc)
+vpr_add_gtest(common_region_labelling_test regions/region_labelling_test.cc)
 
 vpr_add_gtest(common_nearest_word_test vlad/nearest_word_test.cc)
+vpr_add_gtest(common_distinct_rows_test vlad/distinct_rows_test.cc)
+vpr_add_gtest(common_fixed_order_dot_test vlad/fixed_order_dot_test.cc)
 vpr_add_gtest(common_kmeans_test vlad/kmeans_test.cc)
 vpr_add_gtest(common_vocabulary_test vlad/vocabulary_test.cc)
 vpr_add_gtest(common_vlad_encoder_test vlad/vlad_encoder_test.cc)

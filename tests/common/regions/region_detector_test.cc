@@ -15,6 +15,7 @@
 #include <set>
 #include <tuple>
 
+#include "testing/region_reference.h"
 #include "testing/test_support.h"
 
 namespace vpr {
@@ -210,51 +211,6 @@ TEST(RegionDetector, SelectTopRegionsOrdersAnyInput) {
   }
 }
 
-// Independent route: components by union-find over explicit levels, boxes and means by direct summation.
-struct Reference {
-  std::map<std::pair<int, int>, Region> by_start;  // (map, first pixel)
-};
-
-Reference ReferenceRegions(const FeatureMaps& m, float q) {
-  Reference ref;
-  const int HW = m.H * m.W;
-  for (int k = 0; k < m.K; ++k) {
-    std::vector<int> level(HW), parent(HW);
-    for (int p = 0; p < HW; ++p) level[p] = static_cast<int>(std::trunc(m.map(k)[p] / q));
-    std::iota(parent.begin(), parent.end(), 0);
-    std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
-    for (int r = 0; r < m.H; ++r)
-      for (int c = 0; c < m.W; ++c)
-        for (int dr = -1; dr <= 1; ++dr)
-          for (int dc = -1; dc <= 1; ++dc) {
-            const int rr = r + dr, cc = c + dc;
-            if (rr < 0 || rr >= m.H || cc < 0 || cc >= m.W) continue;
-            const int p = r * m.W + c, q2 = rr * m.W + cc;
-            if (level[p] != 0 && level[p] == level[q2]) parent[find(p)] = find(q2);
-          }
-    std::map<int, std::vector<int>> members;  // root -> pixels in raster order
-    for (int p = 0; p < HW; ++p)
-      if (level[p] != 0) members[find(p)].push_back(p);
-    for (const auto& [root, px] : members) {
-      Region g;
-      g.map = k;
-      g.first_pixel = px.front();
-      g.level = level[px.front()];
-      g.pixels = static_cast<int>(px.size());
-      g.r0 = m.H, g.c0 = m.W;
-      double sum = 0;
-      for (int p : px) {
-        sum += m.map(k)[p];
-        g.r0 = std::min(g.r0, p / m.W), g.r1 = std::max(g.r1, p / m.W + 1);
-        g.c0 = std::min(g.c0, p % m.W), g.c1 = std::max(g.c1, p % m.W + 1);
-      }
-      g.energy = sum / g.pixels;
-      ref.by_start[{k, g.first_pixel}] = g;
-    }
-  }
-  return ref;
-}
-
 TEST(RegionDetector, AgreesWithUnionFindReferenceOnRandomMaps) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> lv(-2, 2);
@@ -265,27 +221,14 @@ TEST(RegionDetector, AgreesWithUnionFindReferenceOnRandomMaps) {
       const int L = lv(rng);
       a = L == 0 ? frac(rng) - 0.5f : (L > 0 ? L + frac(rng) * 0.9f : L - frac(rng) * 0.9f);
     }
-    const Reference ref = ReferenceRegions(m, 1.0f);
+    // Same regions, same (map, first pixel) order, every field equal: the energies too, bit for bit
+    // (a region's activations sum exactly in double whatever the order, region_labelling.h).
+    const std::vector<Region> want = testing::ReferenceRegions(m, 1.0f);
     const std::vector<Region> got = FindAllRegions(m, 1.0f);
-    ASSERT_EQ(got.size(), ref.by_start.size()) << "trial " << trial;
-    for (const Region& g : got) {
-      const auto it = ref.by_start.find({g.map, g.first_pixel});
-      ASSERT_NE(it, ref.by_start.end()) << "trial " << trial;
-      const Region& e = it->second;
-      EXPECT_EQ(g.level, e.level);
-      EXPECT_EQ(g.pixels, e.pixels);
-      EXPECT_NEAR(g.energy, e.energy, 1e-9);
-      ExpectBox(g, e.r0, e.r1, e.c0, e.c1);
-    }
-    // Box sums against direct summation.
-    const std::vector<float> f = RegionalFeatures(m, got);
-    for (size_t i = 0; i < got.size(); ++i)
-      for (int k = 0; k < m.K; ++k) {
-        double s = 0;
-        for (int r = got[i].r0; r < got[i].r1; ++r)
-          for (int c = got[i].c0; c < got[i].c1; ++c) s += m.at(k, r, c);
-        EXPECT_NEAR(f[i * m.K + k], s, 1e-4);
-      }
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(testing::SameRegion(got[i], want[i])) << "trial " << trial;
+    // Box sums equal the direct raster-order sums in double, rounded once.
+    EXPECT_EQ(RegionalFeatures(m, got), testing::ReferenceBoxSums(m, want)) << "trial " << trial;
   }
 }
 
@@ -334,6 +277,39 @@ TEST(RegionDetector, RejectsBadInput) {
   Region outside;
   outside.r0 = 0, outside.r1 = 5, outside.c0 = 0, outside.c1 = 1;  // 5 rows in a 4-row map
   EXPECT_VPR_ERROR(RegionalFeatures(m, {outside}), "outside");
+}
+
+TEST(RegionDetector, FirstBadActivationIsNamed) {
+  // Map 1 of the 4 x 4 example holds +inf at (2,1) = pixel 9 and map 0 a NaN at (3,3) = pixel 15: the
+  // maps are checked in order, so map 0's NaN is named, through either entry point.
+  FeatureMaps m = Example();
+  m.at(1, 2, 1) = std::numeric_limits<float>::infinity();
+  m.at(0, 3, 3) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_VPR_ERROR(DetectRegions(m, RegionOptions{2, 1.f}), "non-finite activation in map 0 at pixel 15");
+  EXPECT_VPR_ERROR(FindAllRegions(m, 1.f), "non-finite activation in map 0 at pixel 15");
+  m.at(0, 3, 3) = 0.5f;
+  EXPECT_VPR_ERROR(DetectRegions(m, RegionOptions{2, 1.f}), "non-finite activation in map 1 at pixel 9");
+  m.at(1, 2, 1) = -std::numeric_limits<float>::infinity();
+  EXPECT_VPR_ERROR(DetectRegions(m, RegionOptions{2, 1.f}), "non-finite activation in map 1 at pixel 9");
+  // Within a map, pixel order: an activation beyond the level range at pixel 2 comes before the -inf.
+  m.at(1, 0, 2) = 4e9f;
+  EXPECT_VPR_ERROR(DetectRegions(m, RegionOptions{2, 1.f}), "activation 4e+09", "exceeds the level range");
+  // A finite activation whose level overflows only through a tiny q.
+  const FeatureMaps one = OneMap({{0.f, 3.f}});
+  EXPECT_VPR_ERROR(DetectRegions(one, RegionOptions{5, 1e-9f}), "exceeds the level range", "larger quantisation step");
+}
+
+TEST(RegionDetector, EmptyAndInconsistentMapsAreRefused) {
+  EXPECT_VPR_ERROR(DetectRegions(FeatureMaps(), RegionOptions{}), "empty feature maps (0x0x0)");
+  EXPECT_VPR_ERROR(DetectRegions(FeatureMaps(4, 3, 0), RegionOptions{}), "empty feature maps (4x3x0)");
+  FeatureMaps short_data = Example();
+  short_data.data.resize(5);
+  EXPECT_VPR_ERROR(DetectRegions(short_data, RegionOptions{}), "holds 5 values, expected K*H*W");
+  Region box;
+  box.r0 = 0, box.r1 = 1, box.c0 = 0, box.c1 = 1;
+  EXPECT_VPR_ERROR(RegionalFeatures(short_data, {box}), "holds 5 values");
+  // No regions asked for: nothing to check, nothing returned.
+  EXPECT_TRUE(RegionalFeatures(FeatureMaps(), {}).empty());
 }
 
 }  // namespace

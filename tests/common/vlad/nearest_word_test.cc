@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
+
+#include "testing/test_support.h"
 
 namespace vpr {
 namespace {
@@ -115,6 +118,64 @@ TEST(NearestWord, TiesGoToLowerIndex) {
   std::vector<float> dup = {5e4f, 0, 0, 5e4f, -5e4f, 0, 3e4f, 3e4f, 0, -5e4f, 3e4f, 3e4f};
   const float near_dup[] = {3e4f + 1, 3e4f - 2};
   EXPECT_EQ(NearestWords(dup.data(), SquaredNorms(dup.data(), 6, 2), 6, 2, near_dup, 1), (std::vector<int32_t>{3}));
+}
+
+TEST(NearestWord, FeaturesCloseToTheirWordsWithRepeatedRows) {
+  // The regime of regional features: non-negative, large norms, each within ~1% of some word, so the
+  // float screen's bound (~K * 6e-8 * ||f||^2) admits several candidates per row. 300 rows (more than
+  // one product block), a third of them copies of earlier rows, as regions sharing a box give.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> act(0.f, 40.f), jitter(-0.3f, 0.3f);
+  std::uniform_int_distribution<int> word(0, 63), earlier(0, 99);
+  const int V = 64, K = 384, n = 300;
+  std::vector<float> c(V * K), f(n * K);
+  for (float& x : c) x = act(rng);
+  for (int i = 0; i < n; ++i) {
+    if (i >= 100 && i % 3 == 0) {
+      std::copy_n(&f[earlier(rng) * K], K, &f[i * K]);
+      continue;
+    }
+    const int u = word(rng);
+    for (int k = 0; k < K; ++k) f[i * K + k] = std::max(0.f, c[u * K + k] + jitter(rng) * 10.f);
+  }
+  const Brute want = BruteForce(c, V, K, f, n);
+  std::vector<double> dist;
+  EXPECT_EQ(NearestWords(c.data(), SquaredNorms(c.data(), V, K), V, K, f.data(), n, &dist), want.words);
+  for (int i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(dist[i], want.distances[i]) << "row " << i;
+  EXPECT_EQ(NearestWords(c.data(), SquaredNorms(c.data(), V, K), V, K, f.data(), n), want.words);
+}
+
+TEST(NearestWord, NearTiesAreDecidedByTheInOrderSum) {
+  // Every word is a permutation of the same 40 values and every feature a constant vector, so all
+  // distances are equal in exact arithmetic; summed in order they differ only by rounding, and the
+  // answer must be the word whose in-order double sum is smallest (ties: lower index), as the brute
+  // force finds it.
+  std::mt19937 rng(19);
+  const int V = 12, K = 40, n = 6;
+  std::vector<float> base(K);
+  for (int k = 0; k < K; ++k) base[k] = 0.1f * static_cast<float>(k + 1);
+  std::vector<float> c;
+  for (int u = 0; u < V; ++u) {
+    std::shuffle(base.begin(), base.end(), rng);
+    c.insert(c.end(), base.begin(), base.end());
+  }
+  std::vector<float> f;
+  for (int i = 0; i < n; ++i) f.insert(f.end(), K, 0.37f + 0.61f * static_cast<float>(i));
+  const Brute want = BruteForce(c, V, K, f, n);
+  std::vector<double> dist;
+  EXPECT_EQ(NearestWords(c.data(), SquaredNorms(c.data(), V, K), V, K, f.data(), n, &dist), want.words);
+  EXPECT_EQ(NearestWords(c.data(), SquaredNorms(c.data(), V, K), V, K, f.data(), n), want.words);
+  for (int i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(dist[i], want.distances[i]);
+}
+
+TEST(NearestWord, RefusesNonFiniteRowsNamingTheFirst) {
+  const float c[] = {0, 0, 4, 0};
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  const float f[] = {1, 1, 2, 2, 3, inf, 4, 4, nan, 0};
+  const std::vector<double> norms = SquaredNorms(c, 2, 2);
+  EXPECT_VPR_ERROR(NearestWords(c, norms, 2, 2, f, 5), "feature row 2 holds a non-finite value");
+  EXPECT_VPR_ERROR(NearestWords(c, norms, 2, 2, f + 6, 2), "feature row 1 holds a non-finite value");
+  EXPECT_EQ(NearestWords(c, norms, 2, 2, f, 2), (std::vector<int32_t>{0, 0}));  // (2,2): 8 vs 8, tie -> 0
 }
 
 TEST(NearestWord, EmptyInput) {

@@ -4,8 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
+
+#include "db/reference_database.h"
 
 #include "testing/test_support.h"
 
@@ -63,6 +68,62 @@ TEST(VladDescriptor, ScoreEqualsDenseDotOnRandomDescriptors) {
     double dot = 0;
     for (size_t i = 0; i < a.size(); ++i) dot += static_cast<double>(a[i]) * b[i];
     EXPECT_NEAR(Score(d[0], d[1]), dot, 1e-5) << "trial " << trial;
+  }
+}
+
+// Random descriptors with `n_words` of V words in use, values N(0, 1/sqrt(K)).
+VladDescriptor RandomDescriptor(std::mt19937& rng, int V, int K, int n_words) {
+  VladDescriptor d;
+  d.V = V;
+  d.K = K;
+  std::vector<WordId> all(V);
+  for (int u = 0; u < V; ++u) all[u] = u;
+  std::shuffle(all.begin(), all.end(), rng);
+  d.words.assign(all.begin(), all.begin() + n_words);
+  std::sort(d.words.begin(), d.words.end());
+  std::normal_distribution<float> g(0.f, 1.f / std::sqrt(static_cast<float>(K)));
+  for (int i = 0; i < n_words * K; ++i) d.values.push_back(g(rng));
+  return d;
+}
+
+TEST(VladDescriptor, ScoreOfRegionVladShapesEqualsDenseDot) {
+  // K = 384 (12 full lane blocks), 40 (one block and a tail), 7 (tail only); ~50 of 256 words used.
+  std::mt19937 rng(37);
+  for (int K : {384, 40, 7}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const VladDescriptor a = RandomDescriptor(rng, 256, K, 50), b = RandomDescriptor(rng, 256, K, 50);
+      const std::vector<float> x = a.ToDense(), y = b.ToDense();
+      double dot = 0, scale = 0;
+      for (size_t i = 0; i < x.size(); ++i) dot += static_cast<double>(x[i]) * y[i], scale += std::fabs(x[i] * y[i]);
+      EXPECT_NEAR(Score(a, b), dot, 2e-6 * scale + 1e-7) << "K=" << K;
+      EXPECT_EQ(Score(a, b), Score(b, a)) << "K=" << K;
+    }
+  }
+}
+
+TEST(VladDescriptor, ScoreEqualsTheDatabasesFp32ScoreBitForBit) {
+  // The offline evaluation ranks with Score, the matcher with the database: the same float for the same
+  // pair, so that vpr eval and the services agree to the last bit (docs/scoring.md).
+  std::mt19937 rng(41);
+  for (int K : {384, 40}) {
+    DatabaseOptions options;
+    options.vocabulary_id = "score-test";
+    options.V = 256;
+    options.K = K;
+    options.threads = 1;
+    const std::unique_ptr<ReferenceDatabase> db = CreateDatabase(options);
+    std::vector<VladDescriptor> refs;
+    for (int i = 0; i < 30; ++i) {
+      refs.push_back(RandomDescriptor(rng, 256, K, 20 + i % 40));
+      db->Add(ReferenceInfo{0, "s", i, 0, ""}, refs.back());
+    }
+    for (int q = 0; q < 5; ++q) {
+      const VladDescriptor query = RandomDescriptor(rng, 256, K, 51);
+      SearchParams params;
+      params.k = 30;
+      for (const Match& m : db->Search(query, params))
+        EXPECT_EQ(m.score, Score(query, refs[m.id - 1])) << "K=" << K << " reference " << m.id;
+    }
   }
 }
 

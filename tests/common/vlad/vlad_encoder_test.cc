@@ -5,10 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <random>
 
+#include "cnn/feature_network.h"
+#include "cnn/model_spec.h"
+#include "io/image_folder.h"
+#include "regions/region_detector.h"
 #include "testing/test_support.h"
+#include "testing/vlad_reference.h"
 
 namespace vpr {
 namespace {
@@ -135,11 +143,84 @@ TEST(VladEncoder, Deterministic) {
 
 TEST(VladEncoder, RejectsNonFiniteFeatures) {
   // A NaN or infinite feature has no nearest word: NearestWords returns -1 for it, and EncodeVlad must not
-  // use that as an index (it did: sums[-K] is written, corrupting the heap). Expected: vpr::Error.
+  // use that as an index (it did: sums[-K] is written, corrupting the heap). Expected: vpr::Error naming
+  // the first such feature.
   const float nan_row[] = {1, 2, std::numeric_limits<float>::quiet_NaN(), 0};
-  EXPECT_VPR_ERROR(EncodeVlad(ThreeWords(), nan_row, 2, Options(VladNormalization::kGlobal)), "");
+  EXPECT_VPR_ERROR(EncodeVlad(ThreeWords(), nan_row, 2, Options(VladNormalization::kGlobal)),
+                   "regional feature 1 holds a non-finite value");
   const float inf_row[] = {std::numeric_limits<float>::infinity(), 0};
-  EXPECT_VPR_ERROR(EncodeVlad(ThreeWords(), inf_row, 1, Options(VladNormalization::kGlobal)), "");
+  EXPECT_VPR_ERROR(EncodeVlad(ThreeWords(), inf_row, 1, Options(VladNormalization::kGlobal)),
+                   "regional feature 0 holds a non-finite value");
+  const float both[] = {1, 1, 2, -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(), 0};
+  EXPECT_VPR_ERROR(EncodeVlad(ThreeWords(), both, 3, Options(VladNormalization::kIntra)), "regional feature 1 holds");
+}
+
+TEST(VladEncoder, AgreesWithReferenceOnRandomFeatures) {
+  // Features near random words (non-negative, as box sums of ReLU maps are), a quarter of them repeated
+  // (regions sharing a box), more than one product block; every power and normalisation.
+  std::mt19937 rng(31);
+  const int V = 40, K = 52, n = 230;
+  std::uniform_real_distribution<float> act(0.f, 20.f), jitter(-2.f, 2.f);
+  std::uniform_int_distribution<int> word(0, V - 1), earlier(0, 59);
+  std::vector<float> c(V * K), f(n * K);
+  for (float& x : c) x = act(rng);
+  const Vocabulary vocab({"test", "blob", n, 1.0f}, V, K, c);
+  for (int i = 0; i < n; ++i) {
+    if (i >= 60 && i % 4 == 0) {
+      std::copy_n(&f[earlier(rng) * K], K, &f[i * K]);
+      continue;
+    }
+    const int u = word(rng);
+    for (int k = 0; k < K; ++k) f[i * K + k] = std::max(0.f, c[u * K + k] + jitter(rng));
+  }
+  for (VladNormalization norm : {VladNormalization::kGlobal, VladNormalization::kIntra})
+    for (float power : {0.5f, 1.0f, 0.25f})
+      for (int count : {1, 7, n}) {
+        const VladDescriptor d = EncodeVlad(vocab, f.data(), count, Options(norm, power));
+        EXPECT_TRUE(testing::WithinFloatRounding(d, testing::ReferenceVlad(vocab, f.data(), count, Options(norm, power))))
+            << ToString(norm) << " power " << power << " n " << count;
+      }
+}
+
+bool HaveSharedData() {
+  namespace fs = std::filesystem;
+  const std::string root = testing::SharedDataDir();
+  return fs::is_directory(root + "/models/squeezenet1.1_places365") &&
+         fs::is_directory(root + "/datasets/gardens_point_walking/day_left");
+}
+
+TEST(VladEncoderSharedData, GardensPointFeaturesAtTheShippedDefault) {
+  // Real regional features (fire7, N = 400) of a day_left frame against 256 words taken from the distinct
+  // features of two night_right frames: the features lie close to their words, as with a trained
+  // vocabulary, so the float screen leaves several candidates per row.
+  if (!HaveSharedData())
+    GTEST_SKIP() << "needs $VPR_SHARED_DIR/models/squeezenet1.1_places365 and Gardens Point (VPR_SHARED_DIR="
+                 << testing::SharedDataDir() << ")";
+  const ModelSpec spec = FindModelSpec("squeezenet1.1_places365");
+  FeatureNetwork net(spec, "fire7/concat");
+  const std::string dir = testing::SharedDataDir() + "/datasets/gardens_point_walking/";
+  auto features_of = [&](const std::string& image) {
+    const FeatureMaps m = net.Compute(ReadImage(dir + image));
+    return RegionalFeatures(m, DetectRegions(m, RegionOptions{}));
+  };
+  const int K = 384, V = 256;
+  std::vector<float> words;
+  for (const std::string image : {"night_right/Image050.jpg", "night_right/Image150.jpg"}) {
+    const std::vector<float> f = features_of(image);
+    for (size_t i = 0; i < f.size() / K && words.size() < static_cast<size_t>(V) * K; ++i) {
+      bool seen = false;
+      for (size_t j = 0; j < words.size() / K && !seen; ++j) seen = std::equal(&f[i * K], &f[(i + 1) * K], &words[j * K]);
+      if (!seen) words.insert(words.end(), &f[i * K], &f[(i + 1) * K]);
+    }
+  }
+  ASSERT_EQ(words.size(), static_cast<size_t>(V) * K);
+  const Vocabulary vocab({spec.name, "fire7/concat", 400, 1.0f}, V, K, words);
+  const std::vector<float> f = features_of("day_left/Image060.jpg");
+  const int n = static_cast<int>(f.size() / K);
+  ASSERT_EQ(n, 400);
+  EXPECT_EQ(vocab.Assign(f.data(), n), testing::BruteNearest(vocab, f.data(), n));
+  EXPECT_TRUE(testing::WithinFloatRounding(EncodeVlad(vocab, f.data(), n, VladOptions{}),
+                                           testing::ReferenceVlad(vocab, f.data(), n, VladOptions{})));
 }
 
 TEST(VladEncoder, OptionsAndNames) {
