@@ -1,7 +1,8 @@
 // vpr_bench_pipeline: per-stage cost of the core pipeline (decode, preprocess, forward, regions,
 // regional features, VLAD, Score) on a Gardens Point traverse, and the traverse throughput of
-// EncodeImages on all cores against one. The targets it reports: regions + VLAD <= 2 ms per image, and
-// (forward + regions + features + VLAD) / forward <= 1.3.
+// EncodeImages on all cores against one. The targets it reports, at the shipped default (its own
+// defaults: fire7/concat, N=400, V=256): regions + VLAD <= 2 ms per image, and
+// (forward + regions + features + VLAD) / forward <= 1.3. Re-ranking is not part of these stages.
 #include <opencv2/core/utility.hpp>
 
 #include <cstdio>
@@ -69,8 +70,8 @@ void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt
   PrintStatsRow("2 resize + blob (FeatureNetwork::Preprocess)", pre);
   PrintStatsRow("3 forward (FeatureNetwork::Forward)", fwd);
   PrintStatsRow("4 regions (DetectRegions)", reg);
-  PrintStatsRow("  4' every region labelled (FindAllRegions+SelectTop)", Summarize(s.every_region), 1.0, 3,
-                s.mismatches ? "" : "(same regions as 4)");
+  PrintStatsRow("  4' all regions (FindAll + SelectTopRegions)", Summarize(s.every_region), 1.0, 3,
+                s.mismatches ? "" : "(same regions as 4; every level labelled)");
   PrintStatsRow("5 regional features (RegionalFeatures)", feat);
   PrintStatsRow("6 VLAD (EncodeVlad)", vlad);
   PrintStatsRow("  6a of which Vocabulary::Assign", Summarize(s.assign));

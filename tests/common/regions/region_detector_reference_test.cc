@@ -5,7 +5,6 @@
 // negative levels, and the results must be those of the reference field for field.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <random>
 
 #include "cnn/feature_network.h"
@@ -23,9 +22,12 @@ void ExpectSameRegions(const std::vector<Region>& got, const std::vector<Region>
   for (size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(testing::SameRegion(got[i], want[i])) << what << ", rank " << i;
 }
 
-// Checks DetectRegions against the reference for several N, and against SelectTopRegions(FindAllRegions).
+// Checks FindAllRegions against the reference (same regions in (map, first pixel) order, energies bit
+// for bit: a region's activations sum exactly in double whatever the order, region_labelling.h), then
+// DetectRegions for several N, also against SelectTopRegions(FindAllRegions), and their box sums.
 void ExpectTopRegionsAsReference(const FeatureMaps& m, float q, const std::string& what) {
   const std::vector<Region> every = testing::ReferenceRegions(m, q);
+  ExpectSameRegions(FindAllRegions(m, q), every, what + ", all regions");
   for (int n : {1, 2, 3, 5, 17, 50, 400, 100000}) {
     const std::string label = what + ", N=" + std::to_string(n);
     const std::vector<Region> got = DetectRegions(m, RegionOptions{n, q});
@@ -152,17 +154,8 @@ TEST(RegionDetectorReference, BoxSumsOfArbitraryBoxes) {
   EXPECT_EQ(RegionalFeatures(m, boxes), testing::ReferenceBoxSums(m, boxes));
 }
 
-bool HaveSharedData() {
-  namespace fs = std::filesystem;
-  const std::string root = testing::SharedDataDir();
-  return fs::is_directory(root + "/models/squeezenet1.1_places365") &&
-         fs::is_directory(root + "/datasets/gardens_point_walking/day_left");
-}
-
 TEST(RegionDetectorReferenceSharedData, GardensPointFire7MapsAtTheShippedDefault) {
-  if (!HaveSharedData())
-    GTEST_SKIP() << "needs $VPR_SHARED_DIR/models/squeezenet1.1_places365 and Gardens Point (VPR_SHARED_DIR="
-                 << testing::SharedDataDir() << ")";
+  if (!testing::HaveSqueezeNetAndGardensPoint()) GTEST_SKIP() << testing::NoSqueezeNetOrGardensPoint();
   FeatureNetwork net(FindModelSpec("squeezenet1.1_places365"), "fire7/concat");
   const std::string dir = testing::SharedDataDir() + "/datasets/gardens_point_walking/";
   for (const std::string image : {"day_left/Image000.jpg", "night_right/Image120.jpg"}) {

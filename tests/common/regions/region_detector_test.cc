@@ -7,15 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <map>
-#include <numeric>
-#include <random>
-#include <set>
 #include <tuple>
 
-#include "testing/region_reference.h"
 #include "testing/test_support.h"
 
 namespace vpr {
@@ -208,27 +202,6 @@ TEST(RegionDetector, SelectTopRegionsOrdersAnyInput) {
     const std::vector<Region> out = SelectTopRegions(in, n);
     ASSERT_EQ(out.size(), static_cast<size_t>(std::min(n, 7)));
     for (size_t i = 0; i < out.size(); ++i) EXPECT_EQ(out[i].pixels - 10, expected[i]) << "N=" << n << " rank " << i;
-  }
-}
-
-TEST(RegionDetector, AgreesWithUnionFindReferenceOnRandomMaps) {
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> lv(-2, 2);
-  std::uniform_real_distribution<float> frac(0.05f, 0.95f);
-  for (int trial = 0; trial < 20; ++trial) {
-    FeatureMaps m(3, 6 + trial % 3, 7);
-    for (float& a : m.data) {
-      const int L = lv(rng);
-      a = L == 0 ? frac(rng) - 0.5f : (L > 0 ? L + frac(rng) * 0.9f : L - frac(rng) * 0.9f);
-    }
-    // Same regions, same (map, first pixel) order, every field equal: the energies too, bit for bit
-    // (a region's activations sum exactly in double whatever the order, region_labelling.h).
-    const std::vector<Region> want = testing::ReferenceRegions(m, 1.0f);
-    const std::vector<Region> got = FindAllRegions(m, 1.0f);
-    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
-    for (size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(testing::SameRegion(got[i], want[i])) << "trial " << trial;
-    // Box sums equal the direct raster-order sums in double, rounded once.
-    EXPECT_EQ(RegionalFeatures(m, got), testing::ReferenceBoxSums(m, want)) << "trial " << trial;
   }
 }
 

@@ -115,4 +115,17 @@ inline std::string SharedDataDir() {
   return env && *env ? env : "../shared";
 }
 
+// Whether the shared squeezenet1.1_places365 model and the Gardens Point traverses are there; tests
+// that need them skip with NoSqueezeNetOrGardensPoint() otherwise.
+inline bool HaveSqueezeNetAndGardensPoint() {
+  const std::string root = SharedDataDir();
+  return std::filesystem::is_directory(root + "/models/squeezenet1.1_places365") &&
+         std::filesystem::is_directory(root + "/datasets/gardens_point_walking/day_left") &&
+         std::filesystem::is_directory(root + "/datasets/gardens_point_walking/night_right");
+}
+inline std::string NoSqueezeNetOrGardensPoint() {
+  return "needs $VPR_SHARED_DIR/models/squeezenet1.1_places365 and Gardens Point (VPR_SHARED_DIR=" + SharedDataDir() +
+         ")";
+}
+
 }  // namespace vpr::testing

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <random>
 
@@ -182,20 +181,11 @@ TEST(VladEncoder, AgreesWithReferenceOnRandomFeatures) {
       }
 }
 
-bool HaveSharedData() {
-  namespace fs = std::filesystem;
-  const std::string root = testing::SharedDataDir();
-  return fs::is_directory(root + "/models/squeezenet1.1_places365") &&
-         fs::is_directory(root + "/datasets/gardens_point_walking/day_left");
-}
-
 TEST(VladEncoderSharedData, GardensPointFeaturesAtTheShippedDefault) {
   // Real regional features (fire7, N = 400) of a day_left frame against 256 words taken from the distinct
   // features of two night_right frames: the features lie close to their words, as with a trained
   // vocabulary, so the float screen leaves several candidates per row.
-  if (!HaveSharedData())
-    GTEST_SKIP() << "needs $VPR_SHARED_DIR/models/squeezenet1.1_places365 and Gardens Point (VPR_SHARED_DIR="
-                 << testing::SharedDataDir() << ")";
+  if (!testing::HaveSqueezeNetAndGardensPoint()) GTEST_SKIP() << testing::NoSqueezeNetOrGardensPoint();
   const ModelSpec spec = FindModelSpec("squeezenet1.1_places365");
   FeatureNetwork net(spec, "fire7/concat");
   const std::string dir = testing::SharedDataDir() + "/datasets/gardens_point_walking/";
