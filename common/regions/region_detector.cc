@@ -50,11 +50,11 @@ std::vector<Region> DetectRegions(const FeatureMaps& maps, const RegionOptions& 
   QuantiseLevels(maps, options.step, levels);
   const size_t N = static_cast<size_t>(options.top_n);
   std::vector<Region> found;
-  found.reserve(2 * N);
+  found.reserve(std::min(2 * N, levels.level.size()));
   // Every activation of a region of level L is larger than every activation of a region of a lower
   // level (trunc(a / q) is monotonic in a), and so is its mean: the N most energetic regions are in
   // the highest levels. Take regions from the top level down until N are out; the rest are never
-  // labelled (at the shipped default ~600 of ~4,600 regions, docs/results.md).
+  // labelled (at the shipped default ~600 of ~4,800 regions are, docs/results.md).
   const int32_t top = *std::max_element(levels.max_level.begin(), levels.max_level.end());
   if (top > 0) {
     // Start at the highest level t with N pixels at or above it: each region holds a pixel, so fewer

@@ -20,8 +20,9 @@ constexpr int32_t kEveryLevel = std::numeric_limits<int32_t>::min();
 // the means of the activations in `maps`, which `levels` was made from.
 //
 // A region's energy does not depend on the order its pixels are summed in: its activations all have
-// one sign and lie within a factor of about 2 of each other (equal trunc(a / q)), so every partial sum
-// of fewer than 2^27 of them is a multiple of the smallest one's ulp below 2^53 of it, exact in double.
+// one sign and lie within a factor of about 2 of each other (equal trunc(a / q)), so for fewer than
+// 2^27 pixels every partial sum is a multiple of the smallest activation's float ulp and below 2^53
+// of those: exact in double.
 void TakeRegionsAtOrAbove(LevelImage& levels, const FeatureMaps& maps, int32_t min_level, std::vector<Region>& out);
 
 }  // namespace vpr

@@ -60,9 +60,9 @@ double LanewiseSquaredDistance(const float* a, const float* b, int K) {
   return s;
 }
 
-// Relative margin x such that, for two sums of K non-negative doubles in any two orders, lane-wise
-// sums L1 > L2 (1 + x) imply in-order sums S1 > S2. Each order is within g = (K+1) 2^-53 / (1 - ...)
-// of the exact sum, so x = ((1+g)/(1-g))^2 - 1 ~ 4g would do; 8g leaves room.
+// Relative margin x such that, for two sums of K non-negative terms each added in two orders (lane-wise
+// L, in order S), L1 > L2 (1 + x) implies S1 > S2. Any order's sum is within a relative
+// g ~ (K + 1) 2^-53 of the exact one, so x = ((1 + g) / (1 - g))^2 - 1 ~ 4g would do; 8g leaves room.
 double SummationBound(int K) { return 8.0 * (K + 1) * std::numeric_limits<double>::epsilon() / 2.0 * 1.01; }
 
 // Smallest of v[0..count), NaN ignored (infinity when all are NaN); the minimum of numbers does not
@@ -78,6 +78,7 @@ double LanewiseMinimum(const double* v, int count) {
   for (double x : lane) m = x < m ? x : m;
   return m;
 }
+
 struct Nearest {
   int32_t word = -1;
   double distance = 0.0;  // exact squared distance; only evaluated when `exact` was asked for

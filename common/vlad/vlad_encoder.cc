@@ -32,7 +32,6 @@ void ScaleToUnit(double* v, size_t count) {
   for (size_t i = 0; i < count; ++i) v[i] *= inv;
 }
 
-
 // Signed power sign(s)|s|^gamma of every value; sqrt for the default gamma = 0.5 (correctly rounded,
 // and ~10x cheaper than std::pow, which it equals to the last bit or one double ulp).
 void SignedPower(std::vector<double>& values, float power) {
