@@ -4,6 +4,10 @@
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
+# DDS-Security credential checks (idl/dds/credential_check.cc): the libraries Fast DDS itself uses for
+# them (Debian libssl-dev, libtinyxml2-dev).
+find_package(OpenSSL REQUIRED)
+find_package(tinyxml2 CONFIG REQUIRED)
 
 set(VPR_IDL_FILES
   builtin_interfaces/msg/Time.idl
@@ -43,11 +47,16 @@ target_link_libraries(vpr_idl_types PUBLIC fastrtps fastcdr)
 set_target_properties(vpr_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(vpr_idl
+  dds/authentication_monitor.cc
   dds/command_wire.cc
+  dds/credential_check.cc
   dds/descriptor_wire.cc
   dds/participant.cc
   dds/qos.cc
+  dds/security_documents.cc
+  dds/security_files.cc
+  dds/security_properties.cc
 )
 target_include_directories(vpr_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vpr_idl PUBLIC vpr_idl_types vpr_common PRIVATE vpr_warnings)
+target_link_libraries(vpr_idl PUBLIC vpr_idl_types vpr_common PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 vpr_warnings)
 target_compile_definitions(vpr_idl PRIVATE VPR_SOURCE_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")

@@ -11,6 +11,10 @@
       <receiveBufferSize>4194304</receiveBufferSize>
       <sendBufferSize>4194304</sendBufferSize>
       <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      <!-- Announce to the first 32 participant ports of 127.0.0.1, not Fast DDS's default 4: a process
+           numbers its participants 0, 1, 2, ... without reuse, and processes of one host take the
+           next free ports, so a fifth participant on the host was never found (measured). -->
+      <maxInitialPeersRange>32</maxInitialPeersRange>
     </transport_descriptor>
     <transport_descriptor>
       <transport_id>vpr_shm</transport_id>

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 
+#include "dds/credential_check.h"
+#include "dds/security_properties.h"
 #include "util/check.h"
 
 #ifndef VPR_SOURCE_DDS_DIR
@@ -28,6 +30,15 @@ std::string ProfilesFile(const DdsOptions& options) {
   return std::string(VPR_SOURCE_DDS_DIR) + "/loopback.xml";
 }
 
+std::string SecurityDir(const DdsOptions& options) {
+  std::string dir = options.security_dir;
+  if (dir.empty()) {
+    const char* env = std::getenv("VPR_DDS_SECURITY");
+    if (env) dir = env;
+  }
+  return dir == "none" ? "" : dir;
+}
+
 namespace {
 // Fast DDS applies XML profiles only once they are loaded (shared/notes: the default profile is not
 // picked up from FASTRTPS_DEFAULT_PROFILES_FILE until load_profiles()); load each file once.
@@ -44,7 +55,8 @@ void LoadProfilesOnce(const std::string& file) {
 }
 }  // namespace
 
-Participant::Participant(const DdsOptions& options, const std::string& name) : name_(name) {
+Participant::Participant(const DdsOptions& options, const std::string& name)
+    : monitor_(std::make_unique<AuthenticationMonitor>(name)), name_(name) {
   options.Check();
   const std::string file = ProfilesFile(options);
   LoadProfilesOnce(file);
@@ -56,9 +68,26 @@ Participant::Participant(const DdsOptions& options, const std::string& name) : n
             "DDS profile '", options.profile, "' in '", file,
             "' enables Fast DDS's built-in transports; vpr profiles must list their transports explicitly");
   qos.name(name);
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  // A folder's credentials go on top of the profile; a secure profile's own are checked the same way.
+  const std::string security_dir = SecurityDir(options);
+  if (!security_dir.empty()) {
+    security_ = SecurityFilesIn(security_dir);
+    SetSecurityProperties(*security_, qos);
+  } else {
+    security_ = SecurityFilesOfProfile(qos, options.profile);
+  }
+  if (security_) {
+    CheckCredentials(*security_, options.domain);
+    monitor_->Start();
+  }
+  // No DDS status on the participant's listener: events of readers and writers stay with their own.
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos, monitor_.get(),
+                                             fdds::StatusMask::none());
   VPR_CHECK(participant_ != nullptr, "cannot create DDS participant '", name, "' on domain ", options.domain,
-            " with profile '", options.profile, "'");
+            " with profile '", options.profile, "'",
+            security_ ? " and the DDS-Security credentials " + security_->certificate +
+                            " (they passed vpr's checks; Fast DDS's log above says what it refused)"
+                      : std::string());
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -90,17 +119,22 @@ fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TypeSupp
 fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const fdds::DataWriterQos& qos,
                                             fdds::DataWriterListener* listener) {
   fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
-  VPR_CHECK(w != nullptr, "participant '", name_, "': cannot create a writer on '", topic->get_name(),
-            "' (inconsistent QoS?)");
+  VPR_CHECK(w != nullptr, "participant '", name_, "': cannot create a writer on '", topic->get_name(), "' (",
+            EndpointHint(), ")");
   return w;
 }
 
 fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
                                             fdds::DataReaderListener* listener) {
   fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
-  VPR_CHECK(r != nullptr, "participant '", name_, "': cannot create a reader on '", topic->get_name(),
-            "' (inconsistent QoS?)");
+  VPR_CHECK(r != nullptr, "participant '", name_, "': cannot create a reader on '", topic->get_name(), "' (",
+            EndpointHint(), ")");
   return r;
+}
+
+std::string Participant::EndpointHint() const {
+  if (!security_) return "inconsistent QoS?";
+  return "not granted by the DDS-Security permissions '" + security_->permissions + "'? inconsistent QoS?";
 }
 
 bool Participant::UsesProfileTransportsOnly() const {

@@ -1,6 +1,7 @@
 // A DDS participant created from the project's XML profile (deploy/dds/), never from built-in
 // defaults: a default participant would send multicast out of every interface. Owns the publisher,
-// subscriber, topics, writers and readers it creates and deletes them all on destruction.
+// subscriber, topics, writers and readers it creates and deletes them all on destruction. With a
+// DDS-Security folder it runs secured, after checking the credentials itself (docs/security.md).
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -13,8 +14,13 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+
+#include "dds/authentication_monitor.h"
+#include "dds/security_files.h"
 
 namespace vpr::dds {
 
@@ -22,17 +28,21 @@ struct DdsOptions {
   int domain = 0;              // DDS domain id (tests give each run its own)
   std::string profiles_file;   // Fast DDS XML; empty = $VPR_DDS_PROFILES, else deploy/dds/loopback.xml
   std::string profile = "loopback";  // participant profile in that file: loopback | lan | ds_client | ...
+  std::string security_dir;    // DDS-Security credentials folder; empty = $VPR_DDS_SECURITY, else unsecured; "none" = unsecured
   void Check() const;
 };
 
 // The XML profiles file `options` resolves to.
 std::string ProfilesFile(const DdsOptions& options);
+// The DDS-Security folder `options` resolves to; "" = unsecured.
+std::string SecurityDir(const DdsOptions& options);
 
 // Not thread-safe for creation calls (do them at start-up); the entities it returns are used as
 // Fast DDS allows (writers and readers are thread-safe).
 class Participant {
  public:
-  // Throws vpr::Error naming the file, profile or entity that failed.
+  // Throws vpr::Error naming the file, profile or entity that failed; secured, also naming the
+  // credential file that is missing or invalid (checked before Fast DDS sees them).
   Participant(const DdsOptions& options, const std::string& name);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -53,7 +63,25 @@ class Participant {
   // interface): tests assert it.
   bool UsesProfileTransportsOnly() const;
 
+  // DDS-Security: whether this participant runs secured (a folder or a secure profile), and the
+  // distinct remote participants it authenticated / refused so far (always 0 unsecured; refused
+  // includes those discovered and not authenticated within the grace period, AuthenticationMonitor).
+  bool secured() const { return security_.has_value(); }
+  uint64_t authenticated_participants() const { return monitor_->authenticated(); }
+  uint64_t refused_participants() const { return monitor_->refused(); }
+  // Called once per refused participant (GUID prefix, reason), on a Fast DDS or monitor thread (must
+  // not block); empty restores the default line on stderr.
+  void OnRefusedParticipant(AuthenticationMonitor::RefusedCallback callback) {
+    monitor_->SetRefusedCallback(std::move(callback));
+  }
+  // How long a discovered participant may take to authenticate (default 10 s).
+  void SetAuthenticationGrace(std::chrono::milliseconds grace) { monitor_->set_grace(grace); }
+
  private:
+  std::string EndpointHint() const;
+
+  std::unique_ptr<AuthenticationMonitor> monitor_;  // outlives participant_ (deleted first)
+  std::optional<SecurityFiles> security_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
