@@ -5,7 +5,6 @@
 #include <cstring>
 #include <iomanip>
 #include <limits>
-#include <set>
 #include <sstream>
 
 #include "util/check.h"
@@ -144,30 +143,14 @@ std::vector<PermissionsGrant> PermissionsGrants(const std::string& text, const s
 }
 
 namespace {
-// "CN=a, O=b" -> {"CN=a", "O=b"}: split at commas outside quotes, not escaped; blanks trimmed;
-// backslashes and quotes dropped (DistinguishedName.cpp of Fast DDS compares the same way).
-std::multiset<std::string> Attributes(const std::string& name) {
-  std::multiset<std::string> out;
-  std::string current;
-  bool quoted = false;
-  auto flush = [&] {
-    const size_t eq = current.find('=');
-    auto trim = [](std::string s) {
-      const size_t b = s.find_first_not_of(' '), e = s.find_last_not_of(' ');
-      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-    };
-    if (eq == std::string::npos) out.insert(trim(current));
-    else out.insert(trim(current.substr(0, eq)) + "=" + trim(current.substr(eq + 1)));
-    current.clear();
-  };
-  for (size_t i = 0; i < name.size(); ++i) {
-    const char c = name[i];
-    if (c == '"') quoted = !quoted;
-    else if (c == '\\' && i + 1 < name.size()) current += name[++i];
-    else if (c == ',' && !quoted) flush();
-    else current += c;
+// "CN=a, O=b" -> {"CN=a", "O=b"}: split at every comma, blanks around each attribute trimmed.
+std::vector<std::string> Attributes(const std::string& name) {
+  std::vector<std::string> out;
+  std::stringstream in(name);
+  for (std::string a; std::getline(in, a, ',');) {
+    const size_t b = a.find_first_not_of(' '), e = a.find_last_not_of(' ');
+    out.push_back(b == std::string::npos ? std::string() : a.substr(b, e - b + 1));
   }
-  flush();
   return out;
 }
 }  // namespace

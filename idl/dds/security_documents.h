@@ -35,9 +35,9 @@ std::vector<DomainSet> GovernedDomains(const std::string& xml, const std::string
 // Every grant of a permissions document; throws vpr::Error naming `file` as above.
 std::vector<PermissionsGrant> PermissionsGrants(const std::string& xml, const std::string& file);
 
-// Whether two distinguished names in RFC 2253 form name the same subject the way Fast DDS compares
-// them: the same set of type=value attributes in any order, blanks around each trimmed, backslashes
-// and quotes ignored.
+// Whether two distinguished names in RFC 2253 form name the same subject as Fast DDS 2.9.1 matches a
+// grant to a certificate (measured): the same type=value attributes in the same order, blanks around
+// each attribute ignored; another order, blanks around '=' or another letter case do not match.
 bool SameDistinguishedName(const std::string& a, const std::string& b);
 
 // "2026-12-17T13:56:26" (optionally with a trailing Z), read as UTC; -1 when malformed.

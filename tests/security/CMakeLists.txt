@@ -2,7 +2,7 @@
 # wire-v2 topic names, and secured participants over loopback DDS. Credentials are made at test time
 # by deploy/security/make_credentials.sh (tests skip when openssl is missing).
 set(VPR_SECURITY_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR})
-foreach(name security_grants_test security_exchange_test)
+foreach(name security_documents_test security_credentials_test security_grants_test security_exchange_test)
   vpr_add_gtest(${name} ${name}.cc LIBS vpr_idl)
   target_compile_definitions(${name} PRIVATE
     VPR_MAKE_CREDENTIALS="${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh"
