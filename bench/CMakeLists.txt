@@ -1,5 +1,5 @@
 # Benchmarks (timing lives here, never in unit tests). Run them all with scripts/bench.sh.
-add_library(vpr_bench_support STATIC bench_setup.cc bench_stats.cc regions_prototype.cc score_prototype.cc
+add_library(vpr_bench_support STATIC bench_domain.cc bench_setup.cc bench_stats.cc regions_prototype.cc score_prototype.cc
   vlad_prototype.cc)
 target_include_directories(vpr_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpr_bench_support PUBLIC vpr_common PRIVATE vpr_warnings)
@@ -18,6 +18,14 @@ add_executable(vpr_bench_service service_bench.cc)
 target_link_libraries(vpr_bench_service PRIVATE vpr_bench_support vpr_matcher_client vpr_common vpr_warnings)
 target_compile_definitions(vpr_bench_service PRIVATE VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>")
 add_dependencies(vpr_bench_service vpr-matcher)
+
+# DDS-Security cost on loopback per governance protection (docs/security.md): round trip and throughput of
+# ~40 KB descriptors between two vpr::dds::Participants, secured vs unsecured in one run.
+add_executable(vpr_bench_security security_bench.cc)
+target_link_libraries(vpr_bench_security PRIVATE vpr_bench_support vpr_idl vpr_common vpr_warnings)
+target_compile_definitions(vpr_bench_security PRIVATE
+  VPR_MAKE_CREDENTIALS="${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh"
+  VPR_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
 
 # Exact scoring at fleet scale: the store (fp32 / fp16) vs GraphBLAS, dense Eigen and FAISS (docs/scoring.md).
 # FAISS (Debian libfaiss-dev) and GraphBLAS (libgraphblas-dev) are benchmark-only dependencies.

@@ -22,7 +22,6 @@
 // exit code is 1 only when something failed (no matcher, a lost answer, the matcher's exit).
 #include <fcntl.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,6 +36,7 @@
 
 #include "io/descriptor_file.h"
 #include "io/vocabulary_file.h"
+#include "bench_domain.h"
 #include "bench_stats.h"
 #include "matcher_client.h"
 #include "util/check.h"
@@ -66,21 +66,6 @@ const char* kHelp =
     "  --domain D          DDS domain (default: the first free one, by lock file)\n";
 
 constexpr Millis kTimeout{15000};
-
-// The first DDS domain whose lock file this process can flock (held until exit), from a pid-derived
-// start, so that concurrent tests and benchmarks never share a domain.
-int ClaimDomain() {
-  const int start = static_cast<int>(::getpid() % 233);
-  for (int i = 0; i < 233; ++i) {
-    const int domain = (start + i) % 233;
-    const std::string path = "/tmp/vpr_dds_domain_" + std::to_string(domain) + ".lock";
-    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;  // fd stays open: the lock lives with us
-    ::close(fd);
-  }
-  Fail("every DDS domain 0..232 is locked by another process; pass --domain");
-}
 
 std::string DefaultMatcherPath() {
 #ifdef VPR_MATCHER_EXE

@@ -43,7 +43,7 @@ struct ExtractorOptions {
   std::string model;          // model spec name or path; empty = the model the vocabulary records
   VladOptions vlad;           // --norm global|intra, --power
   std::vector<InputOptions> inputs;
-  dds::DdsOptions dds;        // --domain, --dds-profiles, --dds-profile
+  dds::DdsOptions dds;        // --domain, --dds-profiles, --dds-profile, --security
   int workers = 0;            // pipeline workers, one network each; 0 = number of cores
   int queue = 16;             // frames waiting between the inputs and the workers, at most
   int top_k = 0;              // queries: matches asked for; 0 = the matcher's default

@@ -40,6 +40,7 @@ const char* kUsage =
     "  --domain D            DDS domain id (default 0)\n"
     "  --dds-profiles FILE   Fast DDS XML profiles (default $VPR_DDS_PROFILES or deploy/dds/loopback.xml)\n"
     "  --dds-profile NAME    participant profile in that file (default loopback)\n"
+    "  --security DIR        DDS-Security credentials folder (default $VPR_DDS_SECURITY; docs/security.md)\n"
     "  --wait-matcher-ms MS  folder/video input: wait this long for a matcher, else fail (default 10000)\n"
     "  --finish-timeout-ms MS  at the end: wait this long for acknowledgements/answers (default 30000)\n"
     "  --stats-interval-ms MS  period of the counters log line, 0 = off (default 10000)\n"
@@ -49,7 +50,7 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   const std::set<std::string> boolean = {"help", "exit-when-done"};
   const vpr::Flags flags(argc, argv, 1, boolean);
   flags.AllowOnly({"help", "vocab", "model", "norm", "power", "images", "video", "camera-device", "dds-camera",
-                   "source", "role", "domain", "dds-profiles", "dds-profile", "workers", "queue", "top-k",
+                   "source", "role", "domain", "dds-profiles", "dds-profile", "security", "workers", "queue", "top-k",
                    "include-source", "exclude-source", "exclude-recent-frames", "exclude-recent-seconds", "answers-csv", "wait-matcher-ms", "finish-timeout-ms",
                    "stats-interval-ms", "exit-when-done"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
@@ -62,6 +63,7 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
+  o.dds.security_dir = flags.String("security", o.dds.security_dir);
   o.workers = flags.Int("workers", o.workers);
   o.queue = flags.Int("queue", o.queue);
   o.top_k = flags.Int("top-k", o.top_k);

@@ -28,6 +28,7 @@ const char* kUsage =
     "  --domain N              DDS domain id (default 0)\n"
     "  --dds-profiles FILE     Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)\n"
     "  --dds-profile NAME      participant profile in that file (default loopback)\n"
+    "  --security DIR          DDS-Security credentials folder (default $VPR_DDS_SECURITY; docs/security.md)\n"
     "  --id NAME               matcher id in answers and status (default vpr-matcher)\n"
     "  --top-k K               matches per query when the query asks for 0 (default 10)\n"
     "  --threshold T           known place when the best score >= T (cosine similarity; default 0.1)\n"
@@ -42,9 +43,9 @@ const char* kUsage =
     "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n";
 
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
-  flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "id", "top-k", "threshold",
-                   "status-period-ms", "threads", "search-threads", "half-precision", "latency-window", "shards",
-                   "shard-index"});
+  flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "security", "id", "top-k",
+                   "threshold", "status-period-ms", "threads", "search-threads", "half-precision", "latency-window",
+                   "shards", "shard-index"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
@@ -52,6 +53,7 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
+  o.dds.security_dir = flags.String("security", o.dds.security_dir);
   o.matcher_id = flags.String("id", o.matcher_id);
   o.top_k = flags.Int("top-k", o.top_k);
   o.new_place_threshold = static_cast<float>(flags.Double("threshold", o.new_place_threshold));

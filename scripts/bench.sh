@@ -13,6 +13,7 @@ BENCHMARKS=(
   vpr_bench_pipeline
   vpr_bench_db
   vpr_bench_service
+  vpr_bench_security
   vpr_bench_extractor
 )
 

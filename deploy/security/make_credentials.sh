@@ -27,9 +27,10 @@ Options:
   --days N                    validity of certificates and permissions issued now (default 365)
   --ca-days N                 validity of CAs created now, and of the revocation list (default 3650)
   --org NAME                  O= of every subject (default vpr)
-  --rtps-protection KIND      NONE|SIGN|ENCRYPT: every RTPS message (default ENCRYPT)
-  --metadata-protection KIND  NONE|SIGN|ENCRYPT: each topic's submessages (default NONE)
-  --data-protection KIND      NONE|SIGN|ENCRYPT: each topic's payload (default NONE)
+  --rtps-protection KIND      every RTPS message: NONE, SIGN, ENCRYPT, SIGN_WITH_ORIGIN_AUTHENTICATION or
+                              ENCRYPT_WITH_ORIGIN_AUTHENTICATION (default)
+  --metadata-protection KIND  each topic's submessages, same kinds (default NONE)
+  --data-protection KIND      each topic's payload: NONE, SIGN or ENCRYPT (default NONE)
   -h, --help
 EOF
 }
@@ -40,7 +41,9 @@ usage_error() { echo "make_credentials.sh: $*" >&2; echo "run with --help for us
 command -v openssl >/dev/null || die "openssl not found (Debian: apt-get install openssl)"
 
 namespace="" domains="0-232" days=365 ca_days=3650 org="vpr" revoke=""
-rtps_protection=ENCRYPT metadata_protection=NONE data_protection=NONE
+# The measured choice (docs/security.md, "Governance"): every RTPS message encrypted once, with a MAC per
+# receiver so that no participant can forge another's messages; no second pass per submessage or payload.
+rtps_protection=ENCRYPT_WITH_ORIGIN_AUTHENTICATION metadata_protection=NONE data_protection=NONE
 positional=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -67,9 +70,11 @@ specs=("${positional[@]:1}")
 [[ "$days" =~ ^[1-9][0-9]{0,4}$ ]] || usage_error "--days '$days' is not a whole number of days >= 1"
 [[ "$ca_days" =~ ^[1-9][0-9]{0,4}$ ]] || usage_error "--ca-days '$ca_days' is not a whole number of days >= 1"
 [[ "$org" =~ ^[A-Za-z0-9][A-Za-z0-9_.-]*$ ]] || usage_error "--org '$org': use letters, digits, '_', '.', '-'"
-for kind in "$rtps_protection" "$metadata_protection" "$data_protection"; do
-  [[ "$kind" =~ ^(NONE|SIGN|ENCRYPT)$ ]] || usage_error "protection kind '$kind' is not NONE, SIGN or ENCRYPT"
+for kind in "$rtps_protection" "$metadata_protection"; do
+  [[ "$kind" =~ ^(NONE|SIGN|ENCRYPT)(_WITH_ORIGIN_AUTHENTICATION)?$ ]] ||
+    usage_error "protection kind '$kind' is not NONE, SIGN, ENCRYPT, SIGN_WITH_ORIGIN_AUTHENTICATION or ENCRYPT_WITH_ORIGIN_AUTHENTICATION"
 done
+[[ "$data_protection" =~ ^(NONE|SIGN|ENCRYPT)$ ]] || usage_error "data protection kind '$data_protection' is not NONE, SIGN or ENCRYPT"
 # Topic names are fnmatch patterns in the documents: no wildcard may reach them through the namespace.
 if [ -n "$namespace" ]; then
   [[ "$namespace" =~ ^[A-Za-z0-9_]+(/[A-Za-z0-9_]+)*$ ]] ||

@@ -23,9 +23,11 @@ const char* kDdsFlagsHelp =
     "  --domain N          DDS domain id of the matcher (default 0)\n"
     "  --dds-profiles FILE Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)\n"
     "  --dds-profile NAME  participant profile (default loopback)\n"
+    "  --security DIR      DDS-Security credentials folder (default $VPR_DDS_SECURITY; docs/security.md)\n"
     "  --timeout-ms MS     how long to wait for the matcher, per request (default 5000)\n"
     "  --shards N          the matcher is split into N shards: wait for all N (default: as the answers say)\n";
-const std::set<std::string> kDdsFlags = {"help", "domain", "dds-profiles", "dds-profile", "timeout-ms", "shards"};
+const std::set<std::string> kDdsFlags = {"help", "domain", "dds-profiles", "dds-profile", "security", "timeout-ms",
+                                         "shards"};
 
 std::set<std::string> With(std::set<std::string> a, const std::set<std::string>& b) {
   a.insert(b.begin(), b.end());
@@ -43,6 +45,7 @@ client::ClientOptions ClientOptionsFromFlags(const Flags& flags, const std::stri
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
+  o.dds.security_dir = flags.String("security", o.dds.security_dir);
   o.vocabulary_id = vocabulary_id;
   o.name = "vpr-cli";
   const int shards = flags.Int("shards", 0);

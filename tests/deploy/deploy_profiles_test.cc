@@ -58,7 +58,27 @@ TEST(Profiles, LoopbackParticipantRunsOnlyLoopbackUdpAndSharedMemory) {
   ASSERT_TRUE(t.udp && t.shm);
   EXPECT_EQ(t.udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   EXPECT_EQ(t.udp->receiveBufferSize, k4MiB);
+  EXPECT_EQ(t.udp->maxInitialPeersRange, 32u);  // a fifth participant of a host is announced to too
   EXPECT_EQ(t.shm->segment_size(), k16MiB);
+}
+
+TEST(Profiles, SingleTransportProfilesRunOnlyTheirTransport) {
+  dds::Participant udp(dds::DdsOptions{14, ProfilesFile("loopback_single_transport.xml"), "loopback_udp"},
+                       "deploy-test-loopback-udp");
+  dds::Participant shm(dds::DdsOptions{15, ProfilesFile("loopback_single_transport.xml"), "loopback_shm"},
+                       "deploy-test-loopback-shm");
+  for (dds::Participant* p : {&udp, &shm}) ASSERT_TRUE(p->UsesProfileTransportsOnly());
+  const auto& udp_transports = udp.get()->get_qos().transport().user_transports;
+  ASSERT_EQ(udp_transports.size(), 1u);
+  const auto u = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(udp_transports.front());
+  ASSERT_TRUE(u);
+  EXPECT_EQ(u->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
+  EXPECT_EQ(u->maxInitialPeersRange, 32u);
+  const auto& shm_transports = shm.get()->get_qos().transport().user_transports;
+  ASSERT_EQ(shm_transports.size(), 1u);
+  const auto s = std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(shm_transports.front());
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->segment_size(), k16MiB);
 }
 
 TEST(Profiles, LanLoadsWithEveryInterfaceSharedMemoryLargeBuffersAndItsPeers) {

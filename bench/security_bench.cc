@@ -1,0 +1,395 @@
+// vpr_bench_security: what DDS-Security costs on loopback, per governance choice (docs/security.md).
+//
+// What: for each protection (the governance's rtps / metadata / data protection kinds; "unsecured" is
+// no DDS-Security at all) and each transport (loopback_udp, loopback_shm of
+// deploy/dds/loopback_single_transport.xml), one pair of vpr::dds::Participants in this process: a
+// "mapper" and a "matcher", with credentials made by deploy/security/make_credentials.sh at start (one
+// deployment per protection). Over the wire-v2 topics they are granted:
+//  1. Round trip: the mapper writes a ~40 KB Descriptor (--words x --dim floats, like the service's
+//     descriptors) on rt/vpr/queries; the matcher's listener answers it at once with an Answer on
+//     rt/vpr/answers; timed from write to the answer's arrival, one at a time (--round-trips per round).
+//  2. Throughput: the mapper writes --samples descriptors back to back on rt/vpr/enrolments; timed
+//     from the first write until the matcher has read the last (samples/s).
+// Every endpoint is RELIABLE, KEEP_ALL (idl/dds/qos.h, as the services). Fast DDS's intra-process
+// delivery is turned off: unsecured participants of one process would otherwise hand samples over in
+// memory (secured ones never do), so the baseline goes through the transport like two processes'. The rounds (--rounds)
+// interleave every pair, so a load change on the machine hits all of them alike; the table gives the
+// median over rounds of each round's median round trip and of each round's throughput, and their
+// ratios to the unsecured pair of the same transport (targets: round trip <= 1.5x, throughput
+// >= 0.65x). "cpu us/smp" is the process's CPU time (both participants, all threads) per sample of the
+// throughput runs: what a sample costs, whatever else the machine runs (the wall-clock columns move with
+// the load). "setup" is creation to every endpoint matched (discovery and, secured, the handshake).
+// /proc/loadavg is printed: on a 2-core machine anything else running skews the numbers.
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <random>
+
+#include "AnswerPubSubTypes.h"
+#include "DescriptorPubSubTypes.h"
+#include "bench_domain.h"
+#include "bench_stats.h"
+#include "dds/participant.h"
+#include "dds/qos.h"
+#include "util/check.h"
+#include "util/flags.h"
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+namespace vpr::bench {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace fs = std::filesystem;
+using Millis = std::chrono::milliseconds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+const char* kHelp =
+    "usage: vpr_bench_security [flags]\n"
+    "  DDS-Security cost on loopback per governance protection: round trip and throughput of ~40 KB samples.\n"
+    "  --rounds N          interleaved rounds (default 5)\n"
+    "  --round-trips N     round trips timed per pair and round (default 200)\n"
+    "  --samples N         descriptors per throughput run (default 500)\n"
+    "  --words W --dim K   descriptor size: W x K floats (default 26 x 384 = 40 KB)\n"
+    "  --protections LIST  comma list of: unsecured, sign, rtps, payload, rtps+payload, full (default all)\n"
+    "  --transports LIST   comma list of: udp, shm (default udp,shm)\n";
+
+constexpr Millis kTimeout{20000};
+
+struct Protection {
+  std::string name;
+  std::string rtps, metadata, data;  // governance kinds; empty: no DDS-Security
+};
+const std::vector<Protection> kProtections = {
+    {"unsecured", "", "", ""},
+    {"sign", "SIGN", "NONE", "NONE"},
+    {"rtps", "ENCRYPT", "NONE", "NONE"},
+    {"rtps-origin", "ENCRYPT_WITH_ORIGIN_AUTHENTICATION", "NONE", "NONE"},
+    {"submessage-origin", "NONE", "ENCRYPT_WITH_ORIGIN_AUTHENTICATION", "NONE"},
+    {"sign-origin+payload", "NONE", "SIGN_WITH_ORIGIN_AUTHENTICATION", "ENCRYPT"},
+    {"payload", "NONE", "NONE", "ENCRYPT"},
+    {"rtps+payload", "ENCRYPT", "NONE", "ENCRYPT"},
+    {"full", "ENCRYPT", "ENCRYPT", "ENCRYPT"},
+};
+
+std::vector<std::string> Split(const std::string& list) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) out.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
+// Runs the credentials script for one protection into `dir` (participants bench-matcher, bench-mapper).
+void MakeCredentials(const Protection& p, const std::string& dir) {
+  const std::string command = std::string("bash '") + VPR_MAKE_CREDENTIALS + "' --rtps-protection " + p.rtps +
+                              " --metadata-protection " + p.metadata + " --data-protection " + p.data + " '" + dir +
+                              "' bench-matcher:matcher bench-mapper:mapper > '" + dir + ".log' 2>&1";
+  VPR_CHECK(std::system(command.c_str()) == 0, "make_credentials.sh failed for protection ", p.name, ", see ", dir,
+            ".log");
+}
+
+// Waits for a count to reach a target; the listeners raise it from Fast DDS's threads.
+class Counter {
+ public:
+  void Add(uint64_t n = 1) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    value_ += n;
+    cv_.notify_all();
+  }
+  void Set(uint64_t v) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    value_ = v;
+    cv_.notify_all();
+  }
+  bool WaitAtLeast(uint64_t target, Millis timeout = kTimeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return value_ >= target; });
+  }
+  uint64_t value() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return value_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  uint64_t value_ = 0;
+};
+
+// Counts matches of a writer or reader.
+class MatchCounter : public fdds::DataWriterListener, public fdds::DataReaderListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    matched.Set(static_cast<uint64_t>(std::max(0, s.current_count)));
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    matched.Set(static_cast<uint64_t>(std::max(0, s.current_count)));
+  }
+  Counter matched;
+};
+
+// The matcher's side: answers every query at once, counts enrolments.
+class Responder : public MatchCounter {
+ public:
+  explicit Responder(fdds::DataWriter** answers) : answers_(answers) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    vpr::msg::Descriptor d;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (d.role() == vpr::msg::ROLE_QUERY) {
+        vpr::msg::Answer a;
+        a.client_id(d.client_id());
+        a.sequence_number(d.sequence_number());
+        (*answers_)->write(&a);
+      } else {
+        received.Add();
+      }
+    }
+  }
+  Counter received;
+
+ private:
+  fdds::DataWriter** answers_;
+};
+
+// The mapper's answer reader: the sequence number of the latest answer.
+class AnswerReader : public MatchCounter {
+ public:
+  void on_data_available(fdds::DataReader* reader) override {
+    vpr::msg::Answer a;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) latest.Set(a.sequence_number());
+  }
+  Counter latest;
+};
+
+struct Results {
+  std::vector<double> round_trip_ms;  // per round: that round's median
+  std::vector<double> per_second;     // per round
+  std::vector<double> cpu_us_per_sample;  // per round: process CPU time of the throughput run / samples
+  double setup_ms = 0;
+};
+
+// CPU time of the whole process (both participants of a pair, every thread), in microseconds.
+double ProcessCpuUs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
+}
+
+class Pair {
+ public:
+  Pair(const std::string& transport, const Protection& protection, const std::string& credentials, int words, int dim)
+      : transport_(transport), protection_(protection), responder_(&answer_writer_) {
+    const int domain = ClaimDomain();
+    auto options = [&](const std::string& who) {
+      dds::DdsOptions o;
+      o.domain = domain;
+      o.profiles_file = std::string(VPR_DEPLOY_DDS_DIR) + "/loopback_single_transport.xml";
+      o.profile = "loopback_" + transport;
+      o.security_dir = protection.rtps.empty() ? "none" : credentials + "/participants/" + who;
+      return o;
+    };
+    Stopwatch setup;
+    matcher_ = std::make_unique<dds::Participant>(options("bench-matcher"), "bench-security-matcher");
+    mapper_ = std::make_unique<dds::Participant>(options("bench-mapper"), "bench-security-mapper");
+    auto descriptor = [] { return fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()); };
+    auto answer = [] { return fdds::TypeSupport(new vpr::msg::AnswerPubSubType()); };
+    answer_writer_ = matcher_->CreateWriter(matcher_->GetTopic("rt/vpr/answers", answer()), dds::ReliableWriterQos(),
+                                            &answer_writer_matched_);
+    matcher_->CreateReader(matcher_->GetTopic("rt/vpr/queries", descriptor()), dds::ReliableReaderQos(), &responder_);
+    matcher_->CreateReader(matcher_->GetTopic("rt/vpr/enrolments", descriptor()), dds::ReliableReaderQos(),
+                           &responder_);
+    queries_ = mapper_->CreateWriter(mapper_->GetTopic("rt/vpr/queries", descriptor()), dds::ReliableWriterQos(),
+                                     &queries_matched_);
+    enrolments_ = mapper_->CreateWriter(mapper_->GetTopic("rt/vpr/enrolments", descriptor()),
+                                        dds::ReliableWriterQos(), &enrolments_matched_);
+    answers_ = mapper_->CreateReader(mapper_->GetTopic("rt/vpr/answers", answer()), dds::ReliableReaderQos(),
+                                     &answer_reader_);
+    for (MatchCounter* m : {&answer_writer_matched_, &queries_matched_, &enrolments_matched_,
+                            static_cast<MatchCounter*>(&answer_reader_)})
+      VPR_CHECK(m->matched.WaitAtLeast(1), "bench pair ", Label(), ": endpoints did not match within ",
+                kTimeout.count(), " ms");
+    results.setup_ms = setup.ElapsedMs();
+
+    std::mt19937 rng(7);
+    std::normal_distribution<float> value(0.0f, 1.0f);
+    descriptor_.client_id("bench-mapper");
+    descriptor_.vocabulary_id("0badc0de");
+    descriptor_.num_words(static_cast<uint32_t>(words * 4));
+    descriptor_.dim(static_cast<uint32_t>(dim));
+    std::vector<int32_t> ids(words);
+    for (int i = 0; i < words; ++i) ids[i] = 4 * i;
+    descriptor_.words(ids);
+    std::vector<float> values(static_cast<size_t>(words) * dim);
+    for (float& v : values) v = value(rng);
+    descriptor_.values(values);
+  }
+
+  ~Pair() {
+    // Listeners first: nothing calls into them while the participants go.
+    for (fdds::DataWriter* w : {answer_writer_, queries_, enrolments_}) w->set_listener(nullptr);
+    answers_->set_listener(nullptr);
+  }
+
+  std::string Label() const { return transport_ + " " + protection_.name; }
+  size_t SampleBytes() const { return descriptor_.values().size() * sizeof(float) + descriptor_.words().size() * 4; }
+
+  void MeasureRoundTrips(int n, int warmup) {
+    std::vector<double> ms;
+    descriptor_.role(vpr::msg::ROLE_QUERY);
+    for (int i = 0; i < warmup + n; ++i) {
+      descriptor_.sequence_number(++sequence_);
+      Stopwatch watch;
+      VPR_CHECK(queries_->write(&descriptor_), "bench pair ", Label(), ": query write failed");
+      VPR_CHECK(answer_reader_.latest.WaitAtLeast(sequence_), "bench pair ", Label(), ": no answer to query ",
+                sequence_);
+      if (i >= warmup) ms.push_back(watch.ElapsedMs());
+    }
+    results.round_trip_ms.push_back(Summarize(ms).median);
+  }
+
+  void MeasureThroughput(int n) {
+    descriptor_.role(vpr::msg::ROLE_REFERENCE);
+    const uint64_t target = responder_.received.value() + static_cast<uint64_t>(n);
+    const double cpu_start = ProcessCpuUs();
+    Stopwatch watch;
+    for (int i = 0; i < n; ++i) {
+      descriptor_.sequence_number(++sequence_);
+      VPR_CHECK(enrolments_->write(&descriptor_), "bench pair ", Label(), ": enrolment write failed");
+    }
+    VPR_CHECK(responder_.received.WaitAtLeast(target, Millis(120000)), "bench pair ", Label(), ": only ",
+              responder_.received.value(), " of ", target, " enrolments arrived");
+    results.per_second.push_back(n / (watch.ElapsedMs() / 1e3));
+    results.cpu_us_per_sample.push_back((ProcessCpuUs() - cpu_start) / n);
+  }
+
+  Results results;
+  const std::string transport_;
+  const Protection protection_;
+
+ private:
+  std::unique_ptr<dds::Participant> matcher_, mapper_;
+  fdds::DataWriter* answer_writer_ = nullptr;
+  fdds::DataWriter* queries_ = nullptr;
+  fdds::DataWriter* enrolments_ = nullptr;
+  fdds::DataReader* answers_ = nullptr;
+  MatchCounter answer_writer_matched_, queries_matched_, enrolments_matched_;
+  Responder responder_;
+  AnswerReader answer_reader_;
+  vpr::msg::Descriptor descriptor_;
+  uint64_t sequence_ = 0;
+};
+
+double Median(std::vector<double> v) { return Summarize(std::move(v)).median; }
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+int Run(int argc, char** argv) {
+  Flags flags(argc, argv, 1, {"help"});
+  if (flags.Has("help")) {
+    std::printf("%s", kHelp);
+    return 0;
+  }
+  flags.AllowOnly({"help", "rounds", "round-trips", "samples", "words", "dim", "protections", "transports"});
+  const int rounds = flags.Int("rounds", 5), round_trips = flags.Int("round-trips", 200);
+  const int samples = flags.Int("samples", 500), words = flags.Int("words", 26), dim = flags.Int("dim", 384);
+  VPR_CHECK(rounds >= 1 && round_trips >= 1 && samples >= 1 && words >= 1 && dim >= 1,
+            "--rounds, --round-trips, --samples, --words and --dim must be >= 1");
+  std::vector<Protection> protections;
+  for (const std::string& name : Split(flags.String("protections", "unsecured,sign,rtps,payload,rtps+payload,full"))) {
+    const auto it = std::find_if(kProtections.begin(), kProtections.end(), [&](const auto& p) { return p.name == name; });
+    VPR_CHECK(it != kProtections.end(), "--protections: unknown protection '", name, "'");
+    protections.push_back(*it);
+  }
+  VPR_CHECK(std::any_of(protections.begin(), protections.end(), [](const auto& p) { return p.rtps.empty(); }),
+            "--protections must include 'unsecured' (the ratios' baseline)");
+  const std::vector<std::string> transports = Split(flags.String("transports", "udp,shm"));
+  for (const std::string& t : transports) VPR_CHECK(t == "udp" || t == "shm", "--transports: unknown '", t, "'");
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
+    std::printf("vpr_bench_security: skipped (openssl not found; Debian: openssl)\n");
+    return 0;
+  }
+
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+
+  const fs::path work = fs::temp_directory_path() / ("vpr_bench_security_" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  std::vector<std::unique_ptr<Pair>> pairs;
+  try {
+    for (const Protection& p : protections)
+      if (!p.rtps.empty()) MakeCredentials(p, (work / p.name).string());
+    for (const std::string& t : transports)
+      for (const Protection& p : protections)
+        pairs.push_back(std::make_unique<Pair>(t, p, (work / p.name).string(), words, dim));
+    std::printf("vpr_bench_security: %zu-byte descriptors (%d words x %d floats), RELIABLE KEEP_ALL, two participants in "
+                "one process per pair; %d rounds x (%d round trips + %d samples); loadavg %s\n",
+                pairs.front()->SampleBytes(), words, dim, rounds, round_trips, samples, LoadAverage().c_str());
+    for (int r = 0; r < rounds; ++r) {
+      for (auto& pair : pairs) {
+        pair->MeasureRoundTrips(round_trips, r == 0 ? 20 : 0);
+        pair->MeasureThroughput(samples);
+      }
+    }
+  } catch (...) {
+    pairs.clear();
+    fs::remove_all(work);
+    throw;
+  }
+
+  std::printf("%-9s %-19s %-48s %9s %12s %8s %11s %8s %8s %12s %8s\n", "transport", "protection",
+              "rtps/metadata/data", "setup ms", "rtt p50 ms", "rtt x", "samples/s", "thr x", "MB/s", "cpu us/smp",
+              "cpu x");
+  for (const auto& pair : pairs) {
+    const Pair* base = nullptr;
+    for (const auto& p : pairs)
+      if (p->transport_ == pair->transport_ && p->protection_.rtps.empty()) base = p.get();
+    const double rtt = Median(pair->results.round_trip_ms), thr = Median(pair->results.per_second);
+    const double rtt_x = rtt / Median(base->results.round_trip_ms), thr_x = thr / Median(base->results.per_second);
+    const double cpu = Median(pair->results.cpu_us_per_sample), cpu_x = cpu / Median(base->results.cpu_us_per_sample);
+    const bool met = rtt_x <= 1.5 && thr_x >= 0.65;
+    const std::string kinds = pair->protection_.rtps.empty()
+                                  ? "-"
+                                  : pair->protection_.rtps + "/" + pair->protection_.metadata + "/" + pair->protection_.data;
+    std::printf("%-9s %-19s %-48s %9.0f %12.3f %8.2f %11.0f %8.2f %8.1f %12.1f %8.2f%s\n", pair->transport_.c_str(),
+                pair->protection_.name.c_str(), kinds.c_str(), pair->results.setup_ms, rtt, rtt_x, thr, thr_x,
+                thr * static_cast<double>(pair->SampleBytes()) / 1e6, cpu, cpu_x,
+                pair->protection_.rtps.empty() ? "" : (met ? "  ok" : "  MISSED (target rtt <= 1.5x, thr >= 0.65x)"));
+  }
+  std::printf("loadavg at the end %s\n", LoadAverage().c_str());
+  pairs.clear();
+  fs::remove_all(work);
+  return 0;
+}
+
+}  // namespace
+}  // namespace vpr::bench
+
+int main(int argc, char** argv) {
+  try {
+    return vpr::bench::Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vpr_bench_security: %s\n", e.what());
+    return 1;
+  }
+}
