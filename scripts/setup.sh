@@ -11,6 +11,7 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools
   libsuitesparse-dev libgraphblas-dev
   libgtest-dev cyclonedds-dev cyclonedds-tools
+  libssl-dev libtinyxml2-dev openssl
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,13 +1,34 @@
 # DDS-Security (docs/security.md): the credential documents and checks, each role's grants on the
-# wire-v2 topic names, and secured participants over loopback DDS. Credentials are made at test time
-# by deploy/security/make_credentials.sh (tests skip when openssl is missing).
-set(VPR_SECURITY_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR})
-foreach(name security_documents_test security_credentials_test security_grants_test security_exchange_test)
-  vpr_add_gtest(${name} ${name}.cc LIBS vpr_idl)
-  target_compile_definitions(${name} PRIVATE
+# wire-v2 topic names, secured participants over loopback DDS, and the executables' --security flag.
+# Credentials are made at test time by deploy/security/make_credentials.sh, once per build and script
+# version (tests/security/security_testing.h); the tests skip when openssl is missing.
+find_program(VPR_SECURITY_FASTDDS_TOOL fastdds)
+if(VPR_SECURITY_FASTDDS_TOOL)
+  # Shared-memory files of crashed Fast DDS processes, removed before the tests (live ones are locked).
+  add_test(NAME security.shm_clean COMMAND ${VPR_SECURITY_FASTDDS_TOOL} shm clean)
+  set_tests_properties(security.shm_clean PROPERTIES FIXTURES_SETUP security_dds)
+endif()
+
+foreach(name documents credentials grants exchange flags)
+  set(target security_${name}_test)
+  add_executable(${target} security_${name}_test.cc)
+  # tests/extractor/testing/child_process.h runs the script and the executables; tests/common/testing/.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/extractor
+                                               ${PROJECT_SOURCE_DIR}/tests/common)
+  target_link_libraries(${target} PRIVATE GTest::gtest_main vpr_common vpr_idl vpr_warnings)
+  target_compile_definitions(${target} PRIVATE
     VPR_MAKE_CREDENTIALS="${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh"
-    VPR_SECURITY_TEST_DIR="${VPR_SECURITY_TEST_DIR}"
-    VPR_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
-  # tests/extractor/testing/child_process.h runs the script; tests/common/testing/dds_domain.h.
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/extractor ${PROJECT_SOURCE_DIR}/tests/common)
+    VPR_SECURITY_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+    VPR_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds"
+    VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>"
+    VPR_EXTRACTOR_EXE="$<TARGET_FILE:vpr-extractor>"
+    VPR_CLI_EXE="$<TARGET_FILE:vpr>")
+  gtest_discover_tests(${target}
+    TEST_PREFIX "security."
+    PROPERTIES ENVIRONMENT "VPR_MODEL_SPECS=${PROJECT_SOURCE_DIR}/deploy/models"
+               FIXTURES_REQUIRED security_dds
+               TIMEOUT 180
+    DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT 30)
 endforeach()
+add_dependencies(security_flags_test vpr-matcher vpr-extractor vpr)
