@@ -40,22 +40,23 @@ usage_error() { echo "make_credentials.sh: $*" >&2; echo "run with --help for us
 
 command -v openssl >/dev/null || die "openssl not found (Debian: apt-get install openssl)"
 
-namespace="" domains="0-232" days=365 ca_days=3650 org="vpr" revoke=""
-# The measured choice (docs/security.md, "Governance"): every RTPS message encrypted once, with a MAC per
-# receiver so that no participant can forge another's messages; no second pass per submessage or payload.
-rtps_protection=ENCRYPT_WITH_ORIGIN_AUTHENTICATION metadata_protection=NONE data_protection=NONE
+days=365 ca_days=3650 revoke=""
+# The deployment's settings (namespace, domains, org, protection kinds): an option given now wins, then
+# what OUT_DIR was made with (OUT_DIR/settings), then the default. So a re-run that only re-issues a
+# participant keeps the deployment's rules.
+declare -A given=()
 positional=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --namespace) namespace=${2?--namespace needs a value}; shift 2 ;;
-    --domains) domains=${2?--domains needs a value}; shift 2 ;;
+    --namespace) given[namespace]=${2?--namespace needs a value}; shift 2 ;;
+    --domains) given[domains]=${2?--domains needs a value}; shift 2 ;;
+    --org) given[org]=${2?--org needs a value}; shift 2 ;;
+    --rtps-protection) given[rtps_protection]=${2?--rtps-protection needs a value}; shift 2 ;;
+    --metadata-protection) given[metadata_protection]=${2?--metadata-protection needs a value}; shift 2 ;;
+    --data-protection) given[data_protection]=${2?--data-protection needs a value}; shift 2 ;;
     --days) days=${2?--days needs a value}; shift 2 ;;
     --ca-days) ca_days=${2?--ca-days needs a value}; shift 2 ;;
-    --org) org=${2?--org needs a value}; shift 2 ;;
     --revoke) revoke=${2?--revoke needs a participant name}; shift 2 ;;
-    --rtps-protection) rtps_protection=${2?--rtps-protection needs a value}; shift 2 ;;
-    --metadata-protection) metadata_protection=${2?--metadata-protection needs a value}; shift 2 ;;
-    --data-protection) data_protection=${2?--data-protection needs a value}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     --) shift; positional+=("$@"); break ;;
     -*) usage_error "unknown option '$1'" ;;
@@ -65,6 +66,21 @@ done
 [ ${#positional[@]} -ge 1 ] || usage_error "missing OUT_DIR"
 out=${positional[0]}
 specs=("${positional[@]:1}")
+
+declare -A saved=()
+if [ -f "$out/settings" ]; then
+  while IFS='=' read -r key value; do
+    case "$key" in namespace|domains|org|rtps_protection|metadata_protection|data_protection) saved[$key]=$value ;; esac
+  done <"$out/settings"
+fi
+setting() {  # setting NAME DEFAULT
+  if [ -n "${given[$1]+x}" ]; then echo "${given[$1]}"; elif [ -n "${saved[$1]+x}" ]; then echo "${saved[$1]}"; else echo "$2"; fi
+}
+namespace=$(setting namespace "") domains=$(setting domains 0-232) org=$(setting org vpr)
+# The measured choice (docs/security.md, "Governance"): every RTPS message encrypted once, with a MAC per
+# receiver so that no participant can forge another's messages; no second pass per submessage or payload.
+rtps_protection=$(setting rtps_protection ENCRYPT_WITH_ORIGIN_AUTHENTICATION)
+metadata_protection=$(setting metadata_protection NONE) data_protection=$(setting data_protection NONE)
 
 # ---- validation of every argument before anything is written ----------------------------------------
 [[ "$days" =~ ^[1-9][0-9]{0,4}$ ]] || usage_error "--days '$days' is not a whole number of days >= 1"
@@ -122,6 +138,8 @@ fi
 ca=$out/ca
 mkdir -p "$ca/issued" "$out/participants"
 out=$(cd "$out" && pwd) ca=$out/ca
+exec 9>"$ca/.lock"
+flock -n 9 || die "another make_credentials.sh is working on '$out'"
 # Validity starts an hour back: a host whose clock lags a little still accepts what was issued now.
 now() { date -u -d '-1 hour' +%Y-%m-%dT%H:%M:%S; }
 start_date() { date -u -d '-1 hour' +%Y%m%d%H%M%SZ; }
@@ -328,5 +346,12 @@ for dir in "$out"/participants/*/; do
   cp "$out/governance.p7s" "$dir/governance.p7s"
   cp "$ca/identity_crl.pem" "$dir/identity_crl.pem"
 done
+changed=""
+for key in domains rtps_protection metadata_protection data_protection; do
+  [ -z "${saved[$key]+x}" ] || [ "${saved[$key]}" = "${!key}" ] || changed+=" $key ${saved[$key]} -> ${!key};"
+done
+[ -z "$changed" ] || echo "governance changed:$changed deploy governance.p7s to every host and restart them all"
+printf '%s\n' "namespace=$namespace" "domains=$domains" "org=$org" "rtps_protection=$rtps_protection" \
+  "metadata_protection=$metadata_protection" "data_protection=$data_protection" >"$out/settings"
 echo "credentials in $out/participants/ (governance: rtps $rtps_protection, metadata $metadata_protection," \
   "data $data_protection; domains $domains${namespace:+; namespace $namespace})"

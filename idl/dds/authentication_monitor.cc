@@ -18,13 +18,17 @@ std::string PrefixOf(const eprosima::fastrtps::rtps::GUID_t& guid) {
 
 AuthenticationMonitor::AuthenticationMonitor(std::string owner) : owner_(std::move(owner)) {}
 
-AuthenticationMonitor::~AuthenticationMonitor() {
+AuthenticationMonitor::~AuthenticationMonitor() { Stop(); }
+
+void AuthenticationMonitor::Stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
   if (sweeper_.joinable()) sweeper_.join();
+  std::lock_guard<std::mutex> lock(report_mutex_);
+  stopped_ = true;
 }
 
 void AuthenticationMonitor::Start() {
@@ -122,6 +126,7 @@ std::vector<RefusedParticipant> AuthenticationMonitor::Sweep() {
 void AuthenticationMonitor::Report(const std::vector<RefusedParticipant>& refused) {
   if (refused.empty()) return;
   std::lock_guard<std::mutex> lock(report_mutex_);
+  if (stopped_) return;
   for (const RefusedParticipant& r : refused) {
     if (callback_) {
       callback_(r);

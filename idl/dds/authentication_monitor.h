@@ -44,6 +44,8 @@ class AuthenticationMonitor : public eprosima::fastdds::dds::DomainParticipantLi
 
   // Starts the thread that counts discovered participants that stay unauthenticated (secured only).
   void Start();
+  // Stops that thread and calls no callback any more (before the participant is deleted).
+  void Stop();
   void set_grace(std::chrono::milliseconds grace);
 
   // Distinct remote participants refused / authenticated so far (a refused one that authenticates
@@ -67,17 +69,18 @@ class AuthenticationMonitor : public eprosima::fastdds::dds::DomainParticipantLi
   void SweepLoop();
 
   const std::string owner_;
-  mutable std::mutex mutex_;  // guards everything below
+  mutable std::mutex mutex_;  // guards the state below (not callback_)
   std::chrono::milliseconds grace_ = kDefaultGrace;
   std::map<std::string, Clock::time_point> pending_;  // discovered, not yet authenticated
   std::set<std::string> refused_, authenticated_;
   uint64_t refused_untracked_ = 0;  // refused beyond kMaxTracked
-  RefusedCallback callback_;
+  RefusedCallback callback_;  // guarded by report_mutex_
   bool tracking_ = false;  // Start() called: unsecured participants track nothing
   bool stop_ = false;
   std::condition_variable wake_;
   std::thread sweeper_;
-  std::mutex report_mutex_;  // one callback at a time, outside mutex_
+  std::mutex report_mutex_;  // one callback at a time, outside mutex_; guards callback_, stopped_
+  bool stopped_ = false;
 };
 
 }  // namespace vpr::dds

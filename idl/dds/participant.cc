@@ -98,6 +98,7 @@ Participant::Participant(const DdsOptions& options, const std::string& name)
 }
 
 Participant::~Participant() {
+  monitor_->Stop();  // no refusal callback into a caller that is going away
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);

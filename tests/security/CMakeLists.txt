@@ -32,3 +32,9 @@ foreach(name documents credentials grants exchange flags)
     DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(security_flags_test vpr-matcher vpr-extractor vpr)
+
+# The script as a command: refused arguments, re-runs, revocation, the documents it writes.
+add_test(NAME security.make_credentials
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/make_credentials_test.sh
+                 ${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh)
+set_tests_properties(security.make_credentials PROPERTIES TIMEOUT 300)

@@ -160,10 +160,10 @@ TEST(SecureExchange, ParticipantOfAnotherCaIsRefusedAndReportedByEveryRunningPee
   const Deployments& d = Deployments::Get();
   ASSERT_TRUE(d.ok());
   const int domain = vpr::testing::ClaimTestDomain();
+  std::mutex mutex;  // before the peers: their callbacks use it until they are gone
+  std::map<std::string, std::set<std::string>> reported;  // by whom -> GUID prefixes
   Peer matcher(Options(domain, d.Participant("main", "m1")), "security-test-matcher", kEnrolments, false, true);
   Peer mapper(Options(domain, d.Participant("main", "robot1")), "security-test-mapper", kEnrolments, true, false);
-  std::mutex mutex;
-  std::map<std::string, std::set<std::string>> reported;  // by whom -> GUID prefixes
   for (auto [peer, who] : {std::pair{&matcher, "matcher"}, std::pair{&mapper, "mapper"}}) {
     peer->participant.SetAuthenticationGrace(Millis(5000));
     peer->participant.OnRefusedParticipant([&, who = std::string(who)](const dds::RefusedParticipant& r) {
