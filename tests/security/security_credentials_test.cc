@@ -96,7 +96,7 @@ TEST_P(MissingFile, IsNamedInTheError) {
 INSTANTIATE_TEST_SUITE_P(EveryRequiredFile, MissingFile,
                          ::testing::Values("identity_ca.pem", "permissions_ca.pem", "governance.p7s",
                                            "permissions.p7s", "cert.pem", "key.pem"),
-                         [](const auto& info) { return std::string(fs::path(info.param).stem()); });
+                         [](const auto& p) { return std::string(fs::path(p.param).stem()); });
 
 struct Garbled {
   const char* file;
@@ -118,7 +118,7 @@ INSTANTIATE_TEST_SUITE_P(EveryFile, GarbledFile,
                                            Garbled{"identity_crl.pem", "is not a PEM certificate revocation list"},
                                            Garbled{"governance.p7s", "is not an S/MIME signed document"},
                                            Garbled{"permissions.p7s", "is not an S/MIME signed document"}),
-                         [](const auto& info) { return std::string(fs::path(info.param.file).stem()); });
+                         [](const auto& p) { return std::string(fs::path(p.param.file).stem()); });
 
 TEST_F(Credentials, CertificateOfAnotherCaIsRefusedNamingIt) {
   Replace("cert.pem", d().Participant("rogue", "robot1"));

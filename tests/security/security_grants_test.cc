@@ -91,7 +91,7 @@ TEST_P(Grants, EveryTopicOfTheWireIsWritableAndReadableExactlyAsTheRoleTableSays
 }
 
 INSTANTIATE_TEST_SUITE_P(Roles, Grants, ::testing::ValuesIn(kRoles),
-                         [](const auto& info) { return std::string(info.param.participant); });
+                         [](const auto& p) { return std::string(p.param.participant); });
 
 TEST(Grants, CameraPublishesImagesOnlyAndExtractorsReadThem) {
   VPR_REQUIRE_OPENSSL();
