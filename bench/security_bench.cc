@@ -58,7 +58,9 @@ const char* kHelp =
     "  --round-trips N     round trips timed per pair and round (default 200)\n"
     "  --samples N         descriptors per throughput run (default 500)\n"
     "  --words W --dim K   descriptor size: W x K floats (default 26 x 384 = 40 KB)\n"
-    "  --protections LIST  comma list of: unsecured, sign, rtps, payload, rtps+payload, full (default all)\n"
+    "  --protections LIST  comma list of: unsecured, sign, payload, rtps, rtps-origin (make_credentials.sh's\n"
+    "                      default), full, rtps+payload, submessage-origin, sign-origin+payload\n"
+    "                      (default unsecured,sign,payload,rtps,rtps-origin,full)\n"
     "  --transports LIST   comma list of: udp, shm (default udp,shm)\n";
 
 constexpr Millis kTimeout{20000};
@@ -315,7 +317,7 @@ int Run(int argc, char** argv) {
   VPR_CHECK(rounds >= 1 && round_trips >= 1 && samples >= 1 && words >= 1 && dim >= 1,
             "--rounds, --round-trips, --samples, --words and --dim must be >= 1");
   std::vector<Protection> protections;
-  for (const std::string& name : Split(flags.String("protections", "unsecured,sign,rtps,payload,rtps+payload,full"))) {
+  for (const std::string& name : Split(flags.String("protections", "unsecured,sign,payload,rtps,rtps-origin,full"))) {
     const auto it = std::find_if(kProtections.begin(), kProtections.end(), [&](const auto& p) { return p.name == name; });
     VPR_CHECK(it != kProtections.end(), "--protections: unknown protection '", name, "'");
     protections.push_back(*it);
