@@ -1,7 +1,6 @@
 #include "dds/security_properties.h"
 
 #include <algorithm>
-#include <cstdlib>
 
 #include "util/check.h"
 
@@ -43,8 +42,6 @@ void SetSecurityProperties(const SecurityFiles& files, eprosima::fastdds::dds::D
   properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
   properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
   properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-  if (const char* k = std::getenv("DEBUG_KEYSIZE")) properties.emplace_back("dds.sec.crypto.keysize", k);
-  if (const char* k = std::getenv("DEBUG_MAXBLOCKS")) properties.emplace_back("dds.sec.crypto.maxblockspersession", k);
   for (const FileProperty& p : FileProperties()) {
     const std::string& path = files.*p.file;
     if (!path.empty()) properties.emplace_back(p.name, FileUri(path));

@@ -11,6 +11,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -67,8 +68,9 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("vpr_security_" + std::string(info ? info->name() : "test") + "_" + std::to_string(::getpid()));
+    std::string name = info ? info->name() : "test";
+    std::replace(name.begin(), name.end(), '/', '_');  // parameterised tests: "IsNamed/key"
+    path_ = fs::temp_directory_path() / ("vpr_security_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
