@@ -1,6 +1,6 @@
 # Benchmarks (timing lives here, never in unit tests). Run them all with scripts/bench.sh.
-add_library(vpr_bench_support STATIC bench_domain.cc bench_setup.cc bench_stats.cc regions_prototype.cc score_prototype.cc
-  vlad_prototype.cc)
+add_library(vpr_bench_support STATIC bench_domain.cc bench_setup.cc bench_stats.cc regions_prototype.cc
+  score_prototype.cc vlad_prototype.cc)
 target_include_directories(vpr_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpr_bench_support PUBLIC vpr_common PRIVATE vpr_warnings)
 
