@@ -15,10 +15,18 @@ add_library(vpr_common
   db/top_k.cc
   db/word_block.cc
   db/half_float.cc
+  decision/candidate.cc
+  decision/margin.cc
+  decision/sequence_matcher.cc
+  decision/single_image.cc
+  eval/decision_metrics.cc
+  eval/decision_report.cc
   eval/evaluation.cc
   eval/ground_truth.cc
+  eval/open_set.cc
   eval/pr_curve.cc
   eval/report.cc
+  eval/traverse_decisions.cc
   io/answers_csv.cc
   io/atomic_file.cc
   io/byte_io.cc
@@ -28,7 +36,9 @@ add_library(vpr_common
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
   regions/region_detector.cc
+  rerank/region_code.cc
   rerank/region_signature.cc
+  rerank/spatial_match.cc
   util/flags.cc
   util/progress.cc
   vlad/kmeans.cc
@@ -49,5 +59,7 @@ target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_
 set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 # The same false warning inside _mm512_cvtph_ps (db/half_float.h's Widen32, used by the fp16 kernel).
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# The same inside Eigen's AVX-512 kernels of the region-code projection.
+set_source_files_properties(rerank/region_code.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 add_subdirectory(cli)

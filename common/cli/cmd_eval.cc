@@ -1,14 +1,17 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
+#include "cli/eval_decisions.h"
 #include "eval/evaluation.h"
 #include "eval/report.h"
 #include "io/answers_csv.h"
 #include "io/descriptor_file.h"
 #include "io/image_folder.h"
+#include "rerank/region_code.h"
 #include "util/check.h"
 
 namespace vpr::cli {
@@ -33,7 +36,9 @@ DescriptorSet LoadTraverse(const std::string& path, const Flags& flags, const st
   const std::vector<std::string> images = ListImages(path);
   DescriptorSet set;
   int zeros = 0;
-  set.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, label), &zeros);
+  set.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, label), &zeros,
+                                 &set.signatures);
+  set.region_code = kRegionCodeName;
   if (zeros > 0) std::fprintf(stderr, "warning: %d %s images gave an all-zero descriptor\n", zeros, label.c_str());
   for (const auto& p : images) set.names.push_back(BaseName(p));
   set.vocabulary_id = lv.vocabulary.id();
@@ -43,15 +48,18 @@ DescriptorSet LoadTraverse(const std::string& path, const Flags& flags, const st
   return set;
 }
 
-// Writes the PR curve files and the summary of `result` into out_dir; returns the summary text.
+// Writes the PR curve files and the summary of `result` into out_dir, `decisions` (the decision
+// table, which then also drew pr_curve.png) after the metrics; returns the summary text.
 std::string WriteReport(const std::string& out_dir, const EvaluationResult& result, const std::string& header,
-                        bool with_recall_at_5) {
+                        bool with_recall_at_5, const std::string& decisions = "") {
   std::filesystem::create_directories(out_dir);
   const std::string dir = out_dir + "/";
   WritePrCurveCsv(dir + "pr_curve.csv", result.curve);
-  char title[128];
-  std::snprintf(title, sizeof title, "Region-VLAD  AUC-PR %.4f  R@1 %.3f", result.auc, result.recall_at_1);
-  WritePrCurvePng(dir + "pr_curve.png", result.curve, title);
+  if (decisions.empty()) {
+    char title[128];
+    std::snprintf(title, sizeof title, "Region-VLAD  AUC-PR %.4f  R@1 %.3f", result.auc, result.recall_at_1);
+    WritePrCurvePng(dir + "pr_curve.png", result.curve, title);
+  }
   char metrics[256];
   if (with_recall_at_5) {
     std::snprintf(metrics, sizeof metrics, "AUC-PR %.4f\nRecall@1 %.4f\nRecall@5 %.4f\nRecall@10 %.4f\n", result.auc,
@@ -59,7 +67,7 @@ std::string WriteReport(const std::string& out_dir, const EvaluationResult& resu
   } else {
     std::snprintf(metrics, sizeof metrics, "AUC-PR %.4f\nRecall@1 %.4f\n", result.auc, result.recall_at_1);
   }
-  const std::string summary = header + "\n" + metrics;
+  const std::string summary = header + "\n" + metrics + (decisions.empty() ? "" : "\n" + decisions);
   FILE* f = std::fopen((dir + "summary.txt").c_str(), "w");
   VPR_CHECK(f != nullptr, "cannot write '", dir, "summary.txt'");
   std::fputs(summary.c_str(), f);
@@ -106,7 +114,7 @@ int EvalAnswers(const Flags& flags) {
 }  // namespace
 
 int RunEval(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help", "quiet"});
+  const Flags flags(argc, argv, 1, {"help", "quiet", "open-set"});
   if (flags.Has("help")) {
     std::printf("usage: vpr eval --queries DIR|FILE --references DIR|FILE (--tolerance T | --ground-truth FILE)\n"
                 "                --out DIR [--vocab FILE] [flags]\n"
@@ -118,17 +126,23 @@ int RunEval(int argc, char** argv) {
                 "  --top-k K           references kept per query (default 10)\n"
                 "  --answers FILE      instead of --queries/--references: score the answers a running matcher\n"
                 "                      gave (vpr-extractor --answers-csv); query i = frame i\n"
-                "  --quiet             no per-query lines\n%s",
-                kEncoderFlagsHelp);
+                "  --quiet             no per-query lines\n"
+                "  The summary's first lines (AUC-PR, Recall@k) are the cosine ranking's; a table of every\n"
+                "  decision variable follows (also decisions.csv, pr_curves.csv, queries.csv; pr_curve.png\n"
+                "  draws them together):\n%s%s",
+                kDecisionFlagsHelp, kEncoderFlagsHelp);
     return 0;
   }
-  flags.AllowOnly({"help", "quiet", "vocab", "model", "norm", "power", "threads", "queries", "references",
-                   "tolerance", "ground-truth", "out", "top-k", "answers"});
+  std::set<std::string> known = {"help",      "quiet",     "vocab",        "model", "norm",  "power",  "threads",
+                                 "queries",   "references", "tolerance",   "ground-truth", "out", "top-k", "answers"};
+  for (const char* const* f = kDecisionFlags; *f; ++f) known.insert(*f);
+  flags.AllowOnly(known);
   VPR_CHECK(flags.Has("tolerance") != flags.Has("ground-truth"), "give exactly one of --tolerance and --ground-truth");
   if (flags.Has("answers")) return EvalAnswers(flags);
   const std::string out_dir = flags.Required("out");
-  const DescriptorSet queries = LoadTraverse(flags.Required("queries"), flags, "queries");
-  const DescriptorSet refs = LoadTraverse(flags.Required("references"), flags, "references");
+  const std::string queries_path = flags.Required("queries"), references_path = flags.Required("references");
+  const DescriptorSet queries = LoadTraverse(queries_path, flags, "queries");
+  const DescriptorSet refs = LoadTraverse(references_path, flags, "references");
   VPR_CHECK(queries.vocabulary_id == refs.vocabulary_id && queries.normalization == refs.normalization,
             "queries (vocabulary ", queries.vocabulary_id, ", ", queries.normalization, ") and references (vocabulary ",
             refs.vocabulary_id, ", ", refs.normalization, ") were not encoded alike");
@@ -136,9 +150,16 @@ int RunEval(int argc, char** argv) {
   const GroundTruth gt = flags.Has("tolerance")
                              ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))
                              : GroundTruth::FromFile(flags.String("ground-truth", ""), nq, nr);
-  const EvaluationResult result = Evaluate(queries.descriptors, refs.descriptors, gt, flags.Int("top-k", 10));
+  const DecisionRun run = DecisionRunFromFlags(flags, queries, queries_path, refs, references_path);
+  std::vector<float> scores(static_cast<size_t>(nq) * nr);
+  for (int q = 0; q < nq; ++q)
+    for (int r = 0; r < nr; ++r)
+      scores[static_cast<size_t>(q) * nr + r] = Score(queries.descriptors[q], refs.descriptors[r]);
+  const EvaluationResult result =
+      EvaluateScores(std::vector<double>(scores.begin(), scores.end()), nq, nr, gt, flags.Int("top-k", 10));
 
   std::filesystem::create_directories(out_dir);
+  const std::string decisions = RunDecisions(run, scores, queries, refs, gt, out_dir);
   WriteMatchesCsv(out_dir + "/matches.csv", result, queries.names, refs.names);
   if (!flags.Has("quiet")) {
     for (int q = 0; q < nq; ++q) {
@@ -150,8 +171,9 @@ int RunEval(int argc, char** argv) {
   char header[256];
   std::snprintf(header, sizeof header, "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s",
                 nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str());
-  std::printf("%s", WriteReport(out_dir, result, header, true).c_str());
-  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n", out_dir.c_str());
+  std::printf("%s", WriteReport(out_dir, result, header, true, decisions).c_str());
+  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt, decisions.csv, pr_curves.csv, queries.csv\n",
+              out_dir.c_str());
   return 0;
 }
 

@@ -38,4 +38,23 @@ double AreaUnderPr(const std::vector<PrPoint>& curve) {
   return area;
 }
 
+double RecallAtFullPrecision(const std::vector<PrPoint>& curve) { return PointAtPrecision(curve, 1.0).recall; }
+
+double MaxF1(const std::vector<PrPoint>& curve) {
+  double best = 0.0;
+  for (const PrPoint& p : curve)
+    if (p.precision + p.recall > 0.0) best = std::max(best, 2.0 * p.precision * p.recall / (p.precision + p.recall));
+  return best;
+}
+
+PrPoint PointAtPrecision(const std::vector<PrPoint>& curve, double precision) {
+  VPR_CHECK(std::isfinite(precision) && precision >= 0.0 && precision <= 1.0, "precision target must be in [0, 1], got ",
+            precision);
+  PrPoint best;  // the prepended point: threshold +inf, precision 1, recall 0
+  best.threshold = std::numeric_limits<double>::infinity();
+  for (const PrPoint& p : curve)
+    if (p.precision >= precision && p.recall > best.recall) best = p;
+  return best;
+}
+
 }  // namespace vpr

@@ -21,4 +21,16 @@ std::vector<PrPoint> PrecisionRecallCurve(const std::vector<int>& labels, const 
 // is positive.
 double AreaUnderPr(const std::vector<PrPoint>& curve);
 
+// R@100P: the largest recall among the curve's points with precision 1 (the prepended point makes
+// it 0 at least).
+double RecallAtFullPrecision(const std::vector<PrPoint>& curve);
+
+// The largest F1 = 2 P R / (P + R) over the curve's points (0 where P + R = 0).
+double MaxF1(const std::vector<PrPoint>& curve);
+
+// The operating point for a chosen precision: among the points with precision >= `precision`, the
+// one with the largest recall (ties: the first, i.e. the higher threshold). The prepended point
+// (threshold +inf: accept nothing) is the answer when no other point reaches the precision.
+PrPoint PointAtPrecision(const std::vector<PrPoint>& curve, double precision);
+
 }  // namespace vpr

@@ -16,4 +16,12 @@ void WritePrCurveCsv(const std::string& path, const std::vector<PrPoint>& curve)
 // A 640x480 plot of precision against recall with the AUC in its title.
 void WritePrCurvePng(const std::string& path, const std::vector<PrPoint>& curve, const std::string& title);
 
+// The same plot with several curves, each in its own colour and named in a legend (an empty label
+// gets no legend entry).
+struct LabelledCurve {
+  std::string label;
+  const std::vector<PrPoint>* curve = nullptr;
+};
+void WritePrCurvesPlot(const std::string& path, const std::vector<LabelledCurve>& curves, const std::string& title);
+
 }  // namespace vpr

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "rerank/region_signature.h"
 #include "vlad/vlad_descriptor.h"
 
 namespace vpr {
@@ -16,10 +17,16 @@ struct DescriptorSet {
   int K = 0;
   std::vector<std::string> names;           // e.g. the image file names
   std::vector<VladDescriptor> descriptors;  // same length as names
+  // Region signatures for spatial re-ranking (rerank/region_code.h): empty (none, e.g. a version 1
+  // file), or one per descriptor, made with the code `region_code` names (kRegionCodeName).
+  std::string region_code;
+  std::vector<RegionSignature> signatures;
 };
 
+// Writes format version 2 (docs/formats.md).
 void WriteDescriptorSet(const std::string& path, const DescriptorSet& set);
-// Validates every descriptor; throws naming the file for a truncated, corrupt or inconsistent file.
+// Reads versions 1 (no signatures) and 2. Validates every descriptor and signature; throws naming
+// the file for a truncated, corrupt or inconsistent file.
 DescriptorSet ReadDescriptorSet(const std::string& path);
 
 }  // namespace vpr

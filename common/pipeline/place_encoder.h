@@ -6,6 +6,8 @@
 
 #include "cnn/feature_maps.h"
 #include "regions/region_detector.h"
+#include "rerank/region_code.h"
+#include "rerank/region_signature.h"
 #include "vlad/vlad_descriptor.h"
 #include "vlad/vlad_encoder.h"
 #include "vlad/vocabulary.h"
@@ -22,6 +24,13 @@ struct RegionalFeatureSet {
 // Regions + their box-sum features for one image (no vocabulary needed: this is what trains one).
 RegionalFeatureSet ComputeRegionalFeatures(const FeatureMaps& maps, const RegionOptions& options);
 
+// An image's place descriptor and the region signature for re-ranking it (rerank/region_code.h),
+// both from the same regions.
+struct PlaceEncoding {
+  VladDescriptor descriptor;
+  RegionSignature signature;
+};
+
 // Immutable; Encode is safe to call from several threads at once.
 class PlaceEncoder {
  public:
@@ -31,6 +40,9 @@ class PlaceEncoder {
 
   // `all_zero` (optional) reports a descriptor with no energy (e.g. an all-background image).
   VladDescriptor Encode(const FeatureMaps& maps, bool* all_zero = nullptr) const;
+  // The descriptor and the region signature from one region pass (what references and queries
+  // carry for spatial re-ranking).
+  PlaceEncoding EncodeWithSignature(const FeatureMaps& maps, bool* all_zero = nullptr) const;
 
   const Vocabulary& vocabulary() const { return vocabulary_; }
   const RegionOptions& region_options() const { return regions_; }
@@ -40,6 +52,7 @@ class PlaceEncoder {
   const Vocabulary& vocabulary_;
   RegionOptions regions_;
   VladOptions vlad_;
+  RegionCoder coder_;
 };
 
 }  // namespace vpr

@@ -66,12 +66,20 @@ RegionalFeatureSet CollectRegionalFeatures(const ModelSpec& spec, const std::str
 
 std::vector<VladDescriptor> EncodeImages(const ModelSpec& spec, const std::string& blob,
                                          const std::vector<std::string>& images, const PlaceEncoder& encoder,
-                                         const TraverseOptions& options, int* all_zero_count) {
+                                         const TraverseOptions& options, int* all_zero_count,
+                                         std::vector<RegionSignature>* signatures) {
   std::vector<VladDescriptor> out(images.size());
+  if (signatures) signatures->assign(images.size(), RegionSignature{});
   std::atomic<int> zeros{0};
   ForEachFeatureMaps(spec, blob, images, options, [&](size_t i, const FeatureMaps& maps) {
     bool zero = false;
-    out[i] = encoder.Encode(maps, &zero);
+    if (signatures) {
+      PlaceEncoding e = encoder.EncodeWithSignature(maps, &zero);
+      out[i] = std::move(e.descriptor);
+      (*signatures)[i] = std::move(e.signature);
+    } else {
+      out[i] = encoder.Encode(maps, &zero);
+    }
     zeros += zero;
   });
   if (all_zero_count) *all_zero_count = zeros;

@@ -28,9 +28,11 @@ RegionalFeatureSet CollectRegionalFeatures(const ModelSpec& spec, const std::str
                                            const std::vector<std::string>& images, const RegionOptions& regions,
                                            const TraverseOptions& options);
 
-// Descriptor of every image, in image order. `all_zero_count` (optional) counts empty descriptors.
+// Descriptor of every image, in image order. `all_zero_count` (optional) counts empty descriptors;
+// `signatures` (optional) receives every image's region signature, from the same regions.
 std::vector<VladDescriptor> EncodeImages(const ModelSpec& spec, const std::string& blob,
                                          const std::vector<std::string>& images, const PlaceEncoder& encoder,
-                                         const TraverseOptions& options, int* all_zero_count = nullptr);
+                                         const TraverseOptions& options, int* all_zero_count = nullptr,
+                                         std::vector<RegionSignature>* signatures = nullptr);
 
 }  // namespace vpr
