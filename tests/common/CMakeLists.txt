@@ -48,3 +48,12 @@ target_compile_definitions(common_journal_crash_test PRIVATE
   VPR_JOURNAL_CRASH_HELPER="$<TARGET_FILE:vpr_journal_crash_helper>")
 vpr_add_gtest(common_half_precision_test db/half_precision_test.cc)
 vpr_add_gtest(common_bounded_queue_test util/bounded_queue_test.cc)
+
+vpr_add_gtest(common_region_code_test rerank/region_code_test.cc)
+vpr_add_gtest(common_spatial_match_test rerank/spatial_match_test.cc)
+vpr_add_gtest(common_margin_test decision/margin_test.cc)
+vpr_add_gtest(common_single_image_test decision/single_image_test.cc)
+vpr_add_gtest(common_sequence_matcher_test decision/sequence_matcher_test.cc)
+vpr_add_gtest(common_decision_metrics_test eval/decision_metrics_test.cc)
+vpr_add_gtest(common_open_set_test eval/open_set_test.cc)
+vpr_add_gtest(common_traverse_decisions_test eval/traverse_decisions_test.cc)

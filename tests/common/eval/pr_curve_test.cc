@@ -50,6 +50,35 @@ TEST(PrCurve, WorkedExampleArea) {
   EXPECT_NEAR(AreaUnderPr(PrecisionRecallCurve(kLabels, kScores)), 0.7125, 1e-12);
 }
 
+TEST(PrCurve, WorkedExampleRecallAtFullPrecision) {
+  // Precision is 1 at (R 0) and (R 1/4, threshold 0.9) only: R@100P = 1/4.
+  EXPECT_DOUBLE_EQ(RecallAtFullPrecision(PrecisionRecallCurve(kLabels, kScores)), 0.25);
+  // The first sample wrong: precision 1 only at the prepended point.
+  EXPECT_EQ(RecallAtFullPrecision(PrecisionRecallCurve({0, 1}, {0.9, 0.5})), 0.0);
+}
+
+TEST(PrCurve, WorkedExampleMaxF1) {
+  // F1 = 2PR/(P+R) at the points above: 0.4, 1/3, 4/7, 2/3, 0.8 (P 2/3, R 1, threshold 0.6), 8/11, 2/3.
+  EXPECT_NEAR(MaxF1(PrecisionRecallCurve(kLabels, kScores)), 0.8, 1e-12);
+  EXPECT_EQ(MaxF1(PrecisionRecallCurve({0, 0}, {0.9, 0.5})), 0.0);
+}
+
+TEST(PrCurve, WorkedExampleThresholdForPrecision) {
+  const std::vector<PrPoint> c = PrecisionRecallCurve(kLabels, kScores);
+  // Precision >= 0.99: only the 0.9 point (R 1/4) besides the prepended one.
+  ExpectPoint(PointAtPrecision(c, 0.99), 0.9, 1, 0.25);
+  // >= 0.7: still only 0.9 (2/3 and 3/5 fall short).
+  ExpectPoint(PointAtPrecision(c, 0.7), 0.9, 1, 0.25);
+  // >= 0.65: 0.8 (2/3, R 1/2) and 0.6 (2/3, R 1) qualify; the larger recall wins.
+  ExpectPoint(PointAtPrecision(c, 0.65), 0.6, 4.0 / 6, 1);
+  // >= 0.59: 0.7 (3/5, R 3/4) qualifies too, 0.6 still has the larger recall.
+  ExpectPoint(PointAtPrecision(c, 0.59), 0.6, 4.0 / 6, 1);
+  // Unreachable precision: accept nothing.
+  ExpectPoint(PointAtPrecision(PrecisionRecallCurve({0, 1}, {0.9, 0.5}), 0.9),
+              std::numeric_limits<double>::infinity(), 1, 0);
+  EXPECT_VPR_ERROR(PointAtPrecision(c, 1.5), "precision target", "1.5");
+}
+
 TEST(PrCurve, TiedSamplesDoNotDependOnInputOrder) {
   // Swap the two 0.7 samples (positive first vs negative first): same curve.
   std::vector<int> labels = kLabels;

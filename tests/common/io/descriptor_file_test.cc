@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "io/byte_io.h"
+#include "rerank/region_code.h"
 #include "testing/test_support.h"
 
 namespace vpr {
@@ -38,10 +40,27 @@ void Reseal(std::vector<uint8_t>& b) {
   PutU32(b, b.size() - 4, static_cast<uint32_t>(crc32(0, b.data(), static_cast<uInt>(b.size() - 4))));
 }
 
+// Region signatures for the sample: two regions, none, one.
+RegionSignature Signature(std::vector<uint8_t> boxes, uint8_t code_byte) {
+  RegionSignature g;
+  g.count = static_cast<int>(boxes.size() / 4);
+  g.code_bytes = kRegionCodeBytes;
+  g.boxes = std::move(boxes);
+  g.codes.assign(static_cast<size_t>(g.count) * kRegionCodeBytes, code_byte);
+  return g;
+}
+DescriptorSet SampleWithSignatures() {
+  DescriptorSet s = Sample();
+  s.region_code = kRegionCodeName;
+  s.signatures = {Signature({0, 2, 1, 3, 5, 13, 0, 13}, 0xA5), RegionSignature{}, Signature({1, 2, 1, 2}, 0x0F)};
+  s.signatures[0].codes[70] = 0x33;
+  return s;
+}
+
 // Writes the sample and returns its bytes.
-std::vector<uint8_t> SampleBytes(const TempDir& dir) {
+std::vector<uint8_t> SampleBytes(const TempDir& dir, const DescriptorSet& set = Sample()) {
   const std::string path = dir.File("sample.vdesc");
-  WriteDescriptorSet(path, Sample());
+  WriteDescriptorSet(path, set);
   return ReadFileBytes(path);
 }
 
@@ -65,6 +84,127 @@ TEST(DescriptorFile, RoundTripIsBitExact) {
     EXPECT_EQ(std::memcmp(r.descriptors[i].values.data(), s.descriptors[i].values.data(),
                           s.descriptors[i].values.size() * sizeof(float)),
               0);
+  }
+}
+
+TEST(DescriptorFile, RoundTripWithSignatures) {
+  TempDir dir;
+  const DescriptorSet s = SampleWithSignatures();
+  WriteDescriptorSet(dir.File("s.vdesc"), s);
+  const DescriptorSet r = ReadDescriptorSet(dir.File("s.vdesc"));
+  EXPECT_EQ(r.region_code, kRegionCodeName);
+  ASSERT_EQ(r.signatures.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(r.signatures[i] == s.signatures[i]) << "signature " << i;
+  EXPECT_EQ(r.descriptors[0].words, s.descriptors[0].words);
+  // Without signatures the file has none and no code.
+  WriteDescriptorSet(dir.File("n.vdesc"), Sample());
+  const DescriptorSet n = ReadDescriptorSet(dir.File("n.vdesc"));
+  EXPECT_TRUE(n.signatures.empty());
+  EXPECT_TRUE(n.region_code.empty());
+}
+
+TEST(DescriptorFile, Version1FilesStillLoad) {
+  // A version 1 file written byte by byte as docs/formats.md specified it (no signature block).
+  std::vector<uint8_t> b;
+  auto u32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  auto str = [&](const std::string& t) {
+    u32(static_cast<uint32_t>(t.size()));
+    b.insert(b.end(), t.begin(), t.end());
+  };
+  auto f32 = [&](float v) {
+    uint32_t bits;
+    std::memcpy(&bits, &v, 4);
+    u32(bits);
+  };
+  for (char c : std::string("VPRDESCS")) b.push_back(static_cast<uint8_t>(c));
+  u32(1);
+  str("cafe0123");
+  str("global");
+  u32(3);  // V
+  u32(2);  // K
+  u32(2);  // count
+  str("a.jpg");
+  u32(1);  // one word
+  u32(2);  // word 2
+  f32(0.6f);
+  f32(-0.8f);
+  str("b.jpg");
+  u32(0);  // no words
+  u32(0);  // CRC placeholder
+  Reseal(b);
+  TempDir dir;
+  WriteFileAtomically(dir.File("v1.vdesc"), b);
+  const DescriptorSet r = ReadDescriptorSet(dir.File("v1.vdesc"));
+  EXPECT_EQ(r.vocabulary_id, "cafe0123");
+  EXPECT_EQ(r.normalization, "global");
+  EXPECT_EQ(r.names, (std::vector<std::string>{"a.jpg", "b.jpg"}));
+  ASSERT_EQ(r.descriptors.size(), 2u);
+  EXPECT_EQ(r.descriptors[0].words, std::vector<WordId>{2});
+  EXPECT_EQ(r.descriptors[0].values, (std::vector<float>{0.6f, -0.8f}));
+  EXPECT_TRUE(r.descriptors[1].empty());
+  EXPECT_TRUE(r.signatures.empty());
+  EXPECT_TRUE(r.region_code.empty());
+}
+
+TEST(DescriptorFile, WriteRejectsInconsistentSignatures) {
+  TempDir dir;
+  DescriptorSet s = SampleWithSignatures();
+  s.signatures.pop_back();
+  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("a.vdesc"), s), "2 region signatures", "3 descriptors");
+  s = SampleWithSignatures();
+  s.region_code.clear();
+  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("b.vdesc"), s), "region code ''", "3 signatures");
+  s = SampleWithSignatures();
+  s.signatures[2].boxes[1] = 1;  // rows 1..1: empty
+  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("c.vdesc"), s), "signature 2", "empty box");
+}
+
+TEST(DescriptorFile, SignatureCorruptionBehindAValidChecksum) {
+  TempDir dir;
+  const std::vector<uint8_t> good = SampleBytes(dir, SampleWithSignatures());
+  // The signature block follows the descriptors: code name (4 + length), then per descriptor count,
+  // code bytes, boxes, codes. Find the first count right after the name.
+  const std::string name = kRegionCodeName;
+  const size_t name_at = static_cast<size_t>(
+      std::search(good.begin(), good.end(), name.begin(), name.end()) - good.begin());
+  const size_t count_at = name_at + name.size();
+  const std::string path = dir.File("g.vdesc");
+  auto read_with = [&](size_t at, uint32_t value) {
+    std::vector<uint8_t> b = good;
+    PutU32(b, at, value);
+    Reseal(b);
+    WriteFileAtomically(path, b);
+    return [&] { ReadDescriptorSet(path); };
+  };
+  EXPECT_VPR_ERROR(read_with(count_at, 2000)(), "signature 0", "Image000.jpg", "2000 regions");
+  EXPECT_VPR_ERROR(read_with(count_at + 4, 1000)(), "signature 0", "1000-byte codes");
+  EXPECT_VPR_ERROR(read_with(count_at, 1000)(), "signature 0", "needs", "truncated or corrupt");
+  EXPECT_VPR_ERROR(read_with(count_at + 4, 63)(), "g.vdesc");  // code bytes that do not add up
+  // The first box's rows 0..2 made 2..2: empty.
+  std::vector<uint8_t> b = good;
+  b[count_at + 8] = 2;
+  Reseal(b);
+  WriteFileAtomically(path, b);
+  EXPECT_VPR_ERROR(ReadDescriptorSet(path), "signature 0", "empty box");
+}
+
+TEST(DescriptorFile, EveryTruncationAndFlipOfSignaturesIsRejected) {
+  TempDir dir;
+  const std::vector<uint8_t> b = SampleBytes(dir, SampleWithSignatures());
+  const std::string path = dir.File("cut.vdesc");
+  for (size_t len = 0; len < b.size(); ++len) {
+    WriteFileAtomically(path, std::vector<uint8_t>(b.begin(), b.begin() + len));
+    SCOPED_TRACE("length " + std::to_string(len));
+    EXPECT_VPR_ERROR(ReadDescriptorSet(path), "cut.vdesc");
+  }
+  for (size_t at = 0; at < b.size(); at += 3) {
+    std::vector<uint8_t> c = b;
+    c[at] ^= 0x40;
+    WriteFileAtomically(path, c);
+    SCOPED_TRACE("byte " + std::to_string(at));
+    EXPECT_VPR_ERROR(ReadDescriptorSet(path), "cut.vdesc");
   }
 }
 
@@ -140,7 +280,8 @@ TEST(DescriptorFile, ResealedCorruption) {
   EXPECT_VPR_ERROR(read_with(33, 0)(), "implausible V=0");
   EXPECT_VPR_ERROR(read_with(37, 1u << 20)(), "implausible");
   EXPECT_VPR_ERROR(read_with(41, 0xFFFFFFFFu)(), "exceeds the file size");
-  EXPECT_VPR_ERROR(read_with(41, 2)(), "trailing bytes");
+  // Two descriptors claimed: the third one's bytes are read as the signature block and run out.
+  EXPECT_VPR_ERROR(read_with(41, 2)(), "r.vdesc", "truncated");
   // First descriptor: name at 45 (4 + 12 bytes), word count at 61, words at 65 and 69.
   EXPECT_VPR_ERROR(read_with(61, 6)(), "descriptor 0", "6 words of V=5");
   EXPECT_VPR_ERROR(read_with(65, 4)(), "descriptor 0", "Image000.jpg", "ascending");  // words 4, 3

@@ -59,6 +59,28 @@ TEST(PlaceEncoder, EncodeIsRegionsThenVlad) {
   EXPECT_EQ(enc.region_options().top_n, 2);
 }
 
+TEST(PlaceEncoder, SignatureComesFromTheSameRegions) {
+  // The signature of the descriptor's two regions, boxes [1,2)x[1,2) then [0,1)x[0,2) (energy order),
+  // with the codes of their features (0, 3.2) and (5, 0.5).
+  const Vocabulary vocab({"tiny", "conv", 2, 1.0f}, 2, 2, {0, 3, 5, 0});
+  const PlaceEncoder enc(vocab, RegionOptions{2, 1.0f}, VladOptions{});
+  const PlaceEncoding e = enc.EncodeWithSignature(SmallMaps());
+  const VladDescriptor d = enc.Encode(SmallMaps());
+  EXPECT_EQ(e.descriptor.words, d.words);
+  EXPECT_EQ(e.descriptor.values, d.values);
+  EXPECT_EQ(e.signature.count, 2);
+  EXPECT_EQ(e.signature.boxes, (std::vector<uint8_t>{1, 2, 1, 2, 0, 1, 0, 2}));
+  const RegionCoder coder(2);
+  std::vector<uint8_t> a(kRegionCodeBytes), b(kRegionCodeBytes);
+  const float fa[] = {0.f, 3.2f}, fb[] = {5.f, 0.5f};
+  coder.EncodeOne(fa, a.data());
+  coder.EncodeOne(fb, b.data());
+  a.insert(a.end(), b.begin(), b.end());
+  EXPECT_EQ(e.signature.codes, a);
+  EXPECT_VPR_ERROR(PlaceEncoder(vocab, RegionOptions{2, 1.0f}, VladOptions{}).EncodeWithSignature(FeatureMaps(3, 3, 3)),
+                   "K=3", "K=2");
+}
+
 TEST(PlaceEncoder, BackgroundImageGivesEmptyDescriptor) {
   const Vocabulary vocab({"tiny", "conv", 2, 1.0f}, 2, 2, {0, 3, 5, 0});
   const PlaceEncoder enc(vocab, RegionOptions{2, 1.0f}, VladOptions{});
