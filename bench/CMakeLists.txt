@@ -8,6 +8,10 @@ target_link_libraries(vpr_bench_support PUBLIC vpr_common PRIVATE vpr_warnings)
 add_executable(vpr_bench_pipeline pipeline_bench.cc pipeline_stages.cc)
 target_link_libraries(vpr_bench_pipeline PRIVATE vpr_bench_support vpr_common vpr_warnings)
 
+# The decision layer's cost: region signatures, spatial verification, re-ranked decision, sequence push.
+add_executable(vpr_bench_decision decision_bench.cc)
+target_link_libraries(vpr_bench_decision PRIVATE vpr_bench_support vpr_common vpr_warnings)
+
 # images/s of vpr-extractor's pipeline (folder -> workers -> DDS) against vpr::EncodeImages (needs the shared data).
 add_executable(vpr_bench_extractor extractor_bench.cc)
 target_link_libraries(vpr_bench_extractor PRIVATE vpr_bench_support vpr_extractor vpr_warnings)

@@ -11,6 +11,7 @@ set -euo pipefail
 # One line per benchmark: the executable, as built under $BUILD_DIR/bench/.
 BENCHMARKS=(
   vpr_bench_pipeline
+  vpr_bench_decision
   vpr_bench_db
   vpr_bench_service
   vpr_bench_extractor

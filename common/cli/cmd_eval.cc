@@ -137,6 +137,8 @@ int RunEval(int argc, char** argv) {
                                  "queries",   "references", "tolerance",   "ground-truth", "out", "top-k", "answers"};
   for (const char* const* f = kDecisionFlags; *f; ++f) known.insert(*f);
   flags.AllowOnly(known);
+  VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(),
+            "' (flags take their value as --name VALUE; --open-set takes it as --open-set=A:B)");
   VPR_CHECK(flags.Has("tolerance") != flags.Has("ground-truth"), "give exactly one of --tolerance and --ground-truth");
   if (flags.Has("answers")) return EvalAnswers(flags);
   const std::string out_dir = flags.Required("out");

@@ -19,7 +19,7 @@ const char* const kDecisionFlags[] = {"rerank",           "rerank-tolerance", "r
 const char* kDecisionFlagsHelp =
     "  --rerank K          re-score the K best by cosine by spatial verification of region signatures\n"
     "                      (default 10; 0 = off; needs descriptor files from this version's vpr encode)\n"
-    "  --rerank-tolerance T  cells an inlier's box displacement may differ from the consensus (default 1)\n"
+    "  --rerank-tolerance T  cells an inlier's box displacement may differ from the consensus (default 2)\n"
     "  --rerank-weight W   re-ranked score = cosine + W * inliers / query regions (default 1)\n"
     "  --margin-window W   margin runner-up: best reference farther than W frames from the best (default 3)\n"
     "  --sequence L        also match sequences of the last L queries (default 0 = off)\n"
@@ -85,11 +85,11 @@ DecisionRun DecisionRunFromFlags(const Flags& flags, const DescriptorSet& querie
             "--precision must be in [0, 1], got ", run.precision);
   run.open_set = flags.Has("open-set");
   if (run.open_set && flags.String("open-set", "") != "true") run.open_set_range = flags.String("open-set", "");
-  try {
-    run.options.Check();
-  } catch (const Error& e) {
-    Fail("vpr eval: ", e.what());
-  }
+  VPR_CHECK(std::isfinite(s.tolerance) && s.tolerance >= 0.f, "--rerank-tolerance must be >= 0 cells, got ", s.tolerance);
+  VPR_CHECK(std::isfinite(s.weight) && s.weight >= 0.f, "--rerank-weight must be >= 0, got ", s.weight);
+  VPR_CHECK(s.margin.window >= 0, "--margin-window must be >= 0 frames, got ", s.margin.window);
+  VPR_CHECK(q.max_frame_gap >= 1, "--sequence-max-gap must be >= 1 frames, got ", q.max_frame_gap);
+  run.options.Check();  // the rest (speeds) names the setting
 
   if (s.rerank) {
     for (const auto& [set, path] : {std::pair<const DescriptorSet*, const std::string*>{&queries, &queries_path},

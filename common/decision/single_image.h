@@ -20,7 +20,7 @@ namespace vpr {
 struct SingleImageOptions {
   int candidates = 10;     // K: the decision list is the K best references by cosine (>= 1)
   bool rerank = true;      // re-score the list by spatial verification (where signatures exist)
-  float tolerance = 1.0f;  // cells: an inlier's displacement is within this of the consensus on both axes
+  float tolerance = 2.0f;  // cells: an inlier's displacement is within this of the consensus on both axes
   float weight = 1.0f;     // final = cosine + weight * inliers / (regions of the query's signature)
   MarginOptions margin;    // neighbourhood of the margin's runner-up
   void Check() const;
