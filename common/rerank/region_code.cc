@@ -41,24 +41,30 @@ RegionCoder::RegionCoder(int K, uint64_t seed) : K_(K) {
     for (int k = 0; k < K; ++k) projection_[static_cast<size_t>(k) * kRegionCodeBits + b] = ProjectionEntry(state);
 }
 
-void RegionCoder::Project(const float* features, int n, uint8_t* codes) const {
-  // Hellinger rows (n x K), then one matrix product with the projection (Eigen: a blocked kernel,
-  // ~20x faster than a plain loop here). Kernels differ between CPUs only in rounding, which can flip
-  // a bit only for a projection within float rounding of 0.
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> h(n, K_);
+void RegionCoder::Project(const float* features, const std::vector<int>& rows, uint8_t* codes) const {
+  // Hellinger rows, then one matrix product with the projection (Eigen's blocked kernel). Kernels
+  // differ between CPUs only in rounding, which can flip a bit only for a projection within float
+  // rounding of 0. The buffers are kept per thread and only grow: fresh ones (~1 MB a call) cost
+  // more in page faults than the product itself (7.2 against 2.5 ms an image, measured).
+  thread_local std::vector<float> h_buffer, projected_buffer;
+  const int n = static_cast<int>(rows.size());
+  h_buffer.resize(static_cast<size_t>(n) * K_);
+  projected_buffer.resize(static_cast<size_t>(n) * kRegionCodeBits);
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::Map<RowMajor> h(h_buffer.data(), n, K_);
   for (int i = 0; i < n; ++i) {
-    const float* f = features + static_cast<size_t>(i) * K_;
+    const float* f = features + static_cast<size_t>(rows[i]) * K_;
     double sum = 0.0;
     for (int k = 0; k < K_; ++k) {
-      VPR_CHECK(std::isfinite(f[k]), "region code: non-finite feature value (region ", i, ", dimension ", k, ")");
+      VPR_CHECK(std::isfinite(f[k]), "region code: non-finite feature value (region ", rows[i], ", dimension ", k, ")");
       sum += f[k] > 0.f ? f[k] : 0.f;
     }
     const double inv = sum > 0.0 ? 1.0 / sum : 0.0;
     for (int k = 0; k < K_; ++k) h(i, k) = f[k] > 0.f ? static_cast<float>(std::sqrt(f[k] * inv)) : 0.f;
   }
-  const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, kRegionCodeBits, Eigen::RowMajor>> p(projection_.data(),
-                                                                                                   K_, kRegionCodeBits);
-  const Eigen::Matrix<float, Eigen::Dynamic, kRegionCodeBits, Eigen::RowMajor> projected = h * p;
+  const Eigen::Map<const RowMajor> p(projection_.data(), K_, kRegionCodeBits);
+  Eigen::Map<RowMajor> projected(projected_buffer.data(), n, kRegionCodeBits);
+  projected.noalias() = h * p;
   for (int i = 0; i < n; ++i) {
     uint8_t* code = codes + static_cast<size_t>(i) * kRegionCodeBytes;
     for (int byte = 0; byte < kRegionCodeBytes; ++byte) {
@@ -69,7 +75,7 @@ void RegionCoder::Project(const float* features, int n, uint8_t* codes) const {
   }
 }
 
-void RegionCoder::EncodeOne(const float* feature, uint8_t* code) const { Project(feature, 1, code); }
+void RegionCoder::EncodeOne(const float* feature, uint8_t* code) const { Project(feature, {0}, code); }
 
 RegionSignature RegionCoder::Encode(const float* features, const std::vector<Region>& regions) const {
   RegionSignature sig;
@@ -80,19 +86,19 @@ RegionSignature RegionCoder::Encode(const float* features, const std::vector<Reg
               g.r0, "..", g.r1, ", columns ", g.c0, "..", g.c1, ")");
     if (g.r1 > 255 || g.c1 > 255) return RegionSignature{};  // boxes are bytes: no re-ranking for such maps
   }
-  // Distinct boxes in energy order of their first region; their features, gathered, coded at once.
+  // Distinct boxes in energy order of their first region, coded at once.
   std::set<std::tuple<int, int, int, int>> seen;
-  std::vector<float> distinct;
+  std::vector<int> distinct;
   for (size_t i = 0; i < regions.size() && sig.count < kMaxSignatureRegions; ++i) {
     const Region& g = regions[i];
     if (!seen.insert({g.r0, g.r1, g.c0, g.c1}).second) continue;
     sig.boxes.insert(sig.boxes.end(), {static_cast<uint8_t>(g.r0), static_cast<uint8_t>(g.r1),
                                        static_cast<uint8_t>(g.c0), static_cast<uint8_t>(g.c1)});
-    distinct.insert(distinct.end(), features + i * static_cast<size_t>(K_), features + (i + 1) * static_cast<size_t>(K_));
+    distinct.push_back(static_cast<int>(i));
     ++sig.count;
   }
   sig.codes.resize(static_cast<size_t>(sig.count) * kRegionCodeBytes);
-  if (sig.count > 0) Project(distinct.data(), sig.count, sig.codes.data());
+  if (sig.count > 0) Project(features, distinct, sig.codes.data());
   return sig;
 }
 

@@ -48,8 +48,8 @@ class RegionCoder {
   void EncodeOne(const float* feature, uint8_t* code) const;
 
  private:
-  // Codes of n features (n x K) into codes (n x kRegionCodeBytes).
-  void Project(const float* features, int n, uint8_t* codes) const;
+  // Codes of the features rows[0], rows[1], ... of `features` (rows of K) into codes (one per row).
+  void Project(const float* features, const std::vector<int>& rows, uint8_t* codes) const;
 
   int K_ = 0;
   std::vector<float> projection_;  // kRegionCodeBits x K, row-major
