@@ -2,11 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iomanip>
 
 #include "eval/decision_report.h"
 #include "eval/open_set.h"
+#include "eval/report.h"
 #include "rerank/region_code.h"
 #include "util/check.h"
 
@@ -113,9 +112,8 @@ namespace {
 void WriteQueriesCsv(const std::string& path, const std::vector<DecisionSamples>& samples,
                      const std::vector<QueryDecision>& decisions, const DescriptorSet& queries,
                      const DescriptorSet& references, const GroundTruth& gt) {
-  std::ofstream out(path);
-  VPR_CHECK(out.good(), "cannot write '", path, "'");
-  out << std::setprecision(9) << "query,query_image";
+  std::ofstream out = OpenReportFile(path);
+  out << "query,query_image";
   for (const DecisionSamples& s : samples) out << ',' << s.name << "_reference," << s.name << "_value," << s.name << "_correct";
   out << ",inliers,sequence_length\n";
   for (size_t q = 0; q < decisions.size(); ++q) {

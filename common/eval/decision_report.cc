@@ -2,8 +2,6 @@
 
 #include <cstdarg>
 #include <cstdio>
-#include <fstream>
-#include <iomanip>
 
 #include "eval/report.h"
 #include "util/check.h"
@@ -20,13 +18,6 @@ std::string Format(const char* format, ...) {
   std::vsnprintf(buffer, sizeof buffer, format, args);
   va_end(args);
   return buffer;
-}
-
-std::ofstream OpenCsv(const std::string& path) {
-  std::ofstream out(path);
-  VPR_CHECK(out.good(), "cannot write '", path, "'");
-  out << std::setprecision(9);
-  return out;
 }
 
 }  // namespace
@@ -55,7 +46,7 @@ std::string DecisionTable(const std::vector<DecisionMetrics>& metrics, const std
 
 void WriteDecisionsCsv(const std::string& path, const std::vector<DecisionMetrics>& metrics,
                        const std::vector<OpenSetCounts>* open_set) {
-  std::ofstream out = OpenCsv(path);
+  std::ofstream out = OpenReportFile(path);
   out << "decision,auc,recall_at_1,recall_at_5,recall_at_10,recall_at_100p,max_f1,precision,threshold,"
          "recall_at_threshold";
   if (open_set) out << ",open_unknown,open_declared_known,open_known,open_known_accepted,open_known_accepted_correct";
@@ -79,7 +70,7 @@ void WriteDecisionsCsv(const std::string& path, const std::vector<DecisionMetric
 }
 
 void WritePrCurvesCsv(const std::string& path, const std::vector<DecisionMetrics>& metrics) {
-  std::ofstream out = OpenCsv(path);
+  std::ofstream out = OpenReportFile(path);
   out << "decision,threshold,precision,recall\n";
   for (const DecisionMetrics& m : metrics)
     for (const PrPoint& p : m.curve) out << m.name << ',' << p.threshold << ',' << p.precision << ',' << p.recall << '\n';

@@ -10,18 +10,16 @@
 
 namespace vpr {
 
-namespace {
-std::ofstream OpenOut(const std::string& path) {
+std::ofstream OpenReportFile(const std::string& path) {
   std::ofstream out(path);
   VPR_CHECK(out.good(), "cannot write '", path, "'");
   out << std::setprecision(9);
   return out;
 }
-}  // namespace
 
 void WriteMatchesCsv(const std::string& path, const EvaluationResult& result, const std::vector<std::string>& qn,
                      const std::vector<std::string>& rn) {
-  std::ofstream out = OpenOut(path);
+  std::ofstream out = OpenReportFile(path);
   out << "query,query_image,best_reference,reference_image,score,correct,first_correct_rank,top_k\n";
   for (size_t q = 0; q < result.queries.size(); ++q) {
     const QueryResult& r = result.queries[q];
@@ -35,7 +33,7 @@ void WriteMatchesCsv(const std::string& path, const EvaluationResult& result, co
 }
 
 void WritePrCurveCsv(const std::string& path, const std::vector<PrPoint>& curve) {
-  std::ofstream out = OpenOut(path);
+  std::ofstream out = OpenReportFile(path);
   out << "threshold,precision,recall\n";
   for (const PrPoint& p : curve) out << p.threshold << ',' << p.precision << ',' << p.recall << '\n';
   VPR_CHECK(out.good(), "error writing '", path, "'");

@@ -1,12 +1,16 @@
 // Evaluation output files: per-query matches (CSV), the PR curve (CSV) and a PR-curve plot (PNG).
 #pragma once
 
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "eval/evaluation.h"
 
 namespace vpr {
+
+// A report file opened for writing, floats at 9 significant digits; throws naming the path.
+std::ofstream OpenReportFile(const std::string& path);
 
 // query,query_image,best_reference,reference_image,score,correct,first_correct_rank,top_k (space-separated)
 void WriteMatchesCsv(const std::string& path, const EvaluationResult& result, const std::vector<std::string>& query_names,

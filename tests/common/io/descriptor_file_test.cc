@@ -57,6 +57,18 @@ DescriptorSet SampleWithSignatures() {
   return s;
 }
 
+// read_with(at, value): reads `good` with the u32 at `at` replaced by `value` and the checksum
+// redone (written to `path`), to reach the checks behind the checksum.
+auto ResealedReader(const std::vector<uint8_t>& good, const std::string& path) {
+  return [&good, path](size_t at, uint32_t value) {
+    std::vector<uint8_t> b = good;
+    PutU32(b, at, value);
+    Reseal(b);
+    WriteFileAtomically(path, b);
+    return [path] { ReadDescriptorSet(path); };
+  };
+}
+
 // Writes the sample and returns its bytes.
 std::vector<uint8_t> SampleBytes(const TempDir& dir, const DescriptorSet& set = Sample()) {
   const std::string path = dir.File("sample.vdesc");
@@ -148,19 +160,6 @@ TEST(DescriptorFile, Version1FilesStillLoad) {
   EXPECT_TRUE(r.region_code.empty());
 }
 
-TEST(DescriptorFile, WriteRejectsInconsistentSignatures) {
-  TempDir dir;
-  DescriptorSet s = SampleWithSignatures();
-  s.signatures.pop_back();
-  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("a.vdesc"), s), "2 region signatures", "3 descriptors");
-  s = SampleWithSignatures();
-  s.region_code.clear();
-  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("b.vdesc"), s), "region code ''", "3 signatures");
-  s = SampleWithSignatures();
-  s.signatures[2].boxes[1] = 1;  // rows 1..1: empty
-  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("c.vdesc"), s), "signature 2", "empty box");
-}
-
 TEST(DescriptorFile, SignatureCorruptionBehindAValidChecksum) {
   TempDir dir;
   const std::vector<uint8_t> good = SampleBytes(dir, SampleWithSignatures());
@@ -171,13 +170,7 @@ TEST(DescriptorFile, SignatureCorruptionBehindAValidChecksum) {
       std::search(good.begin(), good.end(), name.begin(), name.end()) - good.begin());
   const size_t count_at = name_at + name.size();
   const std::string path = dir.File("g.vdesc");
-  auto read_with = [&](size_t at, uint32_t value) {
-    std::vector<uint8_t> b = good;
-    PutU32(b, at, value);
-    Reseal(b);
-    WriteFileAtomically(path, b);
-    return [&] { ReadDescriptorSet(path); };
-  };
+  const auto read_with = ResealedReader(good, path);
   EXPECT_VPR_ERROR(read_with(count_at, 2000)(), "signature 0", "Image000.jpg", "2000 regions");
   EXPECT_VPR_ERROR(read_with(count_at + 4, 1000)(), "signature 0", "1000-byte codes");
   EXPECT_VPR_ERROR(read_with(count_at, 1000)(), "signature 0", "needs", "truncated or corrupt");
@@ -225,6 +218,15 @@ TEST(DescriptorFile, WriteRejectsInconsistentSet) {
   s = Sample();
   s.descriptors[1].V = 6;
   EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("b.vdesc"), s), "descriptor 1", "V=6");
+  s = SampleWithSignatures();
+  s.signatures.pop_back();
+  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("a.vdesc"), s), "2 region signatures", "3 descriptors");
+  s = SampleWithSignatures();
+  s.region_code.clear();
+  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("b.vdesc"), s), "region code ''", "3 signatures");
+  s = SampleWithSignatures();
+  s.signatures[2].boxes[1] = 1;  // rows 1..1: empty
+  EXPECT_VPR_ERROR(WriteDescriptorSet(dir.File("c.vdesc"), s), "signature 2", "empty box");
 }
 
 TEST(DescriptorFile, MissingFileAndBadMagic) {
@@ -269,13 +271,7 @@ TEST(DescriptorFile, ResealedCorruption) {
   TempDir dir;
   const std::vector<uint8_t> good = SampleBytes(dir);
   const std::string path = dir.File("r.vdesc");
-  auto read_with = [&](size_t at, uint32_t value) {
-    std::vector<uint8_t> b = good;
-    PutU32(b, at, value);
-    Reseal(b);
-    WriteFileAtomically(path, b);
-    return [&] { ReadDescriptorSet(path); };
-  };
+  const auto read_with = ResealedReader(good, path);
   EXPECT_VPR_ERROR(read_with(8, 7)(), "version 7");
   EXPECT_VPR_ERROR(read_with(33, 0)(), "implausible V=0");
   EXPECT_VPR_ERROR(read_with(37, 1u << 20)(), "implausible");
