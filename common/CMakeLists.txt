@@ -15,10 +15,18 @@ add_library(vpr_common
   db/top_k.cc
   db/word_block.cc
   db/half_float.cc
+  decision/candidate.cc
+  decision/margin.cc
+  decision/sequence_matcher.cc
+  decision/single_image.cc
+  eval/decision_metrics.cc
+  eval/decision_report.cc
   eval/evaluation.cc
   eval/ground_truth.cc
+  eval/open_set.cc
   eval/pr_curve.cc
   eval/report.cc
+  eval/traverse_decisions.cc
   io/answers_csv.cc
   io/atomic_file.cc
   io/byte_io.cc
@@ -31,7 +39,9 @@ add_library(vpr_common
   regions/region_detector.cc
   regions/region_labelling.cc
   regions/regional_features.cc
+  rerank/region_code.cc
   rerank/region_signature.cc
+  rerank/spatial_match.cc
   util/flags.cc
   util/progress.cc
   vlad/distinct_rows.cc
@@ -56,5 +66,7 @@ set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wn
 set_source_files_properties(vlad/vlad_encoder.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The same false warning inside _mm512_cvtph_ps (db/half_float.h's Widen32, used by the fp16 kernel).
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# The same inside Eigen's AVX-512 kernels of the region-code projection.
+set_source_files_properties(rerank/region_code.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 add_subdirectory(cli)
