@@ -106,7 +106,12 @@ void WriteSnapshot(const std::string& path, const std::string& vocabulary_id) {
   o.threads = 1;
   std::unique_ptr<ReferenceDatabase> db = CreateDatabase(o);
   std::mt19937 rng(23);
-  for (int i = 0; i < 3; ++i) db->Add(ReferenceInfo{0, "cam", i, 0, ""}, RandomDescriptor(32, 8, 5, rng));
+  for (int i = 0; i < 3; ++i) {
+    ReferenceInfo info;
+    info.source = "cam";
+    info.frame = i;
+    db->Add(info, RandomDescriptor(32, 8, 5, rng));
+  }
   WriteDatabase(path, *db);
 }
 

@@ -18,6 +18,7 @@ namespace vpr {
 namespace {
 
 using testing::RandomDescriptor;
+using testing::ReferenceAt;
 using testing::TempDir;
 using testing::TopK;
 
@@ -248,7 +249,7 @@ TEST(DatabaseFile, ASnapshotOfManyBuffersRoundTrips) {
   options.K = 1024;
   options.threads = 1;
   auto db = CreateDatabase(options);
-  for (int i = 0; i < 250; ++i) db->Add(ReferenceInfo{0, "s", i, i, ""}, RandomDescriptor(rng, 64, 1024, 10));
+  for (int i = 0; i < 250; ++i) db->Add(ReferenceAt("s", i, i), RandomDescriptor(rng, 64, 1024, 10));
   WriteDatabase(dir.File("big.snap"), *db);
   EXPECT_GT(std::filesystem::file_size(dir.File("big.snap")), size_t{8} << 20);
   const auto back = ReadDatabase(dir.File("big.snap"), "vocab-big", 1);  // checks size and CRC

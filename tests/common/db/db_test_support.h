@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "db/reference_database.h"
@@ -27,6 +28,15 @@ inline VladDescriptor RandomDescriptor(std::mt19937& rng, int V, int K, int n_wo
   d.values.resize(static_cast<size_t>(n_words) * K);
   for (float& v : d.values) v = normal(rng);
   return d;
+}
+
+// The identity of frame `frame` of `source` (the other fields at their defaults).
+inline ReferenceInfo ReferenceAt(const std::string& source, int64_t frame, int64_t stamp_ns = 0) {
+  ReferenceInfo info;
+  info.source = source;
+  info.frame = frame;
+  info.stamp_ns = stamp_ns;
+  return info;
 }
 
 // The dense V x K array a descriptor stands for, in double, built here rather than with ToDense.

@@ -115,7 +115,10 @@ TEST(VladDescriptor, ScoreEqualsTheDatabasesFp32ScoreBitForBit) {
     std::vector<VladDescriptor> refs;
     for (int i = 0; i < 30; ++i) {
       refs.push_back(RandomDescriptor(rng, 256, K, 20 + i % 40));
-      db->Add(ReferenceInfo{0, "s", i, 0, ""}, refs.back());
+      ReferenceInfo info;
+      info.source = "s";
+      info.frame = i;
+      db->Add(info, refs.back());
     }
     for (int q = 0; q < 5; ++q) {
       const VladDescriptor query = RandomDescriptor(rng, 256, K, 51);
