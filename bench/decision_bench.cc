@@ -5,7 +5,8 @@
 //   - one spatial verification (mutual nearest neighbours + consensus) of two real signatures;
 //   - the single-image decision of one query: K candidates re-ranked, ordered, margin (target: K=10
 //     at N=400 adds <= 3 ms per query);
-//   - one SequenceMatcher::Push at R references (target: <= 1 ms at R = 10k, L = 10).
+//   - what sequence matching adds to a query at R references (target: <= 1 ms at R = 10k, L = 10):
+//     the score-all pass, the push, and QueryDecider::Decide with and without sequences.
 // Signatures come from Gardens Point (queries day_left, references night_right, frame i against the
 // K references around frame i, so the match counts are those of real candidate lists); no vocabulary
 // is needed. Skips without the shared data.
@@ -16,6 +17,8 @@
 #include "bench_setup.h"
 #include "bench_stats.h"
 #include "cnn/feature_network.h"
+#include "db/reference_database.h"
+#include "decision/query_decider.h"
 #include "decision/sequence_matcher.h"
 #include "decision/single_image.h"
 #include "io/image_folder.h"
@@ -61,6 +64,104 @@ Signed Signatures(FeatureNetwork& net, const std::vector<std::string>& images, c
   }
   out.encode = Summarize(ms);
   return out;
+}
+
+// What sequence matching adds to a query at R references in S sources (frames 0.. of each): the
+// score-all rows (SearchAndScoreAll against Search), the push, and the whole difference of
+// QueryDecider::Decide with and without sequence matching, measured in pairs on the same query. The
+// references hold one word each (uniform over V=256, K=384) and the queries one word, so the VLAD
+// dot products cost little and the timings are those of the passes over all R references; the dot
+// products of a real search are the same with or without sequences (docs/results.md).
+struct SequenceCost {
+  int references = 0;
+  int speeds = 0;
+  Stats search, search_all, rows, push, decide_off, decide_on, added;
+};
+
+SequenceCost MeasureSequence(int references, int sources, int length, ClockKind clock) {
+  constexpr int kV = 256, kK = 384;
+  DatabaseOptions options;
+  options.vocabulary_id = "bench";
+  options.V = kV;
+  options.K = kK;
+  options.threads = 1;
+  const std::unique_ptr<ReferenceDatabase> db = CreateDatabase(options);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> word(0, kV - 1);
+  std::normal_distribution<float> normal;
+  auto one_word = [&] {
+    VladDescriptor d;
+    d.V = kV;
+    d.K = kK;
+    d.words = {word(rng)};
+    d.values.resize(kK);
+    for (float& v : d.values) v = normal(rng) * 0.05f;
+    return d;
+  };
+  const int per_source = references / sources;
+  for (int s = 0; s < sources; ++s) {
+    for (int f = 0; f < per_source; ++f) {
+      ReferenceInfo info;
+      info.source = "robot" + std::to_string(s);
+      info.frame = f;
+      db->Add(info, one_word());
+    }
+  }
+  SequenceCost cost;
+  cost.references = per_source * sources;
+  SequenceOptions sequence;
+  sequence.length = length;
+  cost.speeds = static_cast<int>(sequence.Speeds().size());
+  DeciderOptions off;
+  DeciderOptions on = off;
+  on.sequence = true;
+  on.sequence_options = sequence;
+  QueryDecider decide_off(*db, off), decide_on(*db, on);
+  SequenceMatcher matcher(sequence);
+  std::vector<double> search, search_all, rows, push, decide_without, decide_with, added;
+  SearchParams params;
+  params.k = 10;
+  for (int t = 0; t < length - 1 + 200; ++t) {
+    DeciderQuery query;
+    query.descriptor = one_word();
+    query.source = "query robot";
+    query.frame = t;
+    query.params = params;
+    Stopwatch watch(clock);
+    db->Search(query.descriptor, params);
+    const double s1 = watch.ElapsedMs();
+    ScoresBySource all;
+    watch.Restart();
+    db->SearchAndScoreAll(query.descriptor, params, &all);
+    const double s2 = watch.ElapsedMs();
+    watch.Restart();
+    const SequenceResult r = matcher.Push(t, 0, std::move(all.rows));
+    const double p = watch.ElapsedMs();
+    VPR_CHECK(r.valid, "bench: no sequence result");
+    watch.Restart();
+    decide_off.Decide(query);
+    const double d1 = watch.ElapsedMs();
+    watch.Restart();
+    const DeciderAnswer a = decide_on.Decide(query);
+    const double d2 = watch.ElapsedMs();
+    VPR_CHECK(a.sequence.valid, "bench: no sequence result from the decider");
+    if (t < length - 1) continue;  // the history fills: not timed
+    search.push_back(s1);
+    search_all.push_back(s2);
+    rows.push_back(s2 - s1);
+    push.push_back(p);
+    decide_without.push_back(d1);
+    decide_with.push_back(d2);
+    added.push_back(d2 - d1);
+  }
+  cost.search = Summarize(search);
+  cost.search_all = Summarize(search_all);
+  cost.rows = Summarize(rows);
+  cost.push = Summarize(push);
+  cost.decide_off = Summarize(decide_without);
+  cost.decide_on = Summarize(decide_with);
+  cost.added = Summarize(added);
+  return cost;
 }
 
 int Run(int argc, char** argv) {
@@ -122,28 +223,7 @@ int Run(int argc, char** argv) {
     VPR_CHECK(d.candidates.size() == static_cast<size_t>(k), "bench: decision list of ", d.candidates.size());
   }
 
-  // Sequence: R references over S sources, random scores (the cost does not depend on them), a
-  // stream of queries pushed one by one; the first L - 1 pushes fill the history and are not timed.
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> uniform(-0.1f, 0.4f);
-  SequenceOptions sequence;
-  sequence.length = length;
-  SequenceMatcher matcher(sequence);
-  std::vector<double> push;
-  const int per_source = references / sources;
-  for (int t = 0; t < length - 1 + 200; ++t) {
-    std::vector<SourceScores> scores(sources);
-    for (int s = 0; s < sources; ++s) {
-      scores[s].source = "robot" + std::to_string(s);
-      scores[s].scores.resize(per_source);
-      for (float& x : scores[s].scores) x = uniform(rng);
-    }
-    const Stopwatch watch(clock);
-    const SequenceResult res = matcher.Push(t, 0, std::move(scores));
-    if (t >= length - 1) push.push_back(watch.ElapsedMs());
-    VPR_CHECK(res.valid, "bench: no sequence result");
-  }
-
+  const SequenceCost sequence = MeasureSequence(references, sources, length, clock);
   PrintStatsHeader("ms");
   PrintStatsRow("region signature of one image (RegionCoder::Encode)", qs.encode, 1.0, 3,
                 "on top of regions + features + VLAD");
@@ -151,10 +231,16 @@ int Run(int argc, char** argv) {
                 std::to_string(static_cast<int>(Summarize(matches).mean)) + " mutual matches on average");
   PrintStatsRow("single-image decision, K=" + std::to_string(k) + " re-ranked + margin", Summarize(decide), 1.0, 3,
                 "target <= 3 ms at K=10, N=400");
-  PrintStatsRow("sequence push, R=" + std::to_string(per_source * sources) + " in " + std::to_string(sources) +
-                    " sources, L=" + std::to_string(length) + ", " + std::to_string(sequence.Speeds().size()) +
-                    " speeds",
-                Summarize(push), 1.0, 3, "target <= 1 ms at R=10k");
+  std::printf("\nsequence matching at R=%d references in %d sources (one-word rows: the dot products cost little)\n",
+              sequence.references, sources);
+  PrintStatsRow("search, top 10", sequence.search, 1.0, 3, "the pass a query makes anyway");
+  PrintStatsRow("search + score every reference", sequence.search_all, 1.0, 3, "SearchAndScoreAll: + per-source rows");
+  PrintStatsRow("  the rows alone (paired difference)", sequence.rows, 1.0, 3);
+  PrintStatsRow("sequence push, L=" + std::to_string(length) + ", " + std::to_string(sequence.speeds) + " speeds",
+                sequence.push, 1.0, 3);
+  PrintStatsRow("QueryDecider::Decide, sequence off", sequence.decide_off, 1.0, 3);
+  PrintStatsRow("QueryDecider::Decide, sequence on", sequence.decide_on, 1.0, 3);
+  PrintStatsRow("added by sequences (paired difference)", sequence.added, 1.0, 3, "target <= 1 ms at R=10k");
   return 0;
 }
 

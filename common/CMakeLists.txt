@@ -16,8 +16,11 @@ add_library(vpr_common
   db/word_block.cc
   db/half_float.cc
   decision/candidate.cc
+  decision/decision_variable.cc
   decision/margin.cc
+  decision/query_decider.cc
   decision/sequence_matcher.cc
+  decision/sequence_streams.cc
   decision/single_image.cc
   eval/decision_metrics.cc
   eval/decision_report.cc

@@ -161,7 +161,7 @@ int RunEval(int argc, char** argv) {
       EvaluateScores(std::vector<double>(scores.begin(), scores.end()), nq, nr, gt, flags.Int("top-k", 10));
 
   std::filesystem::create_directories(out_dir);
-  const std::string decisions = RunDecisions(run, scores, queries, refs, gt, out_dir);
+  const std::string decisions = RunDecisions(run, queries, refs, gt, out_dir);
   WriteMatchesCsv(out_dir + "/matches.csv", result, queries.names, refs.names);
   if (!flags.Has("quiet")) {
     for (int q = 0; q < nq; ++q) {

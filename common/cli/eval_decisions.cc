@@ -129,14 +129,15 @@ void WriteQueriesCsv(const std::string& path, const std::vector<DecisionSamples>
 
 }  // namespace
 
-std::string RunDecisions(const DecisionRun& run, const std::vector<float>& scores, const DescriptorSet& queries,
-                         const DescriptorSet& references, const GroundTruth& gt, const std::string& out_dir) {
-  const int nq = static_cast<int>(queries.descriptors.size()), nr = static_cast<int>(references.descriptors.size());
+std::string RunDecisions(const DecisionRun& run, const DescriptorSet& queries, const DescriptorSet& references,
+                         const GroundTruth& gt, const std::string& out_dir) {
+  const int nr = static_cast<int>(references.descriptors.size());
   const std::vector<RegionSignature> none;
   const bool rerank = run.options.single.rerank;
   const std::vector<RegionSignature>& qs = rerank ? queries.signatures : none;
   const std::vector<RegionSignature>& rs = rerank ? references.signatures : none;
-  const std::vector<QueryDecision> decisions = DecideTraverse(scores, nq, nr, qs, rs, {}, run.options);
+  const std::vector<QueryDecision> decisions =
+      DecideTraverse(queries.descriptors, qs, references.descriptors, rs, {}, run.options);
   const std::vector<DecisionSamples> samples = DecisionSamplesOf(decisions, run.options);
   std::vector<DecisionMetrics> metrics;
   for (const DecisionSamples& s : samples) metrics.push_back(EvaluateDecision(s, gt, run.precision));
@@ -146,7 +147,8 @@ std::string RunDecisions(const DecisionRun& run, const std::vector<float>& score
   if (run.open_set) {
     const OpenSetRange range = ParseOpenSetRange(run.open_set_range, nr);
     const std::vector<bool> kept = KeptReferences(range, nr);
-    const std::vector<QueryDecision> open_decisions = DecideTraverse(scores, nq, nr, qs, rs, kept, run.options);
+    const std::vector<QueryDecision> open_decisions =
+        DecideTraverse(queries.descriptors, qs, references.descriptors, rs, kept, run.options);
     open = CountOpenSet(DecisionSamplesOf(open_decisions, run.options), metrics, gt, kept);
     open_note = "open set: references " + std::to_string(range.first) + ".." + std::to_string(range.last - 1) +
                 " left out; thresholds from the closed set above\n";

@@ -29,9 +29,10 @@ struct DecisionRun {
 DecisionRun DecisionRunFromFlags(const Flags& flags, const DescriptorSet& queries, const std::string& queries_path,
                                  const DescriptorSet& references, const std::string& references_path);
 
-// Scores every decision variable (and the open set), writes decisions.csv, pr_curves.csv,
+// Decides every query (eval/traverse_decisions.h: the matcher's QueryDecider over an in-memory
+// database of the references), scores every decision variable (and the open set), writes decisions.csv, pr_curves.csv,
 // pr_curve.png and queries.csv into out_dir, and returns the table for summary.txt.
-std::string RunDecisions(const DecisionRun& run, const std::vector<float>& scores, const DescriptorSet& queries,
-                         const DescriptorSet& references, const GroundTruth& ground_truth, const std::string& out_dir);
+std::string RunDecisions(const DecisionRun& run, const DescriptorSet& queries, const DescriptorSet& references,
+                         const GroundTruth& ground_truth, const std::string& out_dir);
 
 }  // namespace vpr::cli

@@ -72,7 +72,7 @@ void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
   // No allocation from here on.
   for (size_t i = 0; i < d.words.size(); ++i) blocks_[d.words[i]].Append(index, &d.values[i * K()]);
   slots_.push_back(std::move(slot));
-  slot_keys_.push_back(SlotKey{id, source});
+  slot_keys_.push_back(SlotKey{id, slots_.back().info.frame, source});
 }
 
 ReferenceId InvertedWordStore::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {

@@ -37,6 +37,8 @@ class InvertedWordStore final : public ReferenceDatabase {
 
   ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) override;
   std::vector<Match> Search(const VladDescriptor& query, const SearchParams& params) const override;
+  std::vector<Match> SearchAndScoreAll(const VladDescriptor& query, const SearchParams& params,
+                                       ScoresBySource* all) const override;
   bool Remove(ReferenceId id) override;
   size_t RemoveSource(const std::string& source) override;
 
@@ -70,6 +72,10 @@ class InvertedWordStore final : public ReferenceDatabase {
   void DescriptorOf(SlotIndex slot, VladDescriptor* into) const;  // reusing `into`'s memory
   // Adds the query's dot product with every slot in [first, last) (dead ones too) to scores[slot].
   void ScoreSlots(const VladDescriptor& query, SlotIndex first, SlotIndex last, float* scores) const;
+  // Search, and with `all` the rows of SearchAndScoreAll.
+  std::vector<Match> SearchImpl(const VladDescriptor& query, const SearchParams& params, ScoresBySource* all) const;
+  // The rows of SearchAndScoreAll from every slot's score (NaN: not eligible); shared lock held.
+  void GroupBySource(const std::vector<float>& scores, ScoresBySource* all) const;
 
   const DatabaseOptions options_;
   const int threads_;  // resolved: >= 1
@@ -78,9 +84,11 @@ class InvertedWordStore final : public ReferenceDatabase {
   std::vector<WordBlock> blocks_;            // V blocks, indexed by word
   std::vector<Slot> slots_;                  // insertion order; renumbered by compaction
   // What a search reads of every slot, kept apart from `slots_` (strings, words) so that the pass
-  // over all slots streams 16 bytes each: the id, and the source (kDeadSource for a tombstone).
+  // over all slots streams 24 bytes each: the id, the frame (for the rows of SearchAndScoreAll) and
+  // the source (kDeadSource for a tombstone).
   struct SlotKey {
     ReferenceId id;
+    int64_t frame;
     SourceIndex source;
   };
   std::vector<SlotKey> slot_keys_;

@@ -8,12 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "db/source_scores.h"
 #include "rerank/region_signature.h"
 #include "vlad/vlad_descriptor.h"
 
 namespace vpr {
 
-using ReferenceId = uint64_t;
+// ReferenceId (the id users see): db/source_scores.h.
 
 // Longest strings a database accepts (so every snapshot it writes can be read back).
 constexpr size_t kMaxSourceLength = 4096;
@@ -90,6 +91,11 @@ class ReferenceDatabase {
   virtual ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) = 0;
   // Top-k by score; throws (database unchanged) on a descriptor of another shape or invalid content.
   virtual std::vector<Match> Search(const VladDescriptor& query, const SearchParams& params) const = 0;
+  // Search, and from the same scoring pass (the same floats) the score of every reference that
+  // `params`' source filters and recent exclusion leave eligible, grouped by source and indexed by
+  // frame into `all` (db/source_scores.h): what sequence matching needs (decision/query_decider.h).
+  virtual std::vector<Match> SearchAndScoreAll(const VladDescriptor& query, const SearchParams& params,
+                                               ScoresBySource* all) const = 0;
   // false when no such id.
   virtual bool Remove(ReferenceId id) = 0;
   // Number removed.

@@ -23,6 +23,8 @@ class SourceTable {
   // Index of `name`, or -1 when never seen.
   SourceIndex Find(const std::string& name) const;
   size_t size() const { return names_.size(); }
+  // The name of index `i` (0 <= i < size()).
+  const std::string& Name(SourceIndex i) const { return names_[static_cast<size_t>(i)]; }
 
   // allowed[i] != 0 when source i passes the filter of `params`: in include_sources (or that list
   // is empty) and not in exclude_sources. Names never seen are ignored.

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "db/source_scores.h"  // SourceScores: one query's scores against one reference source
+
 namespace vpr {
 
 struct SequenceOptions {
@@ -35,14 +37,6 @@ struct SequenceOptions {
   void Check() const;
   // The speeds tried, ascending.
   std::vector<double> Speeds() const;
-};
-
-// One query's scores against the references of one source, indexed by frame: scores[i] belongs to
-// the reference at frame first_frame + i; NaN where the source holds no reference at that frame.
-struct SourceScores {
-  std::string source;
-  int64_t first_frame = 0;
-  std::vector<float> scores;
 };
 
 // A scored end frame: the reference the sequence ends at.

@@ -2,68 +2,79 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <set>
 
 #include "util/check.h"
 
 namespace vpr {
 
-namespace {
-const char* const kReferenceSource = "references";
-}  // namespace
-
 void TraverseDecisionOptions::Check() const {
   single.Check();
   if (sequence) sequence_options.Check();
 }
 
-std::vector<QueryDecision> DecideTraverse(const std::vector<float>& scores, int nq, int nr,
+DeciderOptions TraverseDecisionOptions::ForDecider() const {
+  DeciderOptions d;
+  d.single = single;
+  d.sequence = sequence;
+  d.sequence_options = sequence_options;
+  d.max_streams = 1;
+  return d;
+}
+
+std::vector<QueryDecision> DecideTraverse(const std::vector<VladDescriptor>& queries,
                                           const std::vector<RegionSignature>& query_signatures,
+                                          const std::vector<VladDescriptor>& references,
                                           const std::vector<RegionSignature>& reference_signatures,
                                           const std::vector<bool>& kept, const TraverseDecisionOptions& options) {
   options.Check();
+  const size_t nq = queries.size(), nr = references.size();
   VPR_CHECK(nq > 0 && nr > 0, "decisions: needs at least one query and one reference (got ", nq, " and ", nr, ")");
-  VPR_CHECK(scores.size() == static_cast<size_t>(nq) * nr, "decisions: ", scores.size(), " scores for ", nq, " x ", nr);
-  VPR_CHECK(query_signatures.empty() || query_signatures.size() == static_cast<size_t>(nq),
-            "decisions: ", query_signatures.size(), " query signatures for ", nq, " queries");
-  VPR_CHECK(reference_signatures.empty() || reference_signatures.size() == static_cast<size_t>(nr),
-            "decisions: ", reference_signatures.size(), " reference signatures for ", nr, " references");
-  VPR_CHECK(kept.empty() || kept.size() == static_cast<size_t>(nr), "decisions: ", kept.size(), " flags for ", nr,
-            " references");
-  auto is_kept = [&](int r) { return kept.empty() || kept[r]; };
-  std::vector<int> references;
-  for (int r = 0; r < nr; ++r)
-    if (is_kept(r)) references.push_back(r);
-  VPR_CHECK(!references.empty(), "decisions: every reference is left out");
+  VPR_CHECK(query_signatures.empty() || query_signatures.size() == nq, "decisions: ", query_signatures.size(),
+            " query signatures for ", nq, " queries");
+  VPR_CHECK(reference_signatures.empty() || reference_signatures.size() == nr, "decisions: ",
+            reference_signatures.size(), " reference signatures for ", nr, " references");
+  VPR_CHECK(kept.empty() || kept.size() == nr, "decisions: ", kept.size(), " flags for ", nr, " references");
+  VPR_CHECK(kept.empty() || std::count(kept.begin(), kept.end(), true) > 0, "decisions: every reference is left out");
 
-  const RegionSignature none;
-  SequenceMatcher sequence(options.sequence ? options.sequence_options : SequenceOptions{});
+  // The map: each kept reference at frame = its index (ids are the database's own).
+  DatabaseOptions db;
+  db.vocabulary_id = "offline traverse";
+  db.V = references.front().V;
+  db.K = references.front().K;
+  db.threads = 1;
+  const std::unique_ptr<ReferenceDatabase> database = CreateDatabase(db);
+  for (size_t r = 0; r < nr; ++r) {
+    if (!kept.empty() && !kept[r]) continue;
+    ReferenceInfo info;
+    info.source = kTraverseReferenceSource;
+    info.frame = static_cast<int64_t>(r);
+    if (!reference_signatures.empty()) info.regions = reference_signatures[r];
+    database->Add(info, references[r]);
+  }
+
+  QueryDecider decider(*database, options.ForDecider());
+  auto index_of = [](const Candidate& c) { return static_cast<int>(c.frame); };
   std::vector<QueryDecision> out(nq);
-  for (int q = 0; q < nq; ++q) {
-    const float* s = &scores[static_cast<size_t>(q) * nr];
+  for (size_t q = 0; q < nq; ++q) {
+    DeciderQuery query;
+    query.descriptor = queries[q];
+    if (!query_signatures.empty()) query.regions = query_signatures[q];
+    query.source = kTraverseQuerySource;
+    query.frame = static_cast<int64_t>(q);
+    query.params.k = std::max(10, options.single.candidates);  // Recall@10 of every ranking
+    const DeciderAnswer a = decider.Decide(std::move(query));
     QueryDecision& d = out[q];
-    d.cosine_ranking = references;
-    std::stable_sort(d.cosine_ranking.begin(), d.cosine_ranking.end(), [&](int a, int b) { return s[a] > s[b]; });
-    d.best_cosine = s[d.cosine_ranking.front()];
-    std::vector<Candidate> candidates;
-    const size_t k = std::min(d.cosine_ranking.size(), static_cast<size_t>(options.single.candidates));
-    for (size_t i = 0; i < k; ++i) {
-      const int r = d.cosine_ranking[i];
-      candidates.push_back({static_cast<uint64_t>(r), kReferenceSource, r, s[r], s[r], -1});
-    }
-    const RegionSignature& query_signature = query_signatures.empty() ? none : query_signatures[q];
-    d.single = DecideSingleImage(
-        query_signature, std::move(candidates),
-        [&](const Candidate& c) { return reference_signatures.empty() ? nullptr : &reference_signatures[c.id]; },
-        options.single);
+    std::vector<Candidate> by_cosine = a.matches;
+    std::sort(by_cosine.begin(), by_cosine.end(), CosineBefore);
+    for (const Candidate& c : by_cosine) d.cosine_ranking.push_back(index_of(c));
+    d.best_cosine = a.best_cosine;
+    d.single.candidates.assign(a.matches.begin(), a.matches.begin() + static_cast<std::ptrdiff_t>(a.list_size));
+    for (Candidate& c : d.single.candidates) c.id = static_cast<uint64_t>(index_of(c));
+    d.single.margin = a.margin;
+    d.single.reranked = a.reranked;
     if (options.sequence) {
-      SourceScores row{kReferenceSource, 0, std::vector<float>(s, s + nr)};
-      for (int r = 0; r < nr; ++r)
-        if (!is_kept(r)) row.scores[r] = NAN;
-      std::vector<SourceScores> per_source;
-      per_source.push_back(std::move(row));
-      d.sequence = sequence.Push(q, 0, std::move(per_source));
+      d.sequence = a.sequence;
       VPR_CHECK(d.sequence.valid, "decisions: no sequence could be scored for query ", q);
     }
   }

@@ -1,15 +1,16 @@
 // The decision layer run offline over a query traverse against a reference traverse (`vpr eval`):
-// query by query in traverse order, the same calls a matcher makes for each query
-// (decision/single_image.h, decision/sequence_matcher.h). The references form one source,
-// "references", their frame being their index; the queries form one stream, frame = index.
+// the references are enrolled into an in-memory reference database and every query, in traverse
+// order, is decided by the QueryDecider a matcher answers with (decision/query_decider.h), so the
+// offline numbers are the services' by construction. The references form one source,
+// "references", their frame being their index; the queries form one stream, "queries", frame = index.
 #pragma once
 
 #include <vector>
 
-#include "decision/sequence_matcher.h"
-#include "decision/single_image.h"
+#include "decision/query_decider.h"
 #include "eval/decision_metrics.h"
 #include "rerank/region_signature.h"
+#include "vlad/vlad_descriptor.h"
 
 namespace vpr {
 
@@ -18,20 +19,28 @@ struct TraverseDecisionOptions {
   bool sequence = false;              // also run sequence matching over the query stream
   SequenceOptions sequence_options;   // its settings
   void Check() const;
+  // The decider's options for these settings (the known-place decision is not used offline).
+  DeciderOptions ForDecider() const;
 };
 
 struct QueryDecision {
-  std::vector<int> cosine_ranking;  // every kept reference, by cosine (ties: lower index)
+  std::vector<int> cosine_ranking;  // the best references by cosine (ties: lower index): max(10, K) of them
   float best_cosine = 0.f;          // the first one's cosine
-  SingleImageDecision single;       // candidate ids are reference indices
+  SingleImageDecision single;       // the decision list; candidate ids are reference indices
   SequenceResult sequence;          // with options.sequence; frames are reference indices
 };
 
-// `scores`: VLAD cosine, queries x references, row-major. Signatures: empty vectors (no re-ranking
-// possible), or one per query and one per reference. `kept`: empty (all references), or one flag
-// per reference (false: the reference is left out, as if the map did not hold it: open set).
-std::vector<QueryDecision> DecideTraverse(const std::vector<float>& scores, int num_queries, int num_references,
+// The names of the offline streams.
+constexpr const char* kTraverseReferenceSource = "references";
+constexpr const char* kTraverseQuerySource = "queries";
+
+// Descriptors of one vocabulary (same V, K). Signatures: empty vectors (no re-ranking possible), or
+// one per query and one per reference. `kept`: empty (all references), or one flag per reference
+// (false: the reference is left out, as if the map did not hold it: open set). Throws vpr::Error
+// for mismatched sizes, every reference left out, or a query no sequence could be scored for.
+std::vector<QueryDecision> DecideTraverse(const std::vector<VladDescriptor>& queries,
                                           const std::vector<RegionSignature>& query_signatures,
+                                          const std::vector<VladDescriptor>& references,
                                           const std::vector<RegionSignature>& reference_signatures,
                                           const std::vector<bool>& kept, const TraverseDecisionOptions& options);
 

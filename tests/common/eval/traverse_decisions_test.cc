@@ -1,4 +1,7 @@
-// The offline decision run (common/eval/traverse_decisions.h) on a 3 x 4 score matrix worked by hand.
+// The offline decision run (common/eval/traverse_decisions.h: a database of the references and the
+// matcher's QueryDecider) on a 3 x 4 score matrix worked by hand. The descriptors make the matrix
+// exact: one word of K = 4, reference r is the unit vector e_r and query q holds its row of scores,
+// so their dot product is one product by 1 plus zeros.
 #include "eval/traverse_decisions.h"
 
 #include <gtest/gtest.h>
@@ -10,9 +13,39 @@ namespace vpr {
 namespace {
 
 // Queries 0..2 against references 0..3.
-const std::vector<float> kScores = {0.9f, 0.1f, 0.2f, 0.8f,    //
-                                    0.1f, 0.7f, 0.3f, 0.75f,   //
-                                    0.2f, 0.3f, 0.6f, 0.5f};
+const std::vector<std::vector<float>> kScores = {{0.9f, 0.1f, 0.2f, 0.8f},   //
+                                                 {0.1f, 0.7f, 0.3f, 0.75f},  //
+                                                 {0.2f, 0.3f, 0.6f, 0.5f}};
+
+VladDescriptor OneWord(std::vector<float> values) {
+  VladDescriptor d;
+  d.V = 1;
+  d.K = 4;
+  d.words = {0};
+  d.values = std::move(values);
+  return d;
+}
+
+std::vector<VladDescriptor> Queries() {
+  std::vector<VladDescriptor> q;
+  for (const std::vector<float>& row : kScores) q.push_back(OneWord(row));
+  return q;
+}
+
+std::vector<VladDescriptor> References() {
+  std::vector<VladDescriptor> r;
+  for (int i = 0; i < 4; ++i) {
+    std::vector<float> unit(4, 0.f);
+    unit[i] = 1.f;
+    r.push_back(OneWord(unit));
+  }
+  return r;
+}
+
+std::vector<QueryDecision> Decide(const std::vector<RegionSignature>& qs, const std::vector<RegionSignature>& rs,
+                                  const std::vector<bool>& kept, const TraverseDecisionOptions& options) {
+  return DecideTraverse(Queries(), qs, References(), rs, kept, options);
+}
 
 TraverseDecisionOptions Options() {
   TraverseDecisionOptions o;
@@ -28,7 +61,7 @@ TraverseDecisionOptions Options() {
 }
 
 TEST(TraverseDecisions, CosineMarginAndSequence) {
-  const std::vector<QueryDecision> d = DecideTraverse(kScores, 3, 4, {}, {}, {}, Options());
+  const std::vector<QueryDecision> d = Decide({}, {}, {}, Options());
   ASSERT_EQ(d.size(), 3u);
   EXPECT_EQ(d[0].cosine_ranking, (std::vector<int>{0, 3, 2, 1}));
   EXPECT_FLOAT_EQ(d[0].best_cosine, 0.9f);
@@ -57,14 +90,14 @@ TEST(TraverseDecisions, CosineMarginAndSequence) {
 TEST(TraverseDecisions, LeftOutReferencesAreNotInTheMap) {
   // Reference 1 left out. Query 1: list 3, 2, 0; runner-up outside 2..4 is 0 (0.1). Sequence: end 1
   // does not exist; end 2's point before (reference 1) is missing, so it is 0.3 alone; end 3 wins.
-  const std::vector<QueryDecision> d = DecideTraverse(kScores, 3, 4, {}, {}, {true, false, true, true}, Options());
+  const std::vector<QueryDecision> d = Decide({}, {}, {true, false, true, true}, Options());
   EXPECT_EQ(d[1].cosine_ranking, (std::vector<int>{3, 2, 0}));
   EXPECT_NEAR(d[1].single.margin, 0.65f, 1e-6);
   EXPECT_EQ(d[1].sequence.best.frame, 3);
   EXPECT_FLOAT_EQ(d[1].sequence.best.score, 0.475f);
   EXPECT_NEAR(d[1].sequence.margin, 0.375f, 1e-6);
   for (const SequenceMatch& m : d[1].sequence.top) EXPECT_NE(m.frame, 1);
-  EXPECT_VPR_ERROR(DecideTraverse(kScores, 3, 4, {}, {}, {false, false, false, false}, Options()), "every reference");
+  EXPECT_VPR_ERROR(Decide({}, {}, {false, false, false, false}, Options()), "every reference");
 }
 
 TEST(TraverseDecisions, RerankingAndTheDecisionVariables) {
@@ -72,7 +105,7 @@ TEST(TraverseDecisions, RerankingAndTheDecisionVariables) {
   // the query's own (6 inliers), none. Weight 0.5 over 6 query regions.
   const RegionSignature q = testing::HandQuery(), r = testing::HandReference();
   const std::vector<QueryDecision> d =
-      DecideTraverse(kScores, 3, 4, {q, q, q}, {RegionSignature{}, r, q, RegionSignature{}}, {}, Options());
+      Decide({q, q, q}, {RegionSignature{}, r, q, RegionSignature{}}, {}, Options());
   // Query 2: list 2 (0.6 + 0.5 = 1.1), 3 (0.5, no signature), 1 (0.3 + 0.5 * 4/6 = 0.633).
   ASSERT_TRUE(d[2].single.reranked);
   EXPECT_EQ(d[2].single.candidates[0].id, 2u);
@@ -99,7 +132,7 @@ TEST(TraverseDecisions, RerankingAndTheDecisionVariables) {
   TraverseDecisionOptions plain = Options();
   plain.single.rerank = false;
   plain.sequence = false;
-  const std::vector<DecisionSamples> p = DecisionSamplesOf(DecideTraverse(kScores, 3, 4, {}, {}, {}, plain), plain);
+  const std::vector<DecisionSamples> p = DecisionSamplesOf(Decide({}, {}, {}, plain), plain);
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].name, "cosine");
   EXPECT_EQ(p[1].name, "margin");
