@@ -23,6 +23,7 @@ add_library(vpr_common
   decision/sequence_streams.cc
   decision/single_image.cc
   eval/decision_metrics.cc
+  eval/decision_montage.cc
   eval/decision_report.cc
   eval/evaluation.cc
   eval/ground_truth.cc

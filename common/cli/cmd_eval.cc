@@ -129,13 +129,14 @@ int RunEval(int argc, char** argv) {
                 "  --quiet             no per-query lines\n"
                 "  The summary's first lines (AUC-PR, Recall@k) are the cosine ranking's; a table of every\n"
                 "  decision variable follows (also decisions.csv, pr_curves.csv, queries.csv; pr_curve.png\n"
-                "  draws them together):\n%s%s",
-                kDecisionFlagsHelp, kEncoderFlagsHelp);
+                "  draws them together):\n%s%s%s",
+                kDecisionFlagsHelp, kMontageFlagsHelp, kEncoderFlagsHelp);
     return 0;
   }
   std::set<std::string> known = {"help",      "quiet",     "vocab",        "model", "norm",  "power",  "threads",
                                  "queries",   "references", "tolerance",   "ground-truth", "out", "top-k", "answers"};
   for (const char* const* f = kDecisionFlags; *f; ++f) known.insert(*f);
+  for (const char* const* f = kMontageFlags; *f; ++f) known.insert(*f);
   flags.AllowOnly(known);
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(),
             "' (flags take their value as --name VALUE; --open-set takes it as --open-set=A:B)");
@@ -153,6 +154,7 @@ int RunEval(int argc, char** argv) {
                              ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))
                              : GroundTruth::FromFile(flags.String("ground-truth", ""), nq, nr);
   const DecisionRun run = DecisionRunFromFlags(flags, queries, queries_path, refs, references_path);
+  const EvalMontage montage = EvalMontageFromFlags(flags, queries_path, queries, references_path, refs);
   std::vector<float> scores(static_cast<size_t>(nq) * nr);
   for (int q = 0; q < nq; ++q)
     for (int r = 0; r < nr; ++r)
@@ -161,7 +163,7 @@ int RunEval(int argc, char** argv) {
       EvaluateScores(std::vector<double>(scores.begin(), scores.end()), nq, nr, gt, flags.Int("top-k", 10));
 
   std::filesystem::create_directories(out_dir);
-  const std::string decisions = RunDecisions(run, queries, refs, gt, out_dir);
+  const std::string decisions = RunDecisions(run, queries, refs, gt, out_dir, montage);
   WriteMatchesCsv(out_dir + "/matches.csv", result, queries.names, refs.names);
   if (!flags.Has("quiet")) {
     for (int q = 0; q < nq; ++q) {
@@ -174,8 +176,8 @@ int RunEval(int argc, char** argv) {
   std::snprintf(header, sizeof header, "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s",
                 nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str());
   std::printf("%s", WriteReport(out_dir, result, header, true, decisions).c_str());
-  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt, decisions.csv, pr_curves.csv, queries.csv\n",
-              out_dir.c_str());
+  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt, decisions.csv, pr_curves.csv, queries.csv%s\n",
+              out_dir.c_str(), montage.count > 0 ? ", montage.png" : "");
   return 0;
 }
 

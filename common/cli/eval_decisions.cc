@@ -130,7 +130,7 @@ void WriteQueriesCsv(const std::string& path, const std::vector<DecisionSamples>
 }  // namespace
 
 std::string RunDecisions(const DecisionRun& run, const DescriptorSet& queries, const DescriptorSet& references,
-                         const GroundTruth& gt, const std::string& out_dir) {
+                         const GroundTruth& gt, const std::string& out_dir, const EvalMontage& montage) {
   const int nr = static_cast<int>(references.descriptors.size());
   const std::vector<RegionSignature> none;
   const bool rerank = run.options.single.rerank;
@@ -158,6 +158,7 @@ std::string RunDecisions(const DecisionRun& run, const DescriptorSet& queries, c
   WritePrCurvesCsv(dir + "pr_curves.csv", metrics);
   WritePrCurvesPng(dir + "pr_curve.png", metrics, "Region-VLAD decisions");
   WriteQueriesCsv(dir + "queries.csv", samples, decisions, queries, references, gt);
+  if (montage.count > 0) WriteEvalMontage(montage, run.options, samples, decisions, queries, references, gt, out_dir);
 
   char settings[512];
   std::snprintf(settings, sizeof settings,

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/eval_montage.h"
 #include "eval/ground_truth.h"
 #include "eval/traverse_decisions.h"
 #include "io/descriptor_file.h"
@@ -32,7 +33,8 @@ DecisionRun DecisionRunFromFlags(const Flags& flags, const DescriptorSet& querie
 // Decides every query (eval/traverse_decisions.h: the matcher's QueryDecider over an in-memory
 // database of the references), scores every decision variable (and the open set), writes decisions.csv, pr_curves.csv,
 // pr_curve.png and queries.csv into out_dir, and returns the table for summary.txt.
+// With montage.count > 0 also montage.png (cli/eval_montage.h).
 std::string RunDecisions(const DecisionRun& run, const DescriptorSet& queries, const DescriptorSet& references,
-                         const GroundTruth& ground_truth, const std::string& out_dir);
+                         const GroundTruth& ground_truth, const std::string& out_dir, const EvalMontage& montage);
 
 }  // namespace vpr::cli

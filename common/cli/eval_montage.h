@@ -1,0 +1,43 @@
+// `vpr eval --montage N`: a picture of the N most and the N least confident decisions of one
+// decision variable, each query beside the reference it chose with the inlier region matches drawn
+// (eval/decision_montage.h), written to montage.png beside the other reports.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eval/decision_montage.h"
+#include "eval/ground_truth.h"
+#include "eval/traverse_decisions.h"
+#include "io/descriptor_file.h"
+#include "util/flags.h"
+
+namespace vpr::cli {
+
+// The flags' names and their help text.
+extern const char* const kMontageFlags[];
+extern const char* kMontageFlagsHelp;
+
+struct EvalMontage {
+  int count = 0;                             // --montage N: pairs per column; 0 = no montage
+  std::string decision = "margin";           // --montage-on: the variable whose confidence orders them
+  std::vector<std::string> query_images;     // one path per query
+  std::vector<std::string> reference_images; // one per reference
+  CellGeometry geometry;                     // feature-map cells -> image pixels
+};
+
+// Reads --montage, --montage-on, --query-images, --reference-images. The images are the folders
+// given as --queries / --references, or with descriptor files those of --query-images /
+// --reference-images (file names from the descriptor file); the map geometry comes from --vocab's
+// model and blob (one forward pass of the first query image). Throws naming the flag or file that
+// is missing, before any decision is computed.
+EvalMontage EvalMontageFromFlags(const Flags& flags, const std::string& queries_path, const DescriptorSet& queries,
+                                 const std::string& references_path, const DescriptorSet& references);
+
+// Writes out_dir/montage.png for `decisions` (and their variables, `samples`); returns its path.
+std::string WriteEvalMontage(const EvalMontage& montage, const TraverseDecisionOptions& options,
+                             const std::vector<DecisionSamples>& samples, const std::vector<QueryDecision>& decisions,
+                             const DescriptorSet& queries, const DescriptorSet& references,
+                             const GroundTruth& ground_truth, const std::string& out_dir);
+
+}  // namespace vpr::cli
