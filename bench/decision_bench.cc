@@ -69,9 +69,10 @@ Signed Signatures(FeatureNetwork& net, const std::vector<std::string>& images, c
 // What sequence matching adds to a query at R references in S sources (frames 0.. of each): the
 // score-all rows (SearchAndScoreAll against Search), the push, and the whole difference of
 // QueryDecider::Decide with and without sequence matching, measured in pairs on the same query. The
-// references hold one word each (uniform over V=256, K=384) and the queries one word, so the VLAD
-// dot products cost little and the timings are those of the passes over all R references; the dot
-// products of a real search are the same with or without sequences (docs/results.md).
+// references and queries hold one word (the same) of K=16 random values, so every score is a
+// distinct random number (the push's branches see real data) while the VLAD dot products cost
+// little: the timings are those of the passes over all R references. The dot products of a real
+// search are the same with or without sequences.
 struct SequenceCost {
   int references = 0;
   int speeds = 0;
@@ -79,7 +80,7 @@ struct SequenceCost {
 };
 
 SequenceCost MeasureSequence(int references, int sources, int length, ClockKind clock) {
-  constexpr int kV = 256, kK = 384;
+  constexpr int kV = 256, kK = 16;
   DatabaseOptions options;
   options.vocabulary_id = "bench";
   options.V = kV;
@@ -87,15 +88,14 @@ SequenceCost MeasureSequence(int references, int sources, int length, ClockKind 
   options.threads = 1;
   const std::unique_ptr<ReferenceDatabase> db = CreateDatabase(options);
   std::mt19937 rng(5);
-  std::uniform_int_distribution<int> word(0, kV - 1);
   std::normal_distribution<float> normal;
   auto one_word = [&] {
     VladDescriptor d;
     d.V = kV;
     d.K = kK;
-    d.words = {word(rng)};
+    d.words = {0};
     d.values.resize(kK);
-    for (float& v : d.values) v = normal(rng) * 0.05f;
+    for (float& v : d.values) v = normal(rng) * 0.25f;
     return d;
   };
   const int per_source = references / sources;
@@ -231,7 +231,7 @@ int Run(int argc, char** argv) {
                 std::to_string(static_cast<int>(Summarize(matches).mean)) + " mutual matches on average");
   PrintStatsRow("single-image decision, K=" + std::to_string(k) + " re-ranked + margin", Summarize(decide), 1.0, 3,
                 "target <= 3 ms at K=10, N=400");
-  std::printf("\nsequence matching at R=%d references in %d sources (one-word rows: the dot products cost little)\n",
+  std::printf("\nsequence matching at R=%d references in %d sources (K=16 rows: the dot products cost little)\n",
               sequence.references, sources);
   PrintStatsRow("search, top 10", sequence.search, 1.0, 3, "the pass a query makes anyway");
   PrintStatsRow("search + score every reference", sequence.search_all, 1.0, 3, "SearchAndScoreAll: + per-source rows");

@@ -118,13 +118,21 @@ SequenceResult SequenceMatcher::Push(int64_t frame, int64_t stamp_ns, std::vecto
           count[r] += present;
         }
       }
+      // Branch-free (scores are noise to a branch predictor): a line is taken where it is scorable
+      // (enough points, the end frame present) and strictly better than the slower speeds' best.
+      // Non-short-circuit tests on separate arrays let the compiler vectorise it.
+      const float speed = static_cast<float>(v);
+      const float* __restrict end_score = cur.scores.data();
+      const float* __restrict line_sum = sum.data();
+      const int* __restrict line_count = count.data();
+      float* __restrict best_score = best.data();
+      float* __restrict best_v = best_speed.data();
       for (size_t r = 0; r < n; ++r) {
-        if (count[r] < needed || std::isnan(cur.scores[r])) continue;
-        const float s = sum[r] / static_cast<float>(count[r]);
-        if (s > best[r]) {
-          best[r] = s;
-          best_speed[r] = static_cast<float>(v);
-        }
+        const int c = line_count[r];
+        const float s = line_sum[r] / static_cast<float>(c > 0 ? c : 1);
+        const bool better = (c >= needed) & (end_score[r] == end_score[r]) & (s > best_score[r]);
+        best_score[r] = better ? s : best_score[r];
+        best_v[r] = better ? speed : best_v[r];
       }
     }
     for (size_t r = 0; r < n; ++r)
