@@ -30,32 +30,6 @@ const char* kDecisionFlagsHelp =
 
 namespace {
 
-// MIN:MAX[:STEP] into the options.
-void ParseSpeeds(const std::string& text, SequenceOptions& o) {
-  std::vector<float> parts;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t colon = text.find(':', start);
-    const std::string part = text.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
-    size_t used = 0;
-    float v = NAN;
-    try {
-      v = std::stof(part, &used);
-    } catch (const std::logic_error&) {
-      used = 0;
-    }
-    VPR_CHECK(used > 0 && used == part.size(), "--sequence-speeds '", text, "': '", part,
-              "' is not a number (expected MIN:MAX or MIN:MAX:STEP)");
-    parts.push_back(v);
-    if (colon == std::string::npos) break;
-    start = colon + 1;
-  }
-  VPR_CHECK(parts.size() == 2 || parts.size() == 3, "--sequence-speeds '", text, "': expected MIN:MAX or MIN:MAX:STEP");
-  o.min_speed = parts[0];
-  o.max_speed = parts[1];
-  if (parts.size() == 3) o.speed_step = parts[2];
-}
-
 bool HasSignatures(const DescriptorSet& set) { return !set.signatures.empty(); }
 
 }  // namespace
@@ -76,7 +50,13 @@ DecisionRun DecisionRunFromFlags(const Flags& flags, const DescriptorSet& querie
   VPR_CHECK(length >= 0, "--sequence must be >= 0 (0 = off), got ", length);
   run.options.sequence = length > 0;
   if (length > 0) q.length = length;
-  if (flags.Has("sequence-speeds")) ParseSpeeds(flags.String("sequence-speeds", ""), q);
+  if (flags.Has("sequence-speeds")) {
+    try {
+      ParseSpeedRange(flags.String("sequence-speeds", ""), &q);
+    } catch (const Error& e) {
+      Fail("--sequence-speeds: ", e.what());
+    }
+  }
   q.max_frame_gap = flags.Int("sequence-max-gap", static_cast<int>(q.max_frame_gap));
   q.margin_window = s.margin.window;
   run.precision = flags.Double("precision", run.precision);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "decision/margin.h"
 #include "util/check.h"
@@ -31,6 +32,31 @@ std::vector<double> SequenceOptions::Speeds() const {
     out.push_back(v);
   }
   return out;
+}
+
+void ParseSpeedRange(const std::string& text, SequenceOptions* options) {
+  std::vector<float> parts;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t colon = text.find(':', start);
+    const std::string part = text.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    size_t used = 0;
+    float v = NAN;
+    try {
+      v = std::stof(part, &used);
+    } catch (const std::logic_error&) {
+      used = 0;
+    }
+    VPR_CHECK(used > 0 && used == part.size(), "speeds '", text, "': '", part,
+              "' is not a number (expected MIN:MAX or MIN:MAX:STEP)");
+    parts.push_back(v);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  VPR_CHECK(parts.size() == 2 || parts.size() == 3, "speeds '", text, "': expected MIN:MAX or MIN:MAX:STEP");
+  options->min_speed = parts[0];
+  options->max_speed = parts[1];
+  if (parts.size() == 3) options->speed_step = parts[2];
 }
 
 SequenceMatcher::SequenceMatcher(SequenceOptions options) : options_(options) {

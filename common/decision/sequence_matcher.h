@@ -39,6 +39,10 @@ struct SequenceOptions {
   std::vector<double> Speeds() const;
 };
 
+// "MIN:MAX" or "MIN:MAX:STEP" (`--sequence-speeds`) into the options' speeds (checked later by
+// Check); throws vpr::Error naming the text and the part that is not a number.
+void ParseSpeedRange(const std::string& text, SequenceOptions* options);
+
 // A scored end frame: the reference the sequence ends at.
 struct SequenceMatch {
   std::string source;

@@ -183,5 +183,19 @@ TEST(SequenceMatcher, RefusesBadOptions) {
   EXPECT_VPR_ERROR(SequenceMatcher{o}, "frame gap", "0");
 }
 
+TEST(SequenceMatcher, SpeedRangesFromText) {
+  SequenceOptions o;
+  ParseSpeedRange("0.9:1.1", &o);
+  EXPECT_FLOAT_EQ(o.min_speed, 0.9f);
+  EXPECT_FLOAT_EQ(o.max_speed, 1.1f);
+  EXPECT_FLOAT_EQ(o.speed_step, 0.05f);  // kept
+  ParseSpeedRange("1:2:0.5", &o);
+  EXPECT_EQ(o.Speeds(), (std::vector<double>{1.0, 1.5, 2.0}));
+  EXPECT_VPR_ERROR(ParseSpeedRange("1:x", &o), "speeds '1:x'", "'x' is not a number");
+  EXPECT_VPR_ERROR(ParseSpeedRange("1", &o), "expected MIN:MAX or MIN:MAX:STEP");
+  EXPECT_VPR_ERROR(ParseSpeedRange("1:2:3:4", &o), "expected MIN:MAX");
+  EXPECT_VPR_ERROR(ParseSpeedRange("1.0x:2", &o), "'1.0x' is not a number");
+}
+
 }  // namespace
 }  // namespace vpr
