@@ -30,32 +30,6 @@ const char* kDecisionFlagsHelp =
 
 namespace {
 
-// MIN:MAX[:STEP] into the options.
-void ParseSpeeds(const std::string& text, SequenceOptions& o) {
-  std::vector<float> parts;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t colon = text.find(':', start);
-    const std::string part = text.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
-    size_t used = 0;
-    float v = NAN;
-    try {
-      v = std::stof(part, &used);
-    } catch (const std::logic_error&) {
-      used = 0;
-    }
-    VPR_CHECK(used > 0 && used == part.size(), "--sequence-speeds '", text, "': '", part,
-              "' is not a number (expected MIN:MAX or MIN:MAX:STEP)");
-    parts.push_back(v);
-    if (colon == std::string::npos) break;
-    start = colon + 1;
-  }
-  VPR_CHECK(parts.size() == 2 || parts.size() == 3, "--sequence-speeds '", text, "': expected MIN:MAX or MIN:MAX:STEP");
-  o.min_speed = parts[0];
-  o.max_speed = parts[1];
-  if (parts.size() == 3) o.speed_step = parts[2];
-}
-
 bool HasSignatures(const DescriptorSet& set) { return !set.signatures.empty(); }
 
 }  // namespace
@@ -76,7 +50,13 @@ DecisionRun DecisionRunFromFlags(const Flags& flags, const DescriptorSet& querie
   VPR_CHECK(length >= 0, "--sequence must be >= 0 (0 = off), got ", length);
   run.options.sequence = length > 0;
   if (length > 0) q.length = length;
-  if (flags.Has("sequence-speeds")) ParseSpeeds(flags.String("sequence-speeds", ""), q);
+  if (flags.Has("sequence-speeds")) {
+    try {
+      ParseSpeedRange(flags.String("sequence-speeds", ""), &q);
+    } catch (const Error& e) {
+      Fail("--sequence-speeds: ", e.what());
+    }
+  }
   q.max_frame_gap = flags.Int("sequence-max-gap", static_cast<int>(q.max_frame_gap));
   q.margin_window = s.margin.window;
   run.precision = flags.Double("precision", run.precision);
@@ -129,14 +109,15 @@ void WriteQueriesCsv(const std::string& path, const std::vector<DecisionSamples>
 
 }  // namespace
 
-std::string RunDecisions(const DecisionRun& run, const std::vector<float>& scores, const DescriptorSet& queries,
-                         const DescriptorSet& references, const GroundTruth& gt, const std::string& out_dir) {
-  const int nq = static_cast<int>(queries.descriptors.size()), nr = static_cast<int>(references.descriptors.size());
+std::string RunDecisions(const DecisionRun& run, const DescriptorSet& queries, const DescriptorSet& references,
+                         const GroundTruth& gt, const std::string& out_dir, const EvalMontage& montage) {
+  const int nr = static_cast<int>(references.descriptors.size());
   const std::vector<RegionSignature> none;
   const bool rerank = run.options.single.rerank;
   const std::vector<RegionSignature>& qs = rerank ? queries.signatures : none;
   const std::vector<RegionSignature>& rs = rerank ? references.signatures : none;
-  const std::vector<QueryDecision> decisions = DecideTraverse(scores, nq, nr, qs, rs, {}, run.options);
+  const std::vector<QueryDecision> decisions =
+      DecideTraverse(queries.descriptors, qs, references.descriptors, rs, {}, run.options);
   const std::vector<DecisionSamples> samples = DecisionSamplesOf(decisions, run.options);
   std::vector<DecisionMetrics> metrics;
   for (const DecisionSamples& s : samples) metrics.push_back(EvaluateDecision(s, gt, run.precision));
@@ -146,7 +127,8 @@ std::string RunDecisions(const DecisionRun& run, const std::vector<float>& score
   if (run.open_set) {
     const OpenSetRange range = ParseOpenSetRange(run.open_set_range, nr);
     const std::vector<bool> kept = KeptReferences(range, nr);
-    const std::vector<QueryDecision> open_decisions = DecideTraverse(scores, nq, nr, qs, rs, kept, run.options);
+    const std::vector<QueryDecision> open_decisions =
+        DecideTraverse(queries.descriptors, qs, references.descriptors, rs, kept, run.options);
     open = CountOpenSet(DecisionSamplesOf(open_decisions, run.options), metrics, gt, kept);
     open_note = "open set: references " + std::to_string(range.first) + ".." + std::to_string(range.last - 1) +
                 " left out; thresholds from the closed set above\n";
@@ -156,6 +138,7 @@ std::string RunDecisions(const DecisionRun& run, const std::vector<float>& score
   WritePrCurvesCsv(dir + "pr_curves.csv", metrics);
   WritePrCurvesPng(dir + "pr_curve.png", metrics, "Region-VLAD decisions");
   WriteQueriesCsv(dir + "queries.csv", samples, decisions, queries, references, gt);
+  if (montage.count > 0) WriteEvalMontage(montage, run.options, samples, decisions, queries, references, gt, out_dir);
 
   char settings[512];
   std::snprintf(settings, sizeof settings,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "decision/margin.h"
 #include "util/check.h"
@@ -31,6 +32,31 @@ std::vector<double> SequenceOptions::Speeds() const {
     out.push_back(v);
   }
   return out;
+}
+
+void ParseSpeedRange(const std::string& text, SequenceOptions* options) {
+  std::vector<float> parts;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t colon = text.find(':', start);
+    const std::string part = text.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    size_t used = 0;
+    float v = NAN;
+    try {
+      v = std::stof(part, &used);
+    } catch (const std::logic_error&) {
+      used = 0;
+    }
+    VPR_CHECK(used > 0 && used == part.size(), "speeds '", text, "': '", part,
+              "' is not a number (expected MIN:MAX or MIN:MAX:STEP)");
+    parts.push_back(v);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  VPR_CHECK(parts.size() == 2 || parts.size() == 3, "speeds '", text, "': expected MIN:MAX or MIN:MAX:STEP");
+  options->min_speed = parts[0];
+  options->max_speed = parts[1];
+  if (parts.size() == 3) options->speed_step = parts[2];
 }
 
 SequenceMatcher::SequenceMatcher(SequenceOptions options) : options_(options) {
@@ -118,13 +144,21 @@ SequenceResult SequenceMatcher::Push(int64_t frame, int64_t stamp_ns, std::vecto
           count[r] += present;
         }
       }
+      // Branch-free (scores are noise to a branch predictor): a line is taken where it is scorable
+      // (enough points, the end frame present) and strictly better than the slower speeds' best.
+      // Non-short-circuit tests on separate arrays let the compiler vectorise it.
+      const float speed = static_cast<float>(v);
+      const float* __restrict end_score = cur.scores.data();
+      const float* __restrict line_sum = sum.data();
+      const int* __restrict line_count = count.data();
+      float* __restrict best_score = best.data();
+      float* __restrict best_v = best_speed.data();
       for (size_t r = 0; r < n; ++r) {
-        if (count[r] < needed || std::isnan(cur.scores[r])) continue;
-        const float s = sum[r] / static_cast<float>(count[r]);
-        if (s > best[r]) {
-          best[r] = s;
-          best_speed[r] = static_cast<float>(v);
-        }
+        const int c = line_count[r];
+        const float s = line_sum[r] / static_cast<float>(c > 0 ? c : 1);
+        const bool better = (c >= needed) & (end_score[r] == end_score[r]) & (s > best_score[r]);
+        best_score[r] = better ? s : best_score[r];
+        best_v[r] = better ? speed : best_v[r];
       }
     }
     for (size_t r = 0; r < n; ++r)
