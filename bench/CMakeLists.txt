@@ -1,12 +1,15 @@
 # Benchmarks (timing lives here, never in unit tests). Run them all with scripts/bench.sh.
-add_library(vpr_bench_support STATIC bench_setup.cc bench_stats.cc regions_prototype.cc score_prototype.cc
-  vlad_prototype.cc)
+add_library(vpr_bench_support STATIC bench_domain.cc bench_setup.cc bench_stats.cc)
 target_include_directories(vpr_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpr_bench_support PUBLIC vpr_common PRIVATE vpr_warnings)
 
 # Per-stage cost of the core pipeline on a Gardens Point traverse (needs the shared data; skips without).
 add_executable(vpr_bench_pipeline pipeline_bench.cc pipeline_stages.cc)
 target_link_libraries(vpr_bench_pipeline PRIVATE vpr_bench_support vpr_common vpr_warnings)
+
+# The decision layer's cost: region signatures, spatial verification, re-ranked decision, sequence push.
+add_executable(vpr_bench_decision decision_bench.cc)
+target_link_libraries(vpr_bench_decision PRIVATE vpr_bench_support vpr_common vpr_warnings)
 
 # images/s of vpr-extractor's pipeline (folder -> workers -> DDS) against vpr::EncodeImages (needs the shared data).
 add_executable(vpr_bench_extractor extractor_bench.cc)
@@ -18,6 +21,14 @@ add_executable(vpr_bench_service service_bench.cc)
 target_link_libraries(vpr_bench_service PRIVATE vpr_bench_support vpr_matcher_client vpr_common vpr_warnings)
 target_compile_definitions(vpr_bench_service PRIVATE VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>")
 add_dependencies(vpr_bench_service vpr-matcher)
+
+# DDS-Security cost on loopback per governance protection (docs/security.md): round trip and throughput of
+# ~40 KB descriptors between two vpr::dds::Participants, secured vs unsecured in one run.
+add_executable(vpr_bench_security security_bench.cc)
+target_link_libraries(vpr_bench_security PRIVATE vpr_bench_support vpr_idl vpr_common vpr_warnings)
+target_compile_definitions(vpr_bench_security PRIVATE
+  VPR_MAKE_CREDENTIALS="${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh"
+  VPR_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
 
 # Exact scoring at fleet scale: the store (fp32 / fp16) vs GraphBLAS, dense Eigen and FAISS (docs/scoring.md).
 # FAISS (Debian libfaiss-dev) and GraphBLAS (libgraphblas-dev) are benchmark-only dependencies.

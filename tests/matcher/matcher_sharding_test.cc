@@ -273,7 +273,7 @@ TEST_F(MatcherShardingTest, AKilledShardGivesAPartialAnswerWithinTheDeadline) {
   }
 
   // The command line says so too: a new client's handshake gets 2 of the 3 shards.
-  DescriptorSet set{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {"q.jpg"}, {query}};
+  DescriptorSet set{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {"q.jpg"}, {query}, "", {}};
   WriteDescriptorSet(dir_.File("q.vpd"), set);
   const std::string d = std::to_string(domain_);
   // Generous: the new process must discover the live shards within it (seconds on a loaded machine).

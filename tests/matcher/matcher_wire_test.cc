@@ -74,7 +74,7 @@ TEST_F(MatcherWireTest, ARetriedEnrolmentGetsTheStoredIdAndAddsNothing) {
   EXPECT_EQ(s.rejected(), 0u);
 
   // `vpr enrol` of a file twice: the second run stores nothing and says so.
-  DescriptorSet refs{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {}, {}};
+  DescriptorSet refs{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {}, {}, "", {}};
   for (int i = 0; i < 4; ++i) {
     refs.names.push_back("img" + std::to_string(i) + ".jpg");
     refs.descriptors.push_back(RandomDescriptor(vocabulary_.V, vocabulary_.K, 5, rng));
