@@ -15,7 +15,8 @@ void OnSignal(int) { g_interrupted = true; }
 
 const char* kUsage =
     "usage: vpr-extractor --vocab FILE INPUT... [flags]\n"
-    "  Encodes every image of its inputs and publishes the descriptors on rt/vpr/descriptors.\n"
+    "  Encodes every image of its inputs and publishes the descriptors: enrolments on rt/vpr/enrolments,\n"
+    "  queries on rt/vpr/queries (docs/dds.md, \"Topics\").\n"
     "inputs (repeatable; --source and --role apply to the input just before them):\n"
     "  --images DIR          image folder, in file-name order (frame = index)\n"
     "  --video FILE          video file (frame = frame index)\n"

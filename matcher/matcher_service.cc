@@ -315,6 +315,7 @@ void MatcherService::PublishStatus() {
   s.database_size = writer_->database().size();
   s.counters = handler_->counters();
   s.oversized_samples = dds::OversizedSamplesDropped();
+  s.refused_participants = participant_->refused_participants();
   s.journal_bytes = writer_->journal_bytes();
   s.latency = latency_.Percentiles();
   s.shard = options_.shard;

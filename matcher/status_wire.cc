@@ -23,7 +23,7 @@ vpr_msgs::msg::MatcherStatus ToWire(const StatusSnapshot& s) {
   m.shard_count(s.shard.count);
   m.not_mine(s.counters.not_mine);
   m.participant(s.participant);
-  m.refused_participants(0);
+  m.refused_participants(s.refused_participants);
   m.refused_samples(s.counters.refused_samples + s.oversized_samples);
   m.duplicates(s.counters.duplicates);
   m.journal_bytes(s.journal_bytes);

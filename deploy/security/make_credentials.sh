@@ -22,7 +22,7 @@ usage() {
   sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
   cat <<'EOF'
 Options:
-  --namespace NS              topics rt/NS/vpr/... instead of rt/vpr/... (letters, digits, _ and /)
+  --namespace NS              topics rt/NS/vpr/... instead of rt/vpr/... (ROS 2 names: letters, digits, _ and /)
   --domains LIST              DDS domains governed and granted: N, A-B or a comma list (default 0-232)
   --days N                    validity of certificates and permissions issued now (default 365)
   --ca-days N                 validity of CAs created now, and of the revocation list (default 3650)
@@ -92,9 +92,14 @@ for kind in "$rtps_protection" "$metadata_protection"; do
 done
 [[ "$data_protection" =~ ^(NONE|SIGN|ENCRYPT)$ ]] || usage_error "data protection kind '$data_protection' is not NONE, SIGN or ENCRYPT"
 # Topic names are fnmatch patterns in the documents: no wildcard may reach them through the namespace.
+# The rule of the services' Topics(ns) (idl/dds/topics.cc): one leading and one trailing '/' dropped,
+# then ROS 2 name tokens (letters, digits, '_'; not starting with a digit) separated by single '/',
+# at most 200 bytes; so the names granted are exactly the names the services use.
+namespace=${namespace#/}; namespace=${namespace%/}
 if [ -n "$namespace" ]; then
-  [[ "$namespace" =~ ^[A-Za-z0-9_]+(/[A-Za-z0-9_]+)*$ ]] ||
-    usage_error "--namespace '$namespace': use letters, digits and '_', parts separated by single '/'"
+  [[ "$namespace" =~ ^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$ ]] ||
+    usage_error "--namespace '$namespace': use letters, digits and '_' (a part must not start with a digit), parts separated by single '/'"
+  [ "${#namespace}" -le 200 ] || usage_error "--namespace '$namespace' is longer than 200 bytes"
 fi
 
 # --domains: "0-232", "7" or "3,7,10-20" -> the <domains> element of both documents.

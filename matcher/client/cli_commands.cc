@@ -297,7 +297,8 @@ int RunStatus(int argc, char** argv) {
     return 0;
   }
   flags.AllowOnly(With(kDdsFlags, {"listen-ms"}));
-  client::ClientOptions o = ClientOptionsFromFlags(flags, "", {});  // writes nothing: status rights suffice
+  client::ClientOptions o = ClientOptionsFromFlags(flags, "", {});
+  o.answers = false;  // reads status only: an observer's rights suffice (docs/security.md)
   o.extractor_status = true;
   client::MatcherClient c(o);
   const client::Millis timeout = TimeoutFromFlags(flags);
@@ -336,13 +337,13 @@ int RunStatus(int argc, char** argv) {
     total += s.database_size();
     std::printf("matcher %s shard %u of %u participant %s: vocabulary %s (V=%u, K=%u), database_size %llu, "
                 "queries %llu, enrolments %llu, duplicates %llu, not_mine %llu, rejected %llu, refused_samples %llu, "
-                "latency_ms p50 %.3f p90 %.3f p99 %.3f, journal_bytes %llu, uptime_ms %llu\n",
+                "refused_participants %llu, latency_ms p50 %.3f p90 %.3f p99 %.3f, journal_bytes %llu, uptime_ms %llu\n",
                 s.matcher_id().c_str(), s.shard_index(), std::max<uint32_t>(1, s.shard_count()), h.participant.c_str(),
                 s.vocabulary_id().c_str(), s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
                 static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
                 static_cast<unsigned long long>(s.duplicates()), static_cast<unsigned long long>(s.not_mine()),
                 static_cast<unsigned long long>(s.rejected()), static_cast<unsigned long long>(s.refused_samples()),
-                s.latency_p50_ms(), s.latency_p90_ms(), s.latency_p99_ms(),
+                static_cast<unsigned long long>(s.refused_participants()), s.latency_p50_ms(), s.latency_p90_ms(), s.latency_p99_ms(),
                 static_cast<unsigned long long>(s.journal_bytes()), static_cast<unsigned long long>(s.uptime_ms()));
   }
   // Two matchers for one shard both answer every request; a client keeps whichever answer comes first.
@@ -366,6 +367,9 @@ int RunStatus(int argc, char** argv) {
       std::printf("missing: shards %s sent no status within %lld ms\n", missing.c_str(),
                   static_cast<long long>(timeout.count()));
   }
+  if (!c.extractor_status_refused().empty())
+    std::printf("extractors: not read, these credentials do not grant extractor_status (%s)\n",
+                c.extractor_status_refused().c_str());
   for (const client::HeardExtractor& h : c.ExtractorStatuses()) {
     const vpr_msgs::msg::ExtractorStatus& e = h.status;
     std::printf("extractor %s participant %s: %zu inputs, uptime_ms %llu\n", e.client_id().c_str(),

@@ -53,20 +53,28 @@ MatcherClient::MatcherClient(ClientOptions options)
     : options_(std::move(options)), client_id_(MakeClientId()), topics_(dds::Topics(options_.dds.topic_namespace)) {
   for (RequestWriter& w : writers_) w.listener = std::make_unique<EndpointListener>(signal_);
   participant_ = std::make_unique<dds::Participant>(options_.dds, options_.name + "/" + client_id_);
-  fdds::Topic* answers = participant_->GetTopic(topics_.answers, dds::ReaderType<vpr_msgs::msg::Answer>());
   fdds::Topic* status =
       participant_->GetTopic(topics_.matcher_status, dds::ReaderType<vpr_msgs::msg::MatcherStatus>());
   // Readers first, so that answers to the first request have somewhere to go. Every matcher's latest
   // status must fit in the status reader's history (unkeyed topic, StatusReaderQos).
-  answer_reader_ =
-      participant_->CreateReader(answers, dds::ReliableReaderQos(dds::kAnswerReaderSamples), &answer_listener_);
+  if (options_.answers) {
+    fdds::Topic* answers = participant_->GetTopic(topics_.answers, dds::ReaderType<vpr_msgs::msg::Answer>());
+    answer_reader_ =
+        participant_->CreateReader(answers, dds::ReliableReaderQos(dds::kAnswerReaderSamples), &answer_listener_);
+  }
   status_reader_ =
       participant_->CreateReader(status, dds::StatusReaderQos(dds::kStatusReaderSamples), &status_listener_);
   if (options_.extractor_status) {
     fdds::Topic* extractors =
         participant_->GetTopic(topics_.extractor_status, dds::ReaderType<vpr_msgs::msg::ExtractorStatus>());
-    extractor_status_reader_ =
-        participant_->CreateReader(extractors, dds::StatusReaderQos(dds::kStatusReaderSamples), &status_listener_);
+    try {
+      extractor_status_reader_ =
+          participant_->CreateReader(extractors, dds::StatusReaderQos(dds::kStatusReaderSamples), &status_listener_);
+    } catch (const Error& e) {
+      // A mapper's or localiser's permissions grant matcher_status only (docs/security.md, "Roles").
+      if (!participant_->secured()) throw;
+      extractor_status_refused_ = e.what();
+    }
   }
   receiver_ = std::thread(&MatcherClient::ReceiveLoop, this);
 }
@@ -91,6 +99,8 @@ const std::string& MatcherClient::TopicName(RequestTopic topic) const {
 }
 
 MatcherClient::RequestWriter& MatcherClient::WriterFor(RequestTopic topic) {
+  VPR_CHECK(answer_reader_ != nullptr, "this client reads no answers (ClientOptions::answers is false): it can "
+            "only read status, not send requests on '", TopicName(topic), "'");
   std::lock_guard<std::mutex> lock(writers_mutex_);
   RequestWriter& w = writers_[static_cast<int>(topic)];
   if (w.writer != nullptr) return w;
@@ -110,7 +120,7 @@ void MatcherClient::ReceiveLoop() {
   fdds::SampleInfo info;
   while (signal_.WaitForData(stopping_)) {
     // Answers to other clients share the topic; only ours are kept.
-    while (answer_reader_->take_next_sample(&answer, &info) == ReturnCode_t::RETCODE_OK) {
+    while (answer_reader_ && answer_reader_->take_next_sample(&answer, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || answer.client_id() != client_id_) continue;
       NoteAnswerFrom(answer, info.sample_identity.writer_guid().guidPrefix);
       if (answer.sequence_number() != kHandshakeSequenceNumber) mailbox_.Deliver(std::move(answer));

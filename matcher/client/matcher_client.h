@@ -53,7 +53,12 @@ struct ClientOptions {
   // topic), so a client that only queries never creates an enrolment writer and needs only the
   // right to query.
   std::vector<RequestTopic> topics = {RequestTopic::kQueries};
-  bool extractor_status = false;  // also read every extractor's status (ExtractorStatuses)
+  // Read answers (false: a status-only client such as `vpr status`, which then needs only status
+  // rights, docs/security.md; every request throws).
+  bool answers = true;
+  // Also read every extractor's status (ExtractorStatuses). A secured participant whose permissions do
+  // not grant extractor_status goes on without it (extractor_status_refused() says why).
+  bool extractor_status = false;
 };
 
 // A status as heard: the DDS participant that wrote it (its GUID prefix as DDS reports the writer,
@@ -168,6 +173,9 @@ class MatcherClient {
   std::vector<HeardMatcher> MatcherStatuses() const;
   // The latest status of every extractor heard from (ClientOptions::extractor_status), by client id.
   std::vector<HeardExtractor> ExtractorStatuses() const;
+  // Why extractor statuses are not read although asked for (the reader refused by this participant's
+  // DDS-Security permissions); empty when they are read or were not asked for.
+  const std::string& extractor_status_refused() const { return extractor_status_refused_; }
   // Waits until `accept` holds for Statuses(); returns them. Throws on timeout, naming what it has.
   std::vector<vpr_msgs::msg::MatcherStatus> WaitForStatuses(
       const std::function<bool(const std::vector<vpr_msgs::msg::MatcherStatus>&)>& accept, Millis timeout);
@@ -226,6 +234,7 @@ class MatcherClient {
   eprosima::fastdds::dds::DataReader* answer_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* extractor_status_reader_ = nullptr;
+  std::string extractor_status_refused_;
 
   std::atomic<bool> stopping_{false};
   std::thread receiver_;

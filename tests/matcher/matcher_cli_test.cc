@@ -80,7 +80,8 @@ TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
   // One line per matcher; an unsharded one is shard 0 of 1.
   EXPECT_TRUE(Has(out, "matcher test-matcher shard 0 of 1 participant ")) << out;
   EXPECT_TRUE(Has(out, ": vocabulary " + vocabulary_.id + " (V=32, K=8), database_size 6, queries ")) << out;
-  EXPECT_TRUE(Has(out, ", enrolments 6, duplicates 0, not_mine 0, rejected 0, refused_samples 0, latency_ms p50 "))
+  EXPECT_TRUE(Has(out, ", enrolments 6, duplicates 0, not_mine 0, rejected 0, refused_samples 0, "
+                      "refused_participants 0, latency_ms p50 "))
       << out;
   // journal_bytes: the journal file's size on disk (nothing was written since the enrolments).
   EXPECT_TRUE(Has(out, ", journal_bytes " + std::to_string(std::filesystem::file_size(db + ".journal")) + ", "))

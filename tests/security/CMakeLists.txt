@@ -1,5 +1,6 @@
 # DDS-Security (docs/security.md): the credential documents and checks, each role's grants on the
-# wire-v2 topic names, secured participants over loopback DDS, and the executables' --security flag.
+# wire-v2 topic names, secured participants over loopback DDS, the executables' --security flag, and
+# the real vpr-matcher secured, serving each role's clients.
 # Credentials are made at test time by deploy/security/make_credentials.sh, once per build and script
 # version (tests/security/security_testing.h); the tests skip when openssl is missing.
 find_program(VPR_SECURITY_FASTDDS_TOOL fastdds)
@@ -9,7 +10,7 @@ if(VPR_SECURITY_FASTDDS_TOOL)
   set_tests_properties(security.shm_clean PROPERTIES FIXTURES_SETUP security_dds)
 endif()
 
-foreach(name documents credentials grants exchange flags)
+foreach(name documents credentials grants exchange flags services)
   set(target security_${name}_test)
   add_executable(${target} security_${name}_test.cc)
   # tests/extractor/testing/child_process.h runs the script and the executables; tests/common/testing/.
@@ -32,6 +33,8 @@ foreach(name documents credentials grants exchange flags)
     DISCOVERY_TIMEOUT 30)
 endforeach()
 add_dependencies(security_flags_test vpr-matcher vpr-extractor vpr)
+target_link_libraries(security_services_test PRIVATE vpr_matcher_client)
+add_dependencies(security_services_test vpr-matcher vpr)
 
 # The script as a command: refused arguments, re-runs, revocation, the documents it writes.
 add_test(NAME security.make_credentials

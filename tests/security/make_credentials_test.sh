@@ -26,6 +26,7 @@ expect_refused "participant 'x' is listed twice" "$tmp/bad" x:mapper x:admin
 expect_refused "--domains part '233'" --domains 233 "$tmp/bad" x:mapper
 expect_refused "--domains part '9-3'" --domains 9-3 "$tmp/bad" x:mapper
 expect_refused "--namespace 'a/*'" --namespace 'a/*' "$tmp/bad" x:mapper
+expect_refused "--namespace '2fleet'" --namespace 2fleet "$tmp/bad" x:mapper  # Topics(ns) refuses it too
 expect_refused "protection kind 'STRONG'" --rtps-protection STRONG "$tmp/bad" x:mapper
 expect_refused "--days '0'" --days 0 "$tmp/bad" x:mapper
 expect_refused "unknown option '--bogus'" --bogus "$tmp/bad" x:mapper
