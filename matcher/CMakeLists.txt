@@ -5,6 +5,7 @@
 add_library(vpr_matcher_core STATIC
   answer_wire.cc
   database_writer.cc
+  decision_flags.cc
   enrolment_handler.cc
   latency_stats.cc
   matcher_options.cc

@@ -1,5 +1,7 @@
 #include "answer_wire.h"
 
+#include <algorithm>
+
 #include "dds/wire_bounds.h"
 #include "dds/wire_time.h"
 #include "dds/wire_version.h"
@@ -41,31 +43,42 @@ void SetEnrolled(vpr_msgs::msg::Answer& answer, ReferenceId reference_id, bool d
   answer.duplicate(duplicate);
 }
 
-void SetMatches(vpr_msgs::msg::Answer& answer, const std::vector<Match>& matches, const ReferenceDatabase& database,
-                const ShardIdentity& shard, int k) {
+void SetDecision(vpr_msgs::msg::Answer& answer, const DeciderAnswer& decision, const ShardIdentity& shard, int k) {
   answer.kind(vpr_msgs::msg::ANSWER_MATCHES);
   answer.top_k(static_cast<uint32_t>(k));
+  const size_t n = std::min(static_cast<size_t>(k), decision.matches.size());
   std::vector<vpr_msgs::msg::Match>& out = answer.matches();
   out.clear();
-  out.reserve(matches.size());
-  ReferenceInfo info;
-  for (const Match& m : matches) {
-    if (!database.GetInfo(m.id, &info)) continue;
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Candidate& c = decision.matches[i];
+    const ReferenceInfo& info = decision.infos[i];
     vpr_msgs::msg::Match w;
-    w.reference_id(shard.GlobalId(m.id));
+    w.reference_id(shard.GlobalId(c.id));
     w.source(Bounded(info.source, dds::kMaxSourceBytes));
     w.frame(info.frame);
     w.header().stamp(dds::ToTime(info.stamp_ns));
     w.header().frame_id(Bounded(info.frame_id, dds::kMaxFrameIdBytes));
-    w.score(m.score);
-    w.cosine(m.score);
-    w.inliers(0);
+    w.score(c.score);
+    w.cosine(c.cosine);
+    w.inliers(static_cast<uint16_t>(std::clamp(c.inliers, 0, 65535)));
     w.metadata(Bounded(info.metadata, dds::kMaxMetadataBytes));
     out.push_back(std::move(w));
   }
-  answer.decided_on("cosine");
-  answer.decision_value(out.empty() ? 0.f : out.front().score());
-  answer.known_place(!out.empty() && out.front().score() >= answer.threshold());
+  answer.margin(decision.margin);
+  answer.reranked(decision.reranked);
+  answer.decided_on(ToString(decision.decided_on));
+  answer.decision_value(decision.decision_value);
+  answer.threshold(decision.threshold);
+  answer.known_place(decision.known_place);
+  const bool sequence = decision.sequence_on && decision.sequence.valid;
+  answer.sequence_valid(sequence);
+  answer.sequence_reference_id(sequence ? shard.GlobalId(decision.sequence_reference_id) : 0);
+  answer.sequence_reference_source(sequence ? Bounded(decision.sequence.best.source, dds::kMaxSourceBytes) : "");
+  answer.sequence_reference_frame(sequence ? decision.sequence.best.frame : 0);
+  answer.sequence_score(sequence ? decision.sequence.best.score : 0.f);
+  answer.sequence_margin(sequence ? decision.sequence.margin : 0.f);
+  answer.sequence_length(decision.sequence_on ? static_cast<uint32_t>(decision.sequence.length) : 0u);
 }
 
 void SetMapped(vpr_msgs::msg::Answer& answer, bool enrolled, ReferenceId reference_id, bool duplicate) {

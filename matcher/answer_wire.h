@@ -11,6 +11,7 @@
 #include "Answer.h"
 #include "Descriptor.h"
 #include "db/reference_database.h"
+#include "decision/query_decider.h"
 #include "shard_identity.h"
 
 namespace vpr::matcher {
@@ -27,14 +28,16 @@ void SetIdentity(vpr_msgs::msg::Answer& answer, const vpr_msgs::msg::Descriptor&
 // the id already stored under the request's idempotency key.
 void SetEnrolled(vpr_msgs::msg::Answer& answer, ReferenceId reference_id, bool duplicate);
 
-// ANSWER_MATCHES: matches best first (searched with `k`), each with its reference's source, frame,
-// header (stamp, frame_id) and metadata looked up in `database` by the local id (a reference removed
-// since the search is left out) and sent with its global id; cosine = score, inliers 0 (no
-// re-ranking yet). The decision: known_place = best score >= threshold, decided on "cosine".
-void SetMatches(vpr_msgs::msg::Answer& answer, const std::vector<Match>& matches, const ReferenceDatabase& database,
-                const ShardIdentity& shard, int k);
+// ANSWER_MATCHES from the decider (decision/query_decider.h): the matches best first by final score
+// (the decision list, then further references by cosine), `k` of them, each with its cosine, final
+// score and inliers (0 where re-ranking was unavailable). A shard sends its k too; the client merges
+// them by final score (matcher/client/shard_merge.h): equal to one matcher's for cosine scores, not
+// always with re-ranking (a reference outside the union's K best by cosine may re-rank in). The answer's margin, reranked, the decision
+// (decided_on, decision_value, threshold, known_place) and the sequence_* fields (the sequence
+// reference's id global).
+void SetDecision(vpr_msgs::msg::Answer& answer, const DeciderAnswer& decision, const ShardIdentity& shard, int k);
 
-// ANSWER_MAPPED after SetMatches: whether the frame was enrolled and as which reference (0: not).
+// ANSWER_MAPPED after SetDecision: whether the frame was enrolled and as which reference (0: not).
 void SetMapped(vpr_msgs::msg::Answer& answer, bool enrolled, ReferenceId reference_id, bool duplicate);
 
 // ANSWER_ERROR; a reason longer than the wire's bound is cut (with "...").

@@ -102,17 +102,14 @@ vpr_msgs::msg::Answer RequestHandler::Map(vpr_msgs::msg::Descriptor& request) {
     const int k = params.k;
     const bool owner = options_.shard.Owns(request.source(), request.frame());
     const ReferenceId existing = owner && !request.allow_duplicate() ? database_.FindKey(EffectiveKeyOf(request)) : 0;
-    // A retry must not find the reference its first try enrolled: search one more and leave it out.
-    if (existing) ++params.k;
     ReferenceInfo info = ReferenceInfoOf(request);
-    VladDescriptor descriptor = TakeDescriptor(request);
-    std::vector<Match> matches = database_.Search(descriptor, params);
-    if (existing) {
-      matches.erase(std::remove_if(matches.begin(), matches.end(), [&](const Match& m) { return m.id == existing; }),
-                    matches.end());
-      if (matches.size() > static_cast<size_t>(k)) matches.resize(static_cast<size_t>(k));
-    }
-    SetMatches(answer, matches, database_, options_.shard, k);
+    DeciderQuery query = DeciderQueryOf(request, std::move(params));
+    // A retry must not find the reference its first try enrolled: it is left out of the decision.
+    if (existing) query.exclude_ids.push_back(existing);
+    VladDescriptor descriptor = query.descriptor;  // kept for the enrolment
+    const DeciderAnswer decision = decider_->Decide(std::move(query));
+    SetDecision(answer, decision, options_.shard, k);
+    NoteWithoutSignature(decision, request);
     ++queries_;
     if (!owner) {
       SetMapped(answer, false, 0, false);  // the owner shard enrols it

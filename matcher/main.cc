@@ -5,7 +5,10 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <set>
+#include <string>
 
+#include "decision_flags.h"
 #include "matcher_options.h"
 #include "matcher_service.h"
 #include "util/check.h"
@@ -31,7 +34,6 @@ const char* kUsage =
     "  --security DIR          DDS-Security credentials folder (default $VPR_DDS_SECURITY; docs/security.md)\n"
     "  --id NAME               matcher id in answers and status (default vpr-matcher)\n"
     "  --top-k K               matches per query when the query asks for 0 (default 10)\n"
-    "  --threshold T           known place when the best score >= T (cosine similarity; default 0.1)\n"
     "  --status-period-ms MS   status publication period (default 1000)\n"
     "  --threads N             query worker threads (default 2)\n"
     "  --search-threads N      threads one search may use, 0 = all cores (default 1)\n"
@@ -40,12 +42,16 @@ const char* kUsage =
     "  --latency-window N      requests the status latency percentiles cover (default 1000)\n"
     "  --shards N              the references are split over N matchers (default 1: unsharded)\n"
     "  --shard-index I         this matcher's shard, in [0, N) (default 0); each shard needs its own\n"
-    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n";
+    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n"
+    " decisions (docs/dds.md, Decisions):\n";
 
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
-  flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "security", "id", "top-k",
-                   "threshold", "status-period-ms", "threads", "search-threads", "half-precision", "latency-window",
-                   "shards", "shard-index"});
+  std::set<std::string> known = {"help",          "vocab",          "database",       "domain",
+                                 "dds-profiles",  "dds-profile",    "security",       "id",
+                                 "top-k",         "status-period-ms", "threads",      "search-threads",
+                                 "half-precision", "latency-window", "shards",        "shard-index"};
+  for (const char* const* name = vpr::matcher::kDecisionFlagNames; *name; ++name) known.insert(*name);
+  flags.AllowOnly(known);
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
@@ -56,7 +62,6 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   o.dds.security_dir = flags.String("security", o.dds.security_dir);
   o.matcher_id = flags.String("id", o.matcher_id);
   o.top_k = flags.Int("top-k", o.top_k);
-  o.new_place_threshold = static_cast<float>(flags.Double("threshold", o.new_place_threshold));
   o.status_period_ms = flags.Int("status-period-ms", o.status_period_ms);
   o.threads = flags.Int("threads", o.threads);
   o.search_threads = flags.Int("search-threads", o.search_threads);
@@ -67,6 +72,7 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   VPR_CHECK(shards >= 1, "--shards must be in [1, ", vpr::matcher::kMaxShards, "], got ", shards);
   VPR_CHECK(shard_index >= 0, "--shard-index must be in [0, --shards), got ", shard_index);
   o.shard = {static_cast<uint32_t>(shard_index), static_cast<uint32_t>(shards)};
+  o.decision = vpr::matcher::DecisionOptionsFromFlags(flags, o.shard);
   o.Check();
   return o;
 }
@@ -78,12 +84,12 @@ int main(int argc, char** argv) {
   try {
     const vpr::Flags flags(argc, argv, 1, {"help", "half-precision"});
     if (flags.Has("help")) {
-      std::printf("%s", kUsage);
+      std::printf("%s%s", kUsage, vpr::matcher::kDecisionFlagsHelp);
       return 0;
     }
     options = ParseOptions(flags);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr-matcher: %s\n\n%s", e.what(), kUsage);
+    std::fprintf(stderr, "vpr-matcher: %s\n\n%s%s", e.what(), kUsage, vpr::matcher::kDecisionFlagsHelp);
     return 2;
   }
 

@@ -12,7 +12,8 @@ void MatcherOptions::Check() const {
   VPR_CHECK(!matcher_id.empty(), "--id must not be empty");
   VPR_CHECK(top_k >= 1 && static_cast<uint32_t>(top_k) <= kMaxTopK, "--top-k must be in [1, ", kMaxTopK, "], got ",
             top_k);
-  VPR_CHECK(std::isfinite(new_place_threshold), "--threshold must be a finite number");
+  decision.Check();
+  VPR_CHECK(!decision.sequence || !shard.sharded(), "--sequence needs an unsharded matcher (docs/dds.md, Sharding)");
   VPR_CHECK(status_period_ms >= 10 && status_period_ms <= 3600 * 1000,
             "--status-period-ms must be in [10, 3600000], got ", status_period_ms);
   VPR_CHECK(threads >= 1 && threads <= 256, "--threads must be in [1, 256], got ", threads);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dds/participant.h"
+#include "decision/query_decider.h"
 #include "shard_identity.h"
 
 namespace vpr::matcher {
@@ -15,10 +16,9 @@ struct MatcherOptions {
   dds::DdsOptions dds;              // --domain, --dds-profiles, --dds-profile (default "loopback"), --security
   std::string matcher_id = "vpr-matcher";  // --id: names this matcher in answers and status
   int top_k = 10;                   // --top-k: matches per query when the query asks for 0
-  // --threshold: a query is a known place when its best score reaches this. Scores are dot products of
-  // the (globally L2-normalised) descriptors, i.e. cosine similarities in [-1, 1]; 0.1 is a permissive
-  // default: tune it on a labelled traverse (vpr eval's precision-recall curve).
-  float new_place_threshold = 0.1f;
+  // --rerank, --rerank-tolerance, --rerank-weight, --margin-window, --sequence*, --decide-on, --threshold:
+  // how every query is decided (decision_flags.h binds them; known place = variable >= threshold).
+  DeciderOptions decision;
   int status_period_ms = 1000;      // --status-period-ms: MatcherStatus publication period
   int threads = 2;                  // --threads: query worker threads (enrolments are serialised apart)
   int search_threads = 1;           // --search-threads: threads one search may use (0 = all cores)

@@ -83,7 +83,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
   HandlerOptions h;
   h.matcher_id = options_.matcher_id;
   h.default_top_k = options_.top_k;
-  h.new_place_threshold = options_.new_place_threshold;
+  h.decision = options_.decision;
   h.shard = options_.shard;
   handler_ = std::make_unique<RequestHandler>(vocabulary_, writer_->database(), *writer_, h);
 
@@ -186,8 +186,12 @@ void MatcherService::DispatchLoop() {
           // that reached this matcher before it did (each topic keeps its own order; this fixes the
           // order between the two).
           DrainEnrolments();
-          for (ReceivedDescriptor& q : queries)
+          // Tickets in arrival order, taken here on the one dispatcher thread: each source's sequence
+          // sees its queries in that order although workers decide them concurrently.
+          for (ReceivedDescriptor& q : queries) {
+            q.ticket = handler_->Admit(q.request);
             if (!queries_.Push(std::move(q))) return;  // closed: stopping
+          }
         }
         if (!took) break;
       }
@@ -266,7 +270,7 @@ std::vector<ReceivedDescriptor> MatcherService::TakeQueries() {
 void MatcherService::QueryLoop() {
   try {
     while (std::optional<ReceivedDescriptor> q = queries_.Pop()) {
-      vpr_msgs::msg::Answer answer = handler_->HandleQuery(q->request, q->received);
+      vpr_msgs::msg::Answer answer = handler_->HandleQuery(q->request, q->received, std::move(q->ticket));
       WriteAnswer(answer, q->received, true);
     }
   } catch (const std::exception& e) {

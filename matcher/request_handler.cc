@@ -5,6 +5,7 @@
 #include "answer_wire.h"
 #include "dds/command_wire.h"
 #include "dds/decode_guard.h"
+#include "dds/descriptor_wire.h"
 #include "util/check.h"
 
 namespace vpr::matcher {
@@ -22,10 +23,38 @@ RequestHandler::RequestHandler(VocabularyIdentity vocabulary, const ReferenceDat
   if (!options_.log) {
     options_.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }
+  decider_ = std::make_unique<QueryDecider>(database_, options_.decision);
+}
+
+QueryDecider::Ticket RequestHandler::Admit(const vpr_msgs::msg::Descriptor& request) {
+  if (dds::IsUndecodable(request) || request.kind() != vpr_msgs::msg::KIND_QUERY) return {};
+  return decider_->Admit(request.source());
+}
+
+DeciderQuery RequestHandler::DeciderQueryOf(vpr_msgs::msg::Descriptor& request, SearchParams params) const {
+  DeciderQuery q;
+  q.regions = dds::FromWire(request.regions());
+  q.source = request.source();
+  q.frame = request.frame();
+  q.stamp_ns = StampNs(request);
+  q.params = std::move(params);
+  q.descriptor = TakeDescriptor(request);
+  return q;
+}
+
+void RequestHandler::NoteWithoutSignature(const DeciderAnswer& decision, const vpr_msgs::msg::Descriptor& request) {
+  if (decision.without_signature == 0) return;
+  uint64_t left_out = 0;
+  if (!unavailable_log_.Allow(&left_out)) return;
+  options_.log("vpr-matcher " + options_.matcher_id + ": re-ranking unavailable for " +
+               std::to_string(decision.without_signature) + " of the " + std::to_string(decision.list_size) +
+               " references in the decision list of " + DescribeRequest(request) +
+               ": they were enrolled without region signatures (older files or clients) and are ranked by cosine" +
+               (left_out ? " (" + std::to_string(left_out) + " more such queries not logged)" : ""));
 }
 
 vpr_msgs::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
-  return AnswerTo(client_id, sequence_number, options_.matcher_id, database_.size(), options_.new_place_threshold,
+  return AnswerTo(client_id, sequence_number, options_.matcher_id, database_.size(), options_.decision.threshold,
                   options_.shard);
 }
 
@@ -85,7 +114,8 @@ SearchParams RequestHandler::ParamsOf(const vpr_msgs::msg::Descriptor& request) 
   return params;
 }
 
-vpr_msgs::msg::Answer RequestHandler::HandleQuery(vpr_msgs::msg::Descriptor& request, Clock::time_point received) {
+vpr_msgs::msg::Answer RequestHandler::HandleQuery(vpr_msgs::msg::Descriptor& request, Clock::time_point received,
+                                                  QueryDecider::Ticket ticket) {
   vpr_msgs::msg::Answer answer;
   const RequestStatus status = ValidateDescriptor(request, vocabulary_);
   if (!status.ok()) {
@@ -97,9 +127,13 @@ vpr_msgs::msg::Answer RequestHandler::HandleQuery(vpr_msgs::msg::Descriptor& req
   } else {
     answer = Begin(request);
     try {
-      const SearchParams params = ParamsOf(request);
-      const VladDescriptor query = TakeDescriptor(request);
-      SetMatches(answer, database_.Search(query, params), database_, options_.shard, params.k);
+      SearchParams params = ParamsOf(request);
+      const int k = params.k;
+      DeciderQuery query = DeciderQueryOf(request, std::move(params));
+      const DeciderAnswer decision = ticket.valid() ? decider_->Decide(std::move(query), std::move(ticket))
+                                                    : decider_->Decide(std::move(query));
+      SetDecision(answer, decision, options_.shard, k);
+      NoteWithoutSignature(decision, request);
       ++queries_;
     } catch (const Error& e) {
       // The database's own checks: validation above should have caught everything, so say so.

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "Descriptor.h"
 #include "database_writer.h"
 #include "db/reference_database.h"
+#include "decision/query_decider.h"
 #include "log_limiter.h"
 #include "request_validation.h"
 #include "shard_identity.h"
@@ -26,7 +28,7 @@ using Clock = std::chrono::steady_clock;
 struct HandlerOptions {
   std::string matcher_id = "matcher";  // echoed in every answer
   int default_top_k = 10;              // matches per query when the request's top_k is 0
-  float new_place_threshold = 0.1f;    // known_place = best score >= this
+  DeciderOptions decision;             // how queries are decided (re-ranking, margin, sequences, threshold)
   ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
   // Where refusals and failures are reported, one line each; default: stderr.
   std::function<void(const std::string& line)> log;
@@ -36,6 +38,7 @@ struct HandlerOptions {
 struct ReceivedDescriptor {
   vpr_msgs::msg::Descriptor request;
   Clock::time_point received;
+  QueryDecider::Ticket ticket;  // a query's place in its source's sequence (RequestHandler::Admit)
 };
 
 // Counts since start-up, as published in MatcherStatus.
@@ -65,11 +68,18 @@ class RequestHandler {
   // A PING (the client's handshake on this topic): ANSWER_DONE.
   vpr_msgs::msg::Answer HandlePing(const vpr_msgs::msg::Descriptor& request);
 
-  // A QUERY (anything else is refused: enrolments go through HandleEnrolments). A refused request gives
+  // The query's place in its source's sequence stream: taken for every query in arrival order, on
+  // one thread (the dispatcher), before the query goes to a worker; empty for anything but a
+  // decodable QUERY, or with sequence matching off.
+  QueryDecider::Ticket Admit(const vpr_msgs::msg::Descriptor& request);
+
+  // A QUERY, decided through the QueryDecider (re-ranked matches, margin, the source's sequence, the
+  // known-place decision; `ticket` from Admit, or none: then admitted now). Anything else is refused: enrolments go through HandleEnrolments). A refused request gives
   // an ANSWER_ERROR with the reason, a log line naming source, frame and client, and one more
   // `rejected`; an undecodable sample one more `refused_samples` (its log lines rate-limited). Only
   // std::bad_alloc escapes. `request`'s words and values are moved out.
-  vpr_msgs::msg::Answer HandleQuery(vpr_msgs::msg::Descriptor& request, Clock::time_point received);
+  vpr_msgs::msg::Answer HandleQuery(vpr_msgs::msg::Descriptor& request, Clock::time_point received,
+                                    QueryDecider::Ticket ticket = {});
 
   // ENROL and MAP requests that arrived one after the other, handled in this order, the answers in the
   // same order:
@@ -102,6 +112,10 @@ class RequestHandler {
   vpr_msgs::msg::Answer Begin(const std::string& client_id, uint64_t sequence_number) const;
   SearchParams ParamsOf(const vpr_msgs::msg::Descriptor& request) const;
   vpr_msgs::msg::Answer Map(vpr_msgs::msg::Descriptor& request);
+  // The decider's query of a validated request (its descriptor moved out), searching `params`.
+  DeciderQuery DeciderQueryOf(vpr_msgs::msg::Descriptor& request, SearchParams params) const;
+  // Logs (rate-limited) that re-ranking was unavailable for references of the list without signatures.
+  void NoteWithoutSignature(const DeciderAnswer& decision, const vpr_msgs::msg::Descriptor& request);
   void Apply(Batch& batch, std::vector<ReceivedDescriptor>& requests, std::vector<vpr_msgs::msg::Answer>& answers);
   vpr_msgs::msg::Answer Remove(const vpr_msgs::msg::Command& request, vpr_msgs::msg::Answer answer,
                                const std::string& who);
@@ -110,7 +124,9 @@ class RequestHandler {
   const ReferenceDatabase& database_;
   DatabaseWriter& writer_;
   HandlerOptions options_;
+  std::unique_ptr<QueryDecider> decider_;
   LogLimiter refused_sample_log_{10, std::chrono::seconds(10)};
+  LogLimiter unavailable_log_{1, std::chrono::seconds(60)};
   std::atomic<uint64_t> queries_{0};
   std::atomic<uint64_t> enrolments_{0};
   std::atomic<uint64_t> rejected_{0};

@@ -72,7 +72,7 @@ RequestStatus ValidateDescriptor(const vpr_msgs::msg::Descriptor& msg, const Voc
                                  CheckLength("metadata", msg.metadata(), dds::kMaxMetadataBytes),
                                  CheckLength("idempotency key", msg.idempotency_key(), dds::kMaxIdempotencyKeyBytes)})
     if (!s.ok()) return s;
-  if (Enrols(msg)) {
+  {  // enrolments store it, queries are re-ranked with it
     try {
       dds::FromWire(msg.regions());
     } catch (const Error& e) {

@@ -37,7 +37,7 @@ bool Enrols(const vpr_msgs::msg::Descriptor& msg);
 // Checks, in this order: the sample was decoded whole (dds/decode_guard.h), its kind (ENROL, QUERY or
 // MAP; a PING is answered before any check), vocabulary id, V and K, word count, value count, word
 // ids (in [0, V), strictly ascending, hence unique), finite values, the string bounds of the wire
-// (source, frame_id, metadata, key), the region signature (enrolments), and for searches top_k <=
+// (source, frame_id, metadata, key), the region signature, and for searches top_k <=
 // kMaxTopK and the loop-closure exclusions.
 RequestStatus ValidateDescriptor(const vpr_msgs::msg::Descriptor& msg, const VocabularyIdentity& vocabulary);
 

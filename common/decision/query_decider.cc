@@ -76,7 +76,7 @@ DeciderAnswer QueryDecider::Decide(DeciderQuery query, Ticket ticket) {
   params.recent.frame = query.frame;
   params.recent.stamp_ns = query.stamp_ns;
   const size_t list_length = static_cast<size_t>(options_.single.candidates);
-  params.k = std::max(params.k, options_.single.candidates);
+  params.k = std::max(params.k, options_.single.candidates) + static_cast<int>(query.exclude_ids.size());
 
   ScoresBySource all;
   const std::vector<Match> found = streams_ ? database_.SearchAndScoreAll(query.descriptor, params, &all)
@@ -85,6 +85,7 @@ DeciderAnswer QueryDecider::Decide(DeciderQuery query, Ticket ticket) {
   std::vector<Candidate> by_cosine;
   std::vector<ReferenceInfo> infos;
   for (const Match& m : found) {
+    if (std::find(query.exclude_ids.begin(), query.exclude_ids.end(), m.id) != query.exclude_ids.end()) continue;
     ReferenceInfo info;
     if (!database_.GetInfo(m.id, &info)) continue;  // removed since the search: not offered
     by_cosine.push_back({m.id, info.source, info.frame, m.score, m.score, -1});

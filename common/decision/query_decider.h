@@ -40,6 +40,9 @@ struct DeciderQuery {
   // k: matches wanted (the decision list is always whole, see DeciderAnswer::matches); source filters;
   // recent exclusion (its source, frame and stamp are set from the fields above).
   SearchParams params;
+  // References left out of the answer and the decision (a map request's retry leaves out the
+  // reference its first try enrolled); the search looks that many further.
+  std::vector<ReferenceId> exclude_ids;
 };
 
 struct DeciderAnswer {

@@ -98,10 +98,16 @@ vpr_msgs::msg::Answer MergeMatches(const std::vector<const vpr_msgs::msg::Answer
   });
   const size_t keep = k > 0 ? static_cast<size_t>(k) : searched_k;
   if (out.size() > keep) out.resize(keep);
-  // One shard's answer keeps its own verdict (as without sharding); several: the merged best decides.
+  // One shard's answer keeps its own verdict (as without sharding); several: the merged best decides,
+  // by its cosine or its final score (shards decide on nothing else: matcher/decision_flags.h). The
+  // margin of the merged list is not computed here (the answer does not carry the list's length).
   if (answers.size() > 1) {
-    merged.decision_value(out.empty() ? 0.f : out.front().score());
-    merged.known_place(!out.empty() && out.front().score() >= merged.threshold());
+    float best = out.empty() ? 0.f : out.front().score();
+    if (merged.decided_on() == "cosine")
+      for (const vpr_msgs::msg::Match& m : out) best = std::max(best, m.cosine());
+    merged.decision_value(best);
+    merged.known_place(!out.empty() && best >= merged.threshold());
+    merged.margin(0.f);
   }
   merged.database_size(database_size);
   merged.match_ms(match_ms);

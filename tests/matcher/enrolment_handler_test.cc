@@ -254,11 +254,11 @@ TEST_F(RequestHandlerTest, EveryAnswerCarriesTheRequestsIdentityAndMatchesTheirR
   EXPECT_EQ(m.header().stamp().nanosec(), 1003u);  // the reference's stamp, as enrolled
   EXPECT_EQ(m.header().frame_id(), "cam_optical");
   EXPECT_EQ(m.metadata(), "m3");
-  EXPECT_EQ(m.cosine(), m.score()) << "no re-ranking yet";
+  EXPECT_EQ(m.cosine(), m.score()) << "neither the query nor the reference has region signatures";
   EXPECT_EQ(m.inliers(), 0u);
   EXPECT_EQ(q.decided_on(), "cosine");
   EXPECT_EQ(q.decision_value(), m.score());
-  EXPECT_EQ(q.margin(), 0.f);
+  EXPECT_EQ(q.margin(), m.score()) << "no reference elsewhere: the runner-up counts as 0 (decision/margin.h)";
   EXPECT_FALSE(q.reranked());
   EXPECT_FALSE(q.sequence_valid());
 

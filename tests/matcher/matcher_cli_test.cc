@@ -33,7 +33,7 @@ class MatcherCliTest : public MatcherFixture {
 
 TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
   const std::string db = dir_.File("cli.vprdb");
-  StartMatcher({"--database", db, "--threshold", "0.5"});
+  StartMatcher({"--database", db, "--decide-on", "cosine", "--threshold", "0.5"});
   std::mt19937 rng(31);
   DescriptorSet refs{vocabulary_.id, "global", 32, 8, {}, {}, "", {}};
   for (int i = 0; i < 6; ++i) {

@@ -29,7 +29,7 @@ class MatcherServiceTest : public MatcherFixture {
 };
 
 TEST_F(MatcherServiceTest, AnswersQueriesWithTheOfflineTopK) {
-  StartMatcher({"--top-k", "5", "--threshold", "0.5"});
+  StartMatcher({"--top-k", "5", "--decide-on", "cosine", "--threshold", "0.5"});
   auto c = Connect();
   std::mt19937 rng(1);
   EnrolRandom(*c, 20, "camA", rng);

@@ -105,7 +105,7 @@ TEST_F(MatcherShardingTest, ThreeShardsAnswerExactlyAsOneMatcher) {
   const int single_domain = TestDomain();
   {
     std::vector<std::string> args{"--vocab", vocabulary_.path, "--domain", std::to_string(single_domain), "--id",
-                                  "single", "--status-period-ms", "100"};
+                                  "single", "--status-period-ms", "100", "--decide-on", "reranked"};  // as the shards
     processes_.push_back(std::make_unique<ChildProcess>(VPR_MATCHER_EXE, args, dir_.File("single.log")));
   }
   auto sharded = ConnectTo(domain_);

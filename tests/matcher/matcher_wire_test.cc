@@ -99,7 +99,7 @@ TEST_F(MatcherWireTest, ARetriedEnrolmentGetsTheStoredIdAndAddsNothing) {
 }
 
 TEST_F(MatcherWireTest, AnswersCarryTheRequestsIdentityAndMapRequestsEnrolOnce) {
-  StartMatcher({"--top-k", "3", "--threshold", "0.5"});
+  StartMatcher({"--top-k", "3", "--decide-on", "cosine", "--threshold", "0.5"});
   auto c = ConnectAll();
   std::mt19937 rng(42);
   std::map<ReferenceId, VladDescriptor> refs;

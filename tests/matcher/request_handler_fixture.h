@@ -34,7 +34,8 @@ class RequestHandlerTest : public ::testing::Test {
     HandlerOptions h;
     h.matcher_id = "unit";
     h.default_top_k = 3;
-    h.new_place_threshold = 0.6f;
+    h.decision.decide_on = DecisionVariable::kCosine;
+    h.decision.threshold = 0.6f;
     h.shard = shard;
     h.log = [this](const std::string& line) {
       std::lock_guard<std::mutex> lock(log_mutex_);

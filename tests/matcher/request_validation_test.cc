@@ -144,7 +144,7 @@ TEST(RequestValidation, BoundsTheStringsAsTheWireDoes) {
   EXPECT_EQ(Reason(m), "idempotency key of 257 bytes exceeds the limit of 256");
 }
 
-TEST(RequestValidation, EnrolmentsMustCarryAWellFormedRegionSignature) {
+TEST(RequestValidation, DescriptorsMustCarryAWellFormedRegionSignature) {
   vpr_msgs::msg::Descriptor m = Good();
   m.regions().count(2);
   m.regions().code_bytes(1);
@@ -156,9 +156,9 @@ TEST(RequestValidation, EnrolmentsMustCarryAWellFormedRegionSignature) {
   m.regions().codes({7, 9});
   m.regions().boxes({0, 1, 0, 1, 3, 2, 2, 3});  // region 1: rows 3..2
   EXPECT_EQ(Reason(m), "region signature: region 1 has an empty box (rows 3..2, columns 2..3)");
-  // A query's regions are not looked at (it keeps none).
+  // A query's too: it is re-ranked with it.
   m.kind(vpr_msgs::msg::KIND_QUERY);
-  EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
+  EXPECT_EQ(Reason(m), "region signature: region 1 has an empty box (rows 3..2, columns 2..3)");
 }
 
 TEST(RequestValidation, TakesTheDescriptorOutOfTheMessage) {

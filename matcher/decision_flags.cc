@@ -1,0 +1,97 @@
+#include "decision_flags.h"
+
+#include <cmath>
+
+#include "util/check.h"
+
+namespace vpr::matcher {
+
+const char* const kDecisionFlagNames[] = {"rerank",   "rerank-tolerance", "rerank-weight",    "margin-window",
+                                          "sequence", "sequence-speeds",  "sequence-max-gap", "decide-on",
+                                          "threshold", nullptr};
+
+const char* kDecisionFlagsHelp =
+    "  --rerank K              decision list: the K best by cosine, re-scored by spatial verification of\n"
+    "                          region signatures (default 10; 0 = no re-ranking: the margin over the 10 best by cosine)\n"
+    "  --rerank-tolerance T    cells an inlier's box displacement may differ from the consensus (default 2)\n"
+    "  --rerank-weight W       re-ranked score = cosine + W * inliers / query regions (default 1)\n"
+    "  --margin-window W       margin runner-up: best reference outside +-W frames of the best's source (default 3)\n"
+    "  --sequence L            match sequences of each query source's last L queries (default 10; 0 = off;\n"
+    "                          off and refused on a sharded matcher)\n"
+    "  --sequence-speeds MIN:MAX[:STEP]  relative speeds of the sequence lines (default 0.8:1.25:0.05)\n"
+    "  --sequence-max-gap G    a query frame jump above G restarts the source's sequence (default 5)\n"
+    "  --decide-on V           known place when V >= --threshold; V: cosine | reranked | margin | sequence |\n"
+    "                          sequence-margin (default margin; sharded: reranked, and only cosine|reranked)\n"
+    "  --threshold T           (default: V's threshold at precision 0.99 in docs/results.md: margin 0.0852,\n"
+    "                          reranked 0.3494, sequence 0.164, sequence-margin 0.0204; cosine 0.1)\n";
+
+float DefaultThreshold(DecisionVariable variable) {
+  switch (variable) {
+    case DecisionVariable::kCosine: return 0.1f;
+    case DecisionVariable::kReranked: return 0.3494f;
+    case DecisionVariable::kMargin: return 0.0852f;
+    case DecisionVariable::kSequence: return 0.1640f;
+    case DecisionVariable::kSequenceMargin: return 0.0204f;
+  }
+  return 0.f;
+}
+
+DeciderOptions DecisionOptionsFromFlags(const Flags& flags, const ShardIdentity& shard) {
+  DeciderOptions o;
+  SingleImageOptions& s = o.single;
+  const int k = flags.Int("rerank", s.candidates);
+  VPR_CHECK(k >= 0, "--rerank must be >= 0 (0 = off), got ", k);
+  s.rerank = k > 0;
+  if (k > 0) s.candidates = k;
+  s.tolerance = static_cast<float>(flags.Double("rerank-tolerance", s.tolerance));
+  s.weight = static_cast<float>(flags.Double("rerank-weight", s.weight));
+  s.margin.window = flags.Int("margin-window", s.margin.window);
+  VPR_CHECK(std::isfinite(s.tolerance) && s.tolerance >= 0.f, "--rerank-tolerance must be >= 0 cells, got ", s.tolerance);
+  VPR_CHECK(std::isfinite(s.weight) && s.weight >= 0.f, "--rerank-weight must be >= 0, got ", s.weight);
+  VPR_CHECK(s.margin.window >= 0, "--margin-window must be >= 0 frames, got ", s.margin.window);
+
+  SequenceOptions& q = o.sequence_options;
+  const int length = flags.Int("sequence", shard.sharded() ? 0 : kDefaultSequenceLength);
+  VPR_CHECK(length >= 0, "--sequence must be >= 0 (0 = off), got ", length);
+  VPR_CHECK(length == 0 || !shard.sharded(), "--sequence ", length,
+            ": sequence matching needs an unsharded matcher (a source's frames are spread over the shards, so "
+            "no shard sees its sequences; docs/dds.md, Sharding)");
+  o.sequence = length > 0;
+  if (length > 0) q.length = length;
+  if (flags.Has("sequence-speeds")) {
+    try {
+      ParseSpeedRange(flags.String("sequence-speeds", ""), &q);
+    } catch (const Error& e) {
+      Fail("--sequence-speeds: ", e.what());
+    }
+  }
+  q.max_frame_gap = flags.Int("sequence-max-gap", static_cast<int>(q.max_frame_gap));
+  VPR_CHECK(q.max_frame_gap >= 1, "--sequence-max-gap must be >= 1 frames, got ", q.max_frame_gap);
+  q.margin_window = s.margin.window;
+
+  // A shard's margin is over its own list only; the client's merge (matcher/client/shard_merge.h)
+  // keeps the best final score, not the margin of the merged list, so shards decide on that.
+  if (shard.sharded()) o.decide_on = DecisionVariable::kReranked;
+  if (flags.Has("decide-on")) {
+    try {
+      o.decide_on = ParseDecisionVariable(flags.String("decide-on", ""));
+    } catch (const Error& e) {
+      Fail("--decide-on: ", e.what());
+    }
+  }
+  VPR_CHECK(!IsSequenceVariable(o.decide_on) || o.sequence, "--decide-on ", ToString(o.decide_on),
+            " needs sequence matching (--sequence L >= 1, unsharded)");
+  VPR_CHECK(!shard.sharded() || o.decide_on == DecisionVariable::kCosine || o.decide_on == DecisionVariable::kReranked,
+            "--decide-on ", ToString(o.decide_on), ": a sharded matcher decides on cosine or reranked (the "
+            "client's merge keeps the best score, not the merged list's margin; docs/dds.md, Sharding)");
+  o.threshold = static_cast<float>(flags.Double("threshold", DefaultThreshold(o.decide_on)));
+  VPR_CHECK(std::isfinite(o.threshold), "--threshold must be a finite number");
+  try {
+    o.Check();
+  } catch (const Error& e) {
+    Fail("decision flags: ", e.what());
+  }
+  return o;
+}
+
+}  // namespace vpr::matcher
