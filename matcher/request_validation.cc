@@ -8,6 +8,7 @@
 #include "dds/descriptor_wire.h"
 #include "dds/wire_bounds.h"
 #include "dds/wire_time.h"
+#include "rerank/region_code.h"
 #include "util/check.h"
 
 namespace vpr::matcher {
@@ -78,6 +79,10 @@ RequestStatus ValidateDescriptor(const vpr_msgs::msg::Descriptor& msg, const Voc
     } catch (const Error& e) {
       return Refuse(e.what());
     }
+    // Stored codes of another size would make every later query's re-ranking fail.
+    if (msg.regions().count() > 0 && msg.regions().code_bytes() != kRegionCodeBytes)
+      return Refuse("region signature: codes of ", msg.regions().code_bytes(), " bytes; this matcher compares ",
+                    kRegionCodeName, " codes of ", kRegionCodeBytes, " bytes");
   }
   if (Searches(msg)) {
     if (msg.top_k() > kMaxTopK) return Refuse("top_k ", msg.top_k(), " exceeds the limit of ", kMaxTopK);

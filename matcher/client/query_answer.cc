@@ -45,6 +45,13 @@ QueryAnswer ToQueryAnswer(const vpr_msgs::msg::Answer& answer, uint8_t expected_
   q.threshold = answer.threshold();
   q.margin = answer.margin();
   q.reranked = answer.reranked();
+  q.sequence_valid = answer.sequence_valid();
+  q.sequence_reference_id = answer.sequence_reference_id();
+  q.sequence_reference_source = answer.sequence_reference_source();
+  q.sequence_reference_frame = answer.sequence_reference_frame();
+  q.sequence_score = answer.sequence_score();
+  q.sequence_margin = answer.sequence_margin();
+  q.sequence_length = answer.sequence_length();
   q.match_ms = answer.match_ms();
   q.matcher_id = answer.matcher_id();
   q.database_size = answer.database_size();

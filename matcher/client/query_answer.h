@@ -47,11 +47,20 @@ struct QueryAnswer {
 
   std::vector<MatchInfo> matches;  // best first
   bool known_place = false;        // the decision: decision_value >= threshold
-  std::string decided_on;          // "cosine" | "reranked" | "margin" | "sequence"
+  std::string decided_on;          // "cosine" | "reranked" | "margin" | "sequence" | "sequence-margin"
   float decision_value = 0.f;
   float threshold = 0.f;
-  float margin = 0.f;              // filled when re-ranking is enabled; 0 until then
-  bool reranked = false;
+  float margin = 0.f;              // best final score - best outside the best one's neighbourhood
+  bool reranked = false;           // the scores are re-ranked (the query had a signature, re-ranking on)
+  // Sequence matching of the query's source (an unsharded matcher with --sequence L); false / 0 when
+  // off or when no line could be scored.
+  bool sequence_valid = false;
+  ReferenceId sequence_reference_id = 0;  // the reference the best sequence ends at
+  std::string sequence_reference_source;
+  int64_t sequence_reference_frame = 0;
+  float sequence_score = 0.f;      // its mean cosine
+  float sequence_margin = 0.f;     // minus the best sequence ending outside its neighbourhood
+  uint32_t sequence_length = 0;    // queries used (< L while the stream fills after a restart)
   float match_ms = 0.f;            // matcher time from receipt to answer
   std::string matcher_id;          // the shards' ids joined with ',' when several answered
   uint64_t database_size = 0;      // references in the matcher (all shards that answered) when it answered

@@ -21,10 +21,10 @@ vpr_msgs::msg::Descriptor DescriptorMessage(uint8_t kind, const VladDescriptor& 
   msg.header().stamp(dds::ToTime(fields.stamp_ns));
   msg.header().frame_id(fields.frame_id);
   msg.metadata(fields.metadata);
+  msg.regions(dds::ToWire(fields.regions));  // enrolments store it, queries are re-ranked with it
   const bool enrols = kind == vpr_msgs::msg::KIND_ENROL || kind == vpr_msgs::msg::KIND_MAP;
   const bool searches = kind == vpr_msgs::msg::KIND_QUERY || kind == vpr_msgs::msg::KIND_MAP;
   if (enrols) {
-    msg.regions(dds::ToWire(fields.regions));
     msg.idempotency_key(fields.idempotency_key);
     msg.allow_duplicate(fields.allow_duplicate);
   }

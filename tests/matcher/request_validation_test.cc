@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "db/reference_database.h"
 
@@ -150,10 +151,12 @@ TEST(RequestValidation, DescriptorsMustCarryAWellFormedRegionSignature) {
   m.regions().code_bytes(1);
   m.regions().boxes({0, 1, 0, 1, 2, 3, 2, 3});
   m.regions().codes({7, 9});
-  EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
+  EXPECT_EQ(Reason(m), "region signature: codes of 1 bytes; this matcher compares hellinger-sign512-v1 codes of 64 bytes");
   m.regions().codes({7});
   EXPECT_EQ(Reason(m), "region signature: 1 code bytes for 2 regions of 1 bytes");
-  m.regions().codes({7, 9});
+  m.regions().code_bytes(64);
+  m.regions().codes(std::vector<uint8_t>(128, 7));
+  EXPECT_TRUE(ValidateDescriptor(m, kVocabulary).ok());
   m.regions().boxes({0, 1, 0, 1, 3, 2, 2, 3});  // region 1: rows 3..2
   EXPECT_EQ(Reason(m), "region signature: region 1 has an empty box (rows 3..2, columns 2..3)");
   // A query's too: it is re-ranked with it.
