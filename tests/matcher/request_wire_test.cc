@@ -75,10 +75,11 @@ TEST(RequestWire, MapCarriesBothHalvesAndPingsCarryOnlyTheirKind) {
   EXPECT_EQ(m.header().frame_id(), "base_camera");
   EXPECT_EQ(m.header().stamp().sec(), 7);
   EXPECT_EQ(m.header().stamp().nanosec(), 1u);
-  // A query keeps no region signature and no enrolment fields.
+  // A query carries its region signature (it is re-ranked with it) but no enrolment fields.
   const vpr_msgs::msg::Descriptor q = QueryMessage(Small(), "cafe0123", o, f);
-  EXPECT_EQ(q.regions().count(), 0);
-  EXPECT_TRUE(q.regions().boxes().empty());
+  EXPECT_EQ(q.regions().count(), 2);
+  EXPECT_EQ(q.regions().boxes(), m.regions().boxes());
+  EXPECT_EQ(q.regions().codes(), m.regions().codes());
   EXPECT_FALSE(q.enrol_new_only());
   const vpr_msgs::msg::Descriptor ping = PingMessage();
   EXPECT_EQ(ping.kind(), vpr_msgs::msg::KIND_PING);
