@@ -34,10 +34,12 @@ client::ReferenceFields FieldsOf(const FrameInfo& info) {
   return f;
 }
 
-vpr_msgs::msg::Descriptor FrameMessage(const FrameInfo& info, const VladDescriptor& descriptor,
+vpr_msgs::msg::Descriptor FrameMessage(const FrameInfo& info, const PlaceEncoding& encoding,
                                        const std::string& vocabulary_id, const client::QueryOptions& query) {
-  return info.role == Role::kQuery ? client::QueryMessage(descriptor, vocabulary_id, query, FieldsOf(info))
-                                   : client::EnrolmentMessage(descriptor, vocabulary_id, FieldsOf(info));
+  client::ReferenceFields fields = FieldsOf(info);
+  fields.regions = encoding.signature;
+  return info.role == Role::kQuery ? client::QueryMessage(encoding.descriptor, vocabulary_id, query, fields)
+                                   : client::EnrolmentMessage(encoding.descriptor, vocabulary_id, fields);
 }
 
 DescriptorPublisher::DescriptorPublisher(dds::Participant& participant, const dds::TopicNames& topics,
@@ -116,12 +118,12 @@ bool DescriptorPublisher::WaitForAcknowledgments(std::chrono::milliseconds timeo
   return true;
 }
 
-Expected<uint64_t> DescriptorPublisher::Publish(const FrameInfo& info, const VladDescriptor& descriptor) {
+Expected<uint64_t> DescriptorPublisher::Publish(const FrameInfo& info, const PlaceEncoding& encoding) {
   Writer* w = info.role == Role::kQuery ? queries_ : enrolments_;
   if (w == nullptr)
     return Expected<uint64_t>::Failure(detail::Concat("no writer for the role ", ToString(info.role),
                                                       " (the publisher was made for other roles)"));
-  vpr_msgs::msg::Descriptor msg = FrameMessage(info, descriptor, vocabulary_id_, query_);
+  vpr_msgs::msg::Descriptor msg = FrameMessage(info, encoding, vocabulary_id_, query_);
   msg.client_id(client_id_);
   std::lock_guard<std::mutex> lock(write_mutex_);
   const uint64_t sequence = next_sequence_;

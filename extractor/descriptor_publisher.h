@@ -21,7 +21,7 @@
 #include "extractor/extractor_options.h"
 #include "query_answer.h"
 #include "request_wire.h"
-#include "vlad/vlad_descriptor.h"
+#include "pipeline/place_encoder.h"
 
 namespace vpr::extractor {
 
@@ -38,9 +38,9 @@ struct FrameInfo {
 // The request fields of a frame: source, frame, stamp, frame_id, metadata.
 client::ReferenceFields FieldsOf(const FrameInfo& info);
 
-// The wire message of one frame's descriptor: an ENROL for a reference input, a QUERY with `query`
-// for a query input; everything but client_id and sequence_number.
-vpr_msgs::msg::Descriptor FrameMessage(const FrameInfo& info, const VladDescriptor& descriptor,
+// The wire message of one frame's descriptor and region signature: an ENROL for a reference input, a
+// QUERY with `query` for a query input; everything but client_id and sequence_number.
+vpr_msgs::msg::Descriptor FrameMessage(const FrameInfo& info, const PlaceEncoding& encoding,
                                        const std::string& vocabulary_id, const client::QueryOptions& query);
 
 // Thread-safe: Publish may be called from every pipeline worker at once.
@@ -54,7 +54,7 @@ class DescriptorPublisher {
 
   // Writes one sample on the topic of the frame's role (sequence numbers are assigned and written in
   // increasing order). Returns the sequence number or why the write failed.
-  Expected<uint64_t> Publish(const FrameInfo& info, const VladDescriptor& descriptor);
+  Expected<uint64_t> Publish(const FrameInfo& info, const PlaceEncoding& encoding);
 
   // Waits until each writer is matched with at least one reader (a matcher); false on timeout.
   bool WaitForSubscriber(std::chrono::milliseconds timeout);

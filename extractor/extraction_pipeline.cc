@@ -47,9 +47,9 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
     Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: ", image.error());
     return;
   }
-  VladDescriptor descriptor;
+  PlaceEncoding encoding;  // the signature too: the matcher re-ranks with it (issue 12)
   try {
-    descriptor = encoder_.Encode(network.Compute(image.value()));
+    encoding = encoder_.EncodeWithSignature(network.Compute(image.value()));
   } catch (const std::exception& e) {  // vpr::Error or cv::Exception from the network
     c.failed++;
     Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: encoding failed: ", e.what());
@@ -59,7 +59,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   std::string error;
   bool published = false;
   try {
-    published = sink_(frame, descriptor, &error);
+    published = sink_(frame, encoding, &error);
   } catch (const std::exception& e) {
     error = e.what();
   }

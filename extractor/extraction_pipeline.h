@@ -19,9 +19,9 @@ namespace vpr::extractor {
 
 class ExtractionPipeline {
  public:
-  // Called on a worker thread for each encoded frame; returns false (with `error` set) when the
-  // descriptor could not be published. Must be thread-safe.
-  using Sink = std::function<bool(const Frame& frame, const VladDescriptor& descriptor, std::string* error)>;
+  // Called on a worker thread for each encoded frame (its descriptor and region signature); returns
+  // false (with `error` set) when it could not be published. Must be thread-safe.
+  using Sink = std::function<bool(const Frame& frame, const PlaceEncoding& encoding, std::string* error)>;
 
   // Loads `workers` copies of the network now, on this thread, so a bad model fails before any
   // frame is read. workers = 0: one per core.

@@ -103,7 +103,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   }
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
-      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); });
+      [this](const Frame& f, const PlaceEncoding& e, std::string* error) { return Publish(f, e, error); });
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
@@ -119,7 +119,7 @@ ExtractorService::~ExtractorService() {
   publisher_.reset();
 }
 
-bool ExtractorService::Publish(const Frame& frame, const VladDescriptor& descriptor, std::string* error) {
+bool ExtractorService::Publish(const Frame& frame, const PlaceEncoding& encoding, std::string* error) {
   FrameInfo info = inputs_[frame.source];
   info.frame = frame.frame;
   info.stamp_ns = frame.stamp_ns;
@@ -129,11 +129,11 @@ bool ExtractorService::Publish(const Frame& frame, const VladDescriptor& descrip
     // The client keeps the answer in its mailbox until Finish() takes it; the matcher was matched
     // before any input started, so no wait here (a matcher that left makes this throw: counted).
     const uint64_t seq = query_client_->SendDescriptor(
-        FrameMessage(info, descriptor, vocabulary_.id(), query_), std::chrono::milliseconds(0));
+        FrameMessage(info, encoding, vocabulary_.id(), query_), std::chrono::milliseconds(0));
     answers_.Record(seq, info);
     return true;
   }
-  const Expected<uint64_t> sent = publisher_->Publish(info, descriptor);
+  const Expected<uint64_t> sent = publisher_->Publish(info, encoding);
   if (!sent) *error = sent.error();
   return sent.ok();
 }

@@ -47,7 +47,7 @@ class ExtractorService {
   void StartInputs(bool live);
   void StopInputs();
   bool FiniteInputsDone() const;
-  bool Publish(const Frame& frame, const VladDescriptor& descriptor, std::string* error);
+  bool Publish(const Frame& frame, const PlaceEncoding& encoding, std::string* error);
   int Finish();
   void LogStats();
 

@@ -13,6 +13,7 @@
 #include "io/descriptor_file.h"
 #include "io/image_folder.h"
 #include "matcher_client.h"
+#include "rerank/region_code.h"
 #include "util/check.h"
 
 namespace vpr::cli {
@@ -83,7 +84,10 @@ struct Inputs {
   std::string vocabulary_id;
   std::vector<std::string> names;
   std::vector<VladDescriptor> descriptors;
+  std::vector<RegionSignature> signatures;  // parallel to descriptors, or empty (a file without them)
   std::string origin;  // folder or file name: the default source
+  // The signature sent with descriptor i (none when the input has none).
+  RegionSignature SignatureOf(size_t i) const { return i < signatures.size() ? signatures[i] : RegionSignature{}; }
 };
 
 Inputs LoadInputs(const Flags& flags, bool allow_single_image) {
@@ -97,6 +101,17 @@ Inputs LoadInputs(const Flags& flags, bool allow_single_image) {
     in.names = std::move(set.names);
     in.descriptors = std::move(set.descriptors);
     in.origin = std::filesystem::path(path).stem().string();
+    // The matcher re-ranks with the signatures; a file without them (or of another region code) is
+    // sent without, ranked by cosine.
+    if (!set.signatures.empty() && set.region_code == kRegionCodeName) {
+      in.signatures = std::move(set.signatures);
+    } else {
+      std::fprintf(stderr, "vpr: '%s' %s: sent without, re-ranking unavailable for them (re-encode with vpr encode)\n",
+                   path.c_str(),
+                   set.signatures.empty() ? "holds no region signatures"
+                                          : ("holds region signatures of code '" + set.region_code + "', not '" +
+                                             kRegionCodeName + "'").c_str());
+    }
     return in;
   }
   const LoadedVocabulary lv = LoadVocabularyAndModel(flags);
@@ -111,7 +126,9 @@ Inputs LoadInputs(const Flags& flags, bool allow_single_image) {
   }
   const VocabularyInfo& info = lv.vocabulary.info();
   const PlaceEncoder encoder(lv.vocabulary, {info.top_n, info.step}, VladOptionsFromFlags(flags));
-  in.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, "encode"));
+  in.descriptors =
+      EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, "encode"), nullptr,
+                   &in.signatures);
   in.vocabulary_id = lv.vocabulary.id();
   for (const auto& p : images) in.names.push_back(BaseName(p));
   return in;
@@ -159,6 +176,7 @@ int RunEnrol(int argc, char** argv) {
       f.frame_id = in.names[i];
       f.metadata = in.names[i];
       f.allow_duplicate = allow_duplicate;
+      f.regions = in.SignatureOf(i);
       sequence[i] = c->SendEnrol(in.descriptors[i], f, timeout);
       ++i;
       continue;
@@ -247,6 +265,7 @@ int RunQuery(int argc, char** argv) {
       f.frame = static_cast<int64_t>(i);
       f.stamp_ns = now_ns;
       f.frame_id = in.names[i];
+      f.regions = in.SignatureOf(i);
       a = c->Query(in.descriptors[i], o, timeout, f);
     } catch (const Error& e) {
       Fail(in.names[i], ": ", e.what());
@@ -268,12 +287,20 @@ int RunQuery(int argc, char** argv) {
     for (size_t r = 0; r < a.matches.size(); ++r) {
       const client::MatchInfo& m = a.matches[r];
       const std::string lead = r == 0 ? in.names[i] + ": best" : "    #" + std::to_string(r + 1);
-      std::printf("%s reference %llu (source '%s' frame %lld, %s) score %.4f", lead.c_str(),
+      std::printf("%s reference %llu (source '%s' frame %lld, %s) score %.4f (cosine %.4f, %u inliers)", lead.c_str(),
                   static_cast<unsigned long long>(m.reference_id), m.source.c_str(), static_cast<long long>(m.frame),
-                  m.metadata.c_str(), m.score);
-      if (r == 0)
-        std::printf(" -> %s [match %.2f ms, round trip %.2f ms]", a.known_place ? "known place" : "new place",
-                    a.match_ms, round_trip_ms);
+                  m.metadata.c_str(), m.score, m.cosine, m.inliers);
+      if (r == 0) {
+        std::printf(" -> %s (%s %.4f %s %.4f) [match %.2f ms, round trip %.2f ms]\n",
+                    a.known_place ? "known place" : "new place", a.decided_on.c_str(), a.decision_value,
+                    a.known_place ? ">=" : "<", a.threshold, a.match_ms, round_trip_ms);
+        std::printf("    margin %.4f%s", a.margin, a.reranked ? ", re-ranked" : ", not re-ranked");
+        if (a.sequence_valid)
+          std::printf("; sequence of %u: reference %llu (source '%s' frame %lld) score %.4f margin %.4f",
+                      a.sequence_length, static_cast<unsigned long long>(a.sequence_reference_id),
+                      a.sequence_reference_source.c_str(), static_cast<long long>(a.sequence_reference_frame),
+                      a.sequence_score, a.sequence_margin);
+      }
       std::printf("\n");
     }
   }

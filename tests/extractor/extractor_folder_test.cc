@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "dds/descriptor_wire.h"
 #include "io/answers_csv.h"
 #include "testing/child_process.h"
 #include "testing/dds_endpoints.h"
@@ -68,8 +69,9 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   const std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   EXPECT_EQ(got.size(), 5u);
 
-  const std::vector<VladDescriptor> ref_expected = vocab_->EncodeFiles(ref_files_);
-  const std::vector<VladDescriptor> query_expected = vocab_->EncodeFiles(query_files_);
+  std::vector<RegionSignature> ref_signatures, query_signatures;
+  const std::vector<VladDescriptor> ref_expected = vocab_->EncodeFiles(ref_files_, &ref_signatures);
+  const std::vector<VladDescriptor> query_expected = vocab_->EncodeFiles(query_files_, &query_signatures);
   const std::map<int64_t, size_t> query_index = {{0, 0}, {1, 1}, {3, 2}};  // frame -> file (frame 2 is corrupt)
   const std::vector<std::string> query_names = {"q0.png", "q1.jpg", "q3.png"};
   std::set<std::pair<std::string, int64_t>> seen;
@@ -92,6 +94,8 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
       EXPECT_TRUE(d.include_sources().empty());
       EXPECT_EQ(d.exclude_recent_frames(), 0);
       ExpectSameDescriptor(d, ref_expected[d.frame()], what);
+      EXPECT_GT(d.regions().count(), 0) << what << ": every descriptor carries its region signature";
+      EXPECT_TRUE(dds::FromWire(d.regions()) == ref_signatures[d.frame()]) << what;
     } else {
       ASSERT_EQ(d.source(), "queries");
       ASSERT_TRUE(query_index.count(d.frame())) << what;
@@ -105,6 +109,8 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
       EXPECT_EQ(d.exclude_recent_frames(), 4);
       EXPECT_EQ(d.exclude_recent_ns(), 2500000000);
       ExpectSameDescriptor(d, query_expected[query_index.at(d.frame())], what);
+      EXPECT_GT(d.regions().count(), 0) << what;
+      EXPECT_TRUE(dds::FromWire(d.regions()) == query_signatures[query_index.at(d.frame())]) << what;
     }
   }
   EXPECT_EQ(sequence_numbers, (std::set<uint64_t>{1, 2, 3, 4, 5}));

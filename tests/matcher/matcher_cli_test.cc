@@ -64,9 +64,13 @@ TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
     const std::vector<ExpectedMatch> e = ExpectedTopK(queries.descriptors[q], by_id, 2);
     const int frame = static_cast<int>(e[0].id) - 1;
     char line[256];
-    std::snprintf(line, sizeof line, "%s: best reference %llu (source 'night' frame %d, %s) score %.4f -> %s",
+    // No signatures in these files: score = cosine, no inliers; decided on the cosine (--decide-on cosine).
+    std::snprintf(line, sizeof line,
+                  "%s: best reference %llu (source 'night' frame %d, %s) score %.4f (cosine %.4f, 0 inliers) -> %s "
+                  "(cosine %.4f %s 0.5000)",
                   queries.names[q].c_str(), static_cast<unsigned long long>(e[0].id), frame,
-                  refs.names[frame].c_str(), e[0].score, e[0].score >= 0.5f ? "known place" : "new place");
+                  refs.names[frame].c_str(), e[0].score, e[0].score, e[0].score >= 0.5f ? "known place" : "new place",
+                  e[0].score, e[0].score >= 0.5f ? ">=" : "<");
     EXPECT_TRUE(Has(out, line)) << "expected '" << line << "' in\n" << out;
     std::snprintf(line, sizeof line, "    #2 reference %llu (", static_cast<unsigned long long>(e[1].id));
     EXPECT_TRUE(Has(out, line)) << "expected '" << line << "' in\n" << out;

@@ -89,11 +89,13 @@ struct TrainedVocabulary {
     FeatureNetwork net(spec);
     return encoder->Encode(net.Compute(bgr));
   }
-  std::vector<VladDescriptor> EncodeFiles(const std::vector<std::string>& files) const {
+  // `signatures` (optional): each file's region signature, from the same regions.
+  std::vector<VladDescriptor> EncodeFiles(const std::vector<std::string>& files,
+                                          std::vector<RegionSignature>* signatures = nullptr) const {
     TraverseOptions traverse;
     traverse.threads = 1;
     traverse.show_progress = false;
-    return EncodeImages(spec, spec.default_blob, files, *encoder, traverse);
+    return EncodeImages(spec, spec.default_blob, files, *encoder, traverse, nullptr, signatures);
   }
 
  private:
