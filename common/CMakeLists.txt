@@ -22,6 +22,7 @@ add_library(vpr_common
   decision/sequence_matcher.cc
   decision/sequence_streams.cc
   decision/single_image.cc
+  eval/answer_decisions.cc
   eval/decision_metrics.cc
   eval/decision_montage.cc
   eval/decision_report.cc

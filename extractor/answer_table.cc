@@ -38,12 +38,16 @@ AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer&
     match.stamp_ns = dds::Nanoseconds(m.header().stamp());
     match.frame_id = m.header().frame_id();
     match.score = m.score();
+    match.cosine = m.cosine();
+    match.inliers = m.inliers();
     r.matches.push_back(std::move(match));
   }
   r.known_place = answer.known_place();
   r.decided_on = answer.decided_on();
   r.decision_value = answer.decision_value();
+  r.threshold = answer.threshold();
   r.margin = answer.margin();
+  r.reranked = answer.reranked();
   r.sequence_valid = answer.sequence_valid();
   r.sequence_reference_id = answer.sequence_reference_id();
   r.sequence_reference_source = answer.sequence_reference_source();

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -6,6 +7,8 @@
 #include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "cli/eval_decisions.h"
+#include "eval/answer_decisions.h"
+#include "eval/decision_report.h"
 #include "eval/evaluation.h"
 #include "eval/report.h"
 #include "io/answers_csv.h"
@@ -75,8 +78,10 @@ std::string WriteReport(const std::string& out_dir, const EvaluationResult& resu
   return summary;
 }
 
-// --answers: the best match of each query as a running matcher answered it (vpr-extractor
-// --answers-csv). The query index is its frame number, the reference index the matched frame.
+// --answers: the answers a running matcher gave (vpr-extractor --answers-csv). The query index is
+// its frame number, the reference index the matched frame. The first table scores each query's best
+// match by cosine (as the offline one above scores the cosines); the decision table every decision
+// variable the answers carry (eval/answer_decisions.h).
 int EvalAnswers(const Flags& flags) {
   const std::string path = flags.Required("answers");
   std::vector<AnswerRecord> rows = ReadAnswersCsv(path);
@@ -90,9 +95,14 @@ int EvalAnswers(const Flags& flags) {
               " once each (found frame ", r.frame, " at position ", i, ")");
     VPR_CHECK(!r.matches.empty(), "answers file '", path, "': query frame ", r.frame, " has no match (",
               r.error.empty() ? "no answer" : r.error, ")");
-    rankings[i].top = {static_cast<int>(r.matches.front().frame)};
-    rankings[i].top_scores = {r.matches.front().score};
-    max_ref = std::max(max_ref, r.matches.front().frame);
+    const AnswerMatchRecord* best = &r.matches.front();
+    for (const AnswerMatchRecord& m : r.matches) {
+      if (m.cosine > best->cosine || (m.cosine == best->cosine && m.frame < best->frame)) best = &m;
+      max_ref = std::max(max_ref, m.frame);
+    }
+    rankings[i].top = {static_cast<int>(best->frame)};
+    rankings[i].top_scores = {best->cosine};
+    if (r.sequence_valid) max_ref = std::max(max_ref, r.sequence_reference_frame);
   }
   const int nq = static_cast<int>(rows.size()), nr = static_cast<int>(max_ref + 1);
   const GroundTruth gt = flags.Has("tolerance") ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))
@@ -100,13 +110,25 @@ int EvalAnswers(const Flags& flags) {
   const EvaluationResult result = EvaluateRankings(std::move(rankings), gt);
   if (!flags.Has("quiet")) {
     for (int q = 0; q < nq; ++q)
-      std::printf("query %3d -> reference frame %3d score %.4f %s\n", q, result.queries[q].top[0],
+      std::printf("query %3d -> reference frame %3d cosine %.4f %s\n", q, result.queries[q].top[0],
                   result.queries[q].top_scores[0], result.queries[q].best_correct ? "correct" : "wrong");
   }
-  std::printf("%s", WriteReport(flags.Required("out"), result,
+  const double precision = flags.Double("precision", 0.99);
+  VPR_CHECK(std::isfinite(precision) && precision >= 0.0 && precision <= 1.0, "--precision must be in [0, 1], got ",
+            precision);
+  std::vector<DecisionMetrics> metrics;
+  for (const DecisionSamples& s : AnswerDecisionSamples(rows, path)) metrics.push_back(EvaluateDecision(s, gt, precision));
+  const std::string out_dir = flags.Required("out");
+  std::filesystem::create_directories(out_dir);
+  WriteDecisionsCsv(out_dir + "/decisions.csv", metrics, nullptr);
+  WritePrCurvesCsv(out_dir + "/pr_curves.csv", metrics);
+  WritePrCurvesPng(out_dir + "/pr_curve.png", metrics, "Region-VLAD decisions (services)");
+  std::string decisions = "decisions: from the matcher's answers (decided on " + rows.front().decided_on + ")\n";
+  decisions += DecisionTable(metrics, nullptr);
+  std::printf("%s", WriteReport(out_dir, result,
                                 "queries " + std::to_string(nq) + " answered by the matcher (" + path +
                                     "), ground truth " + gt.description(),
-                                false)
+                                false, decisions)
                         .c_str());
   return 0;
 }

@@ -13,10 +13,16 @@ namespace {
 
 // The format before query stamps, frame ids and the decision were written (one line per query).
 constexpr const char* kOldHeader = "source,frame,reference_id,reference_source,reference_frame,score,known_place,error";
+// The format before each match's cosine and inliers and the answer's threshold and reranked flag.
+constexpr const char* kWireV1Header =
+    "source,frame,stamp_ns,frame_id,rank,reference_id,reference_source,reference_frame,reference_stamp_ns,"
+    "reference_frame_id,score,known_place,decided_on,decision_value,margin,sequence_valid,sequence_reference_id,"
+    "sequence_reference_source,sequence_reference_frame,sequence_score,sequence_margin,sequence_length,error";
 
 enum Column {
   kSource, kFrame, kStampNs, kFrameId, kRank, kReferenceId, kReferenceSource, kReferenceFrame, kReferenceStampNs,
-  kReferenceFrameId, kScore, kKnownPlace, kDecidedOn, kDecisionValue, kMargin, kSequenceValid, kSequenceReferenceId,
+  kReferenceFrameId, kScore, kCosine, kInliers, kKnownPlace, kDecidedOn, kDecisionValue, kThreshold, kMargin,
+  kReranked, kSequenceValid, kSequenceReferenceId,
   kSequenceReferenceSource, kSequenceReferenceFrame, kSequenceScore, kSequenceMargin, kSequenceLength, kError,
   kColumns
 };
@@ -61,12 +67,16 @@ void AppendLine(std::string& text, const AnswerRecord& r, const AnswerMatchRecor
     f[kReferenceStampNs] = std::to_string(m->stamp_ns);
     f[kReferenceFrameId] = CsvField(m->frame_id);
     f[kScore] = Number(m->score);
+    f[kCosine] = Number(m->cosine);
+    f[kInliers] = std::to_string(m->inliers);
   }
   if (r.answered) {
     f[kKnownPlace] = r.known_place ? "1" : "0";
     f[kDecidedOn] = CsvField(r.decided_on);
     f[kDecisionValue] = Number(r.decision_value);
+    f[kThreshold] = Number(r.threshold);
     f[kMargin] = Number(r.margin);
+    f[kReranked] = r.reranked ? "1" : "0";
     f[kSequenceValid] = r.sequence_valid ? "1" : "0";
   }
   if (r.sequence_valid) {
@@ -87,8 +97,9 @@ void AppendLine(std::string& text, const AnswerRecord& r, const AnswerMatchRecor
 const std::string& AnswersCsvHeader() {
   static const std::string h =
       "source,frame,stamp_ns,frame_id,rank,reference_id,reference_source,reference_frame,reference_stamp_ns,"
-      "reference_frame_id,score,known_place,decided_on,decision_value,margin,sequence_valid,sequence_reference_id,"
-      "sequence_reference_source,sequence_reference_frame,sequence_score,sequence_margin,sequence_length,error";
+      "reference_frame_id,score,cosine,inliers,known_place,decided_on,decision_value,threshold,margin,reranked,"
+      "sequence_valid,sequence_reference_id,sequence_reference_source,sequence_reference_frame,sequence_score,"
+      "sequence_margin,sequence_length,error";
   return h;
 }
 
@@ -141,6 +152,8 @@ std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   VPR_CHECK(line != kOldHeader, path, ":1: this is the older answers format (8 columns, before vpr_msgs wire "
                                       "version 1); write it again with this vpr-extractor --answers-csv");
+  VPR_CHECK(line != kWireV1Header, path, ":1: this answers file has no cosine and inliers columns (written before "
+                                         "re-ranking in the services); write it again with this vpr-extractor --answers-csv");
   VPR_CHECK(line == AnswersCsvHeader(), path, ":1: expected the header '", AnswersCsvHeader(),
             "' (a file written by vpr-extractor --answers-csv)");
   std::vector<AnswerRecord> out;
@@ -165,6 +178,8 @@ std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path) {
       m.stamp_ns = ParseField<int64_t>(f[kReferenceStampNs], where, "reference stamp_ns");
       m.frame_id = f[kReferenceFrameId];
       m.score = ParseField<double>(f[kScore], where, "score");
+      m.cosine = ParseField<double>(f[kCosine], where, "cosine");
+      m.inliers = static_cast<uint32_t>(ParseField<uint64_t>(f[kInliers], where, "inliers"));
       r.matches.push_back(std::move(m));
     }
     // A query's further matches continue the record of its first line.
@@ -181,7 +196,9 @@ std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path) {
       r.known_place = ParseFlag(f[kKnownPlace], where, "known_place");
       r.decided_on = f[kDecidedOn];
       r.decision_value = ParseField<double>(f[kDecisionValue], where, "decision value");
+      r.threshold = ParseField<double>(f[kThreshold], where, "threshold");
       r.margin = ParseField<double>(f[kMargin], where, "margin");
+      r.reranked = ParseFlag(f[kReranked], where, "reranked");
       r.sequence_valid = ParseFlag(f[kSequenceValid], where, "sequence_valid");
     }
     if (r.sequence_valid) {

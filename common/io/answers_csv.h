@@ -17,7 +17,9 @@ struct AnswerMatchRecord {
   int64_t frame = 0;
   int64_t stamp_ns = 0;
   std::string frame_id;
-  double score = 0.0;
+  double score = 0.0;     // the final score (the order of the matches)
+  double cosine = 0.0;    // the VLAD cosine
+  uint32_t inliers = 0;   // spatial re-ranking's agreeing regions (0: not re-ranked)
 };
 
 // One query and its answer.
@@ -31,9 +33,11 @@ struct AnswerRecord {
   // The decision, when the query was answered (empty columns otherwise).
   bool answered = false;
   bool known_place = false;
-  std::string decided_on;    // "cosine" | "reranked" | "margin" | "sequence"
+  std::string decided_on;    // "cosine" | "reranked" | "margin" | "sequence" | "sequence-margin"
   double decision_value = 0.0;
+  double threshold = 0.0;
   double margin = 0.0;
+  bool reranked = false;     // the scores are re-ranked
   // Sequence matching; the columns are empty unless sequence_valid.
   bool sequence_valid = false;
   uint64_t sequence_reference_id = 0;

@@ -126,8 +126,9 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
 }
 
 // A fake matcher: enrolments are acknowledged; query frame f gets reference 1000+f of source "refs",
-// frame 10*f (stamp 100+f s, frame_id "r<10f>.png"), score 0.5 + f/10, known_place for even f,
-// decided on "cosine"; frame 3 gets an error.
+// frame 10*f (stamp 100+f s, frame_id "r<10f>.png"), score 0.5 + f/10, cosine 0.25, 40+f inliers,
+// known_place for even f, decided on "cosine", threshold 0.125, margin 0.0625, re-ranked; frame 3
+// gets an error.
 vpr_msgs::msg::Answer FakeAnswer(const vpr_msgs::msg::Descriptor& d) {
   vpr_msgs::msg::Answer a;
   a.client_id(d.client_id());
@@ -147,13 +148,19 @@ vpr_msgs::msg::Answer FakeAnswer(const vpr_msgs::msg::Descriptor& d) {
     best.header().stamp().sec(static_cast<int32_t>(100 + d.frame()));
     best.header().frame_id("r" + std::to_string(10 * d.frame()) + ".png");
     best.score(0.5f + d.frame() / 10.f);
+    best.cosine(0.25f);
+    best.inliers(static_cast<uint16_t>(40 + d.frame()));
     second.reference_id(1);
     second.source("other");
     second.score(0.01f);
+    second.cosine(0.01f);
     a.matches({best, second});
     a.known_place(d.frame() % 2 == 0);
     a.decided_on("cosine");
     a.decision_value(best.score());
+    a.threshold(0.125f);
+    a.margin(0.0625f);
+    a.reranked(true);
   }
   return a;
 }
@@ -178,11 +185,11 @@ TEST_F(ExtractorFolder, AnswersCsvHoldsEveryMatchOfEveryQuery) {
   // match and decision columns empty.
   EXPECT_EQ(text.str(),
             AnswersCsvHeader() + "\n" +
-                "qs,0,0,q0.png,1,1000,refs,0,100000000000,r0.png,0.5,1,cosine,0.5,0,0,,,,,,,\n"  // %.9g: floats round-trip
-                "qs,0,0,q0.png,2,1,other,0,0,,0.00999999978,1,cosine,0.5,0,0,,,,,,,\n"
-                "qs,1,0,q1.jpg,1,1001,refs,10,101000000000,r10.png,0.600000024,0,cosine,0.600000024,0,0,,,,,,,\n"
-                "qs,1,0,q1.jpg,2,1,other,0,0,,0.00999999978,0,cosine,0.600000024,0,0,,,,,,,\n"
-                "qs,3,0,q3.png,,,,,,,,,,,,,,,,,,,\"database busy, try again\"\n")
+                "qs,0,0,q0.png,1,1000,refs,0,100000000000,r0.png,0.5,0.25,40,1,cosine,0.5,0.125,0.0625,1,0,,,,,,,\n"  // %.9g: floats round-trip
+                "qs,0,0,q0.png,2,1,other,0,0,,0.00999999978,0.00999999978,0,1,cosine,0.5,0.125,0.0625,1,0,,,,,,,\n"
+                "qs,1,0,q1.jpg,1,1001,refs,10,101000000000,r10.png,0.600000024,0.25,41,0,cosine,0.600000024,0.125,0.0625,1,0,,,,,,,\n"
+                "qs,1,0,q1.jpg,2,1,other,0,0,,0.00999999978,0.00999999978,0,0,cosine,0.600000024,0.125,0.0625,1,0,,,,,,,\n"
+                "qs,3,0,q3.png,,,,,,,,,,,,,,,,,,,,,,,\"database busy, try again\"\n")
       << extractor.Output();
   // Read back as `vpr eval --answers` does: one record per query, its matches in rank order.
   const std::vector<AnswerRecord> back = ReadAnswersCsv(csv);

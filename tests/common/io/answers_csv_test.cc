@@ -9,16 +9,17 @@
 namespace vpr {
 namespace {
 
-const std::string kRow2 = ",0.5,0,0,,,,,,,\n";  // known_place .. error of an answered query, no sequence
+// decision_value .. error of an answered query, no sequence (after score, cosine, inliers, known_place, decided_on)
+const std::string kRow2 = ",0.5,0.1,0,0,0,,,,,,,\n";
 
 TEST(AnswersCsv, ReadsAHandWrittenFile) {
   vpr::testing::TempDir dir;
   const std::string path = dir.Write(
       "a.csv", AnswersCsvHeader() + "\n" +
-                   "day,0,1500000000000000001,left.jpg,1,17,night,2,99,n2.jpg,0.412345,1,cosine,0.412345,0.25,0,,,,,,,\n"
-                   "day,0,1500000000000000001,left.jpg,2,18,night,3,100,\"n,3.jpg\",0.3,1,cosine,0.412345,0.25,0,,,,,,,\n"
-                   "day,1,0,,,,,,,,,0,cosine,0,0,1,44,night,7,0.75,0.125,5,\n"
-                   "day,2,0,x.jpg,,,,,,,,,,,,,,,,,,,\"busy, \"\"retry\"\"\"\n");
+                   "day,0,1500000000000000001,left.jpg,1,17,night,2,99,n2.jpg,0.412345,0.4,3,1,cosine,0.412345,0.1,0.25,1,0,,,,,,,\n"
+                   "day,0,1500000000000000001,left.jpg,2,18,night,3,100,\"n,3.jpg\",0.3,0.3,0,1,cosine,0.412345,0.1,0.25,1,0,,,,,,,\n"
+                   "day,1,0,,,,,,,,,,,0,cosine,0,0.1,0,0,1,44,night,7,0.75,0.125,5,\n"
+                   "day,2,0,x.jpg,,,,,,,,,,,,,,,,,,,,,,,\"busy, \"\"retry\"\"\"\n");
   const std::vector<AnswerRecord> r = ReadAnswersCsv(path);
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r[0].source, "day");
@@ -32,6 +33,11 @@ TEST(AnswersCsv, ReadsAHandWrittenFile) {
   EXPECT_EQ(r[0].matches[0].stamp_ns, 99);
   EXPECT_EQ(r[0].matches[0].frame_id, "n2.jpg");
   EXPECT_EQ(r[0].matches[0].score, 0.412345);
+  EXPECT_EQ(r[0].matches[0].cosine, 0.4);
+  EXPECT_EQ(r[0].matches[0].inliers, 3u);
+  EXPECT_EQ(r[0].threshold, 0.1);
+  EXPECT_TRUE(r[0].reranked);
+  EXPECT_EQ(r[0].matches[1].inliers, 0u);
   EXPECT_EQ(r[0].matches[1].frame_id, "n,3.jpg");
   EXPECT_TRUE(r[0].answered);
   EXPECT_TRUE(r[0].known_place);
@@ -68,9 +74,12 @@ TEST(AnswersCsv, WritesWhatItReads) {
   records[0].decided_on = "reranked";
   records[0].decision_value = 0.1f;
   records[0].margin = 0.05f;
+  records[0].threshold = 0.0852f;
+  records[0].reranked = true;
   for (int i = 0; i < 3; ++i)
     records[0].matches.push_back({static_cast<uint64_t>(100 + i), "map", 10 + i, 1000 + i, "f" + std::to_string(i),
-                                  static_cast<double>(0.3f - 0.1f * i)});
+                                  static_cast<double>(0.3f - 0.1f * i), static_cast<double>(0.2f - 0.1f * i),
+                                  static_cast<uint32_t>(7 * i)});
   records[1].source = "robot,1";
   records[1].frame = 5;
   records[1].answered = true;
@@ -98,6 +107,8 @@ TEST(AnswersCsv, WritesWhatItReads) {
     EXPECT_EQ(back[i].known_place, records[i].known_place);
     EXPECT_EQ(back[i].decided_on, records[i].decided_on);
     EXPECT_EQ(static_cast<float>(back[i].decision_value), static_cast<float>(records[i].decision_value));
+    EXPECT_EQ(static_cast<float>(back[i].threshold), static_cast<float>(records[i].threshold));
+    EXPECT_EQ(back[i].reranked, records[i].reranked);
     EXPECT_EQ(back[i].sequence_valid, records[i].sequence_valid);
     EXPECT_EQ(back[i].sequence_reference_id, records[i].sequence_reference_id);
     EXPECT_EQ(back[i].sequence_length, records[i].sequence_length);
@@ -108,6 +119,8 @@ TEST(AnswersCsv, WritesWhatItReads) {
       EXPECT_EQ(back[i].matches[m].frame_id, records[i].matches[m].frame_id);
       EXPECT_EQ(back[i].matches[m].stamp_ns, records[i].matches[m].stamp_ns);
       EXPECT_EQ(static_cast<float>(back[i].matches[m].score), static_cast<float>(records[i].matches[m].score));
+      EXPECT_EQ(static_cast<float>(back[i].matches[m].cosine), static_cast<float>(records[i].matches[m].cosine));
+      EXPECT_EQ(back[i].matches[m].inliers, records[i].matches[m].inliers);
     }
   }
 }
@@ -115,7 +128,7 @@ TEST(AnswersCsv, WritesWhatItReads) {
 TEST(AnswersCsv, RefusesMalformedFilesNamingTheLine) {
   vpr::testing::TempDir dir;
   const std::string head = AnswersCsvHeader() + "\n";
-  const std::string good = "q,0,0,,1,5,r,0,0,,0.5,1,cosine" + kRow2;
+  const std::string good = "q,0,0,,1,5,r,0,0,,0.5,0.5,0,1,cosine" + kRow2;
   auto refused = [&](const std::string& name, const std::string& text) {
     const std::string path = dir.Write(name, text);
     try {
@@ -130,22 +143,28 @@ TEST(AnswersCsv, RefusesMalformedFilesNamingTheLine) {
   EXPECT_NE(refused("old.csv", "source,frame,reference_id,reference_source,reference_frame,score,known_place,error\n")
                 .find(":1: this is the older answers format (8 columns"),
             std::string::npos);
+  EXPECT_NE(refused("v1.csv", "source,frame,stamp_ns,frame_id,rank,reference_id,reference_source,reference_frame,"
+                               "reference_stamp_ns,reference_frame_id,score,known_place,decided_on,decision_value,"
+                               "margin,sequence_valid,sequence_reference_id,sequence_reference_source,"
+                               "sequence_reference_frame,sequence_score,sequence_margin,sequence_length,error\n")
+                .find(":1: this answers file has no cosine and inliers columns"),
+            std::string::npos);
   EXPECT_NE(refused("header.csv", "source,frame\n").find(":1: expected the header"), std::string::npos);
-  EXPECT_EQ(refused("short.csv", head + "q,0,0\n"), dir.File("short.csv") + ":2: expected 23 fields, found 3");
-  EXPECT_EQ(refused("frame.csv", head + "q,zero,0,,1,5,r,0,0,,0.5,1,cosine" + kRow2),
+  EXPECT_EQ(refused("short.csv", head + "q,0,0\n"), dir.File("short.csv") + ":2: expected 27 fields, found 3");
+  EXPECT_EQ(refused("frame.csv", head + "q,zero,0,,1,5,r,0,0,,0.5,0.5,0,1,cosine" + kRow2),
             dir.File("frame.csv") + ":2: frame 'zero' is not a number");
-  EXPECT_EQ(refused("id.csv", head + "q,0,0,,1,-5,r,0,0,,0.5,1,cosine" + kRow2),
+  EXPECT_EQ(refused("id.csv", head + "q,0,0,,1,-5,r,0,0,,0.5,0.5,0,1,cosine" + kRow2),
             dir.File("id.csv") + ":2: reference id '-5' is not a number");
-  EXPECT_EQ(refused("score.csv", head + "q,0,0,,1,5,r,0,0,,0.5x,1,cosine" + kRow2),
+  EXPECT_EQ(refused("score.csv", head + "q,0,0,,1,5,r,0,0,,0.5x,0.5,0,1,cosine" + kRow2),
             dir.File("score.csv") + ":2: score '0.5x' is not a number");
-  EXPECT_EQ(refused("flag.csv", head + "q,0,0,,1,5,r,0,0,,0.5,yes,cosine" + kRow2),
+  EXPECT_EQ(refused("flag.csv", head + "q,0,0,,1,5,r,0,0,,0.5,0.5,0,yes,cosine" + kRow2),
             dir.File("flag.csv") + ":2: known_place 'yes' is not 0 or 1");
-  EXPECT_EQ(refused("rank0.csv", head + "q,0,0,,0,5,r,0,0,,0.5,1,cosine" + kRow2),
+  EXPECT_EQ(refused("rank0.csv", head + "q,0,0,,0,5,r,0,0,,0.5,0.5,0,1,cosine" + kRow2),
             dir.File("rank0.csv") + ":2: rank 0 (ranks count from 1)");
   // A rank 2 must follow the rank 1 of the same query.
-  EXPECT_EQ(refused("gap.csv", head + good + "q,0,0,,3,6,r,0,0,,0.4,1,cosine" + kRow2),
+  EXPECT_EQ(refused("gap.csv", head + good + "q,0,0,,3,6,r,0,0,,0.4,0.5,0,1,cosine" + kRow2),
             dir.File("gap.csv") + ":3: match of rank 3 of query 'q' frame 0 does not follow its rank 2");
-  EXPECT_EQ(refused("other.csv", head + good + "q,1,0,,2,6,r,0,0,,0.4,1,cosine" + kRow2),
+  EXPECT_EQ(refused("other.csv", head + good + "q,1,0,,2,6,r,0,0,,0.4,0.5,0,1,cosine" + kRow2),
             dir.File("other.csv") + ":3: match of rank 2 of query 'q' frame 1 does not follow its rank 1");
   EXPECT_EQ(refused("ok.csv", head + good), "(accepted)");
 }
