@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job: vpr-matcher and vpr-extractor as separate processes on loopback DDS. Enrols Gardens
 # Point night_right as references, streams day_left as queries, prints each query's best match and
-# score, then AUC-PR and Recall@1 — and checks they equal the offline `vpr eval` of the same settings.
+# score, then AUC-PR and Recall@1 and the decision table of issue 12 (single image re-ranked + margin,
+# sequence L=10 + margin) from the services' answers — and checks they equal the offline `vpr eval`
+# of the same settings.
 # Installs dependencies and builds first (scripts/setup.sh).
 # Environment: VPR_SHARED_DIR (default ../shared), BUILD_DIR (default build), TOLERANCE (2),
 #              BLOB / REGIONS / WORDS / NORM (default: the shipped defaults), VPR_DEMO_DOMAIN.
@@ -53,8 +55,10 @@ echo "== vpr-extractor: enrolling night_right"
 "$extractor" --vocab "$vocab" --norm "$norm" --domain "$domain" --images "$gp/night_right" --source night_right \
   --role reference --exit-when-done --stats-interval-ms 0
 echo "== vpr-extractor: querying with day_left"
+# One worker: the queries leave in frame order, which the matcher's sequence of day_left needs (a frame
+# arriving after a later one restarts the sequence; docs/dds.md, Decisions).
 "$extractor" --vocab "$vocab" --norm "$norm" --domain "$domain" --images "$gp/day_left" --source day_left \
-  --role query --answers-csv "$work/answers.csv" --exit-when-done --stats-interval-ms 0
+  --role query --answers-csv "$work/answers.csv" --exit-when-done --stats-interval-ms 0 --workers 1
 
 # 5. Each query's best match and the accuracy of the services' answers.
 echo "== answers of the services"
@@ -65,12 +69,33 @@ echo "== vpr-matcher stopped"; tail -n 3 "$work/matcher.log"
 # 6. The offline evaluation of the same settings must give the same numbers.
 echo "== offline vpr eval, same vocabulary and settings"
 "$vpr" eval --vocab "$vocab" --norm "$norm" --queries "$gp/day_left" --references "$gp/night_right" \
-  --tolerance "$tol" --out "$work/offline" --quiet | tee "$work/offline.txt"
+  --tolerance "$tol" --sequence 10 --out "$work/offline" --quiet | tee "$work/offline.txt"
 services=$(grep -E '^(AUC-PR|Recall@1) ' "$work/services.txt")
 offline=$(grep -E '^(AUC-PR|Recall@1) ' "$work/offline.txt")
 if [ "$services" = "$offline" ]; then
   echo "== services and offline evaluation agree: $(echo $services)"
 else
   echo "== MISMATCH: services [$services] vs offline [$offline]" >&2
+  exit 1
+fi
+
+# 7. The decisions of issue 12 (section 4) from the services' answers, and the same check: every
+# decision variable's AUC-PR, R@1, R@100P, max F1 and threshold at precision 0.99 (R@5 and R@10 of
+# the sequences are not compared: an answer carries the best sequence only).
+decision_rows() { awk '$1 ~ /^(cosine|reranked|margin|sequence|sequence-margin)$/ && NF == 9 {print $1, $2, $3, $6, $7, $8}' "$1"; }
+echo "== issue 12, section 4, from the services' answers (day_left -> night_right, tolerance $tol)"
+decision_rows "$work/services.txt" | awk '
+  BEGIN { printf "%-36s %7s %6s %7s\n", "decision", "AUC-PR", "R@1", "R@100P" }
+  $1 == "margin" { printf "%-36s %7s %6s %7s\n", "single image, re-ranked, margin", $2, $3, $4 }
+  $1 == "sequence-margin" { printf "%-36s %7s %6s %7s\n", "sequence L=10, margin", $2, $3, $4 }'
+services_decisions=$(decision_rows "$work/services.txt")
+offline_decisions=$(decision_rows "$work/offline.txt")
+if [ -n "$services_decisions" ] && [ "$services_decisions" = "$offline_decisions" ]; then
+  echo "== services and offline decisions agree ($(echo "$services_decisions" | awk '{print $1}' | tr '\n' ' '))"
+else
+  echo "== MISMATCH of the decisions: services" >&2
+  echo "$services_decisions" >&2
+  echo "   offline" >&2
+  echo "$offline_decisions" >&2
   exit 1
 fi
