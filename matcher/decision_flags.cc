@@ -1,6 +1,8 @@
 #include "decision_flags.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "util/check.h"
 
@@ -24,6 +26,16 @@ const char* kDecisionFlagsHelp =
     "                          sequence-margin (default margin; sharded: reranked, and only cosine|reranked)\n"
     "  --threshold T           (default: V's threshold at precision 0.99 in docs/results.md: margin 0.0852,\n"
     "                          reranked 0.3494, sequence 0.164, sequence-margin 0.0204; cosine 0.1)\n";
+
+namespace {
+
+std::string Trimmed(float v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+}  // namespace
 
 float DefaultThreshold(DecisionVariable variable) {
   switch (variable) {
@@ -92,6 +104,17 @@ DeciderOptions DecisionOptionsFromFlags(const Flags& flags, const ShardIdentity&
     Fail("decision flags: ", e.what());
   }
   return o;
+}
+
+std::string DescribeDecisions(const DeciderOptions& o) {
+  char text[256];
+  std::snprintf(text, sizeof text, "%s the %d best by cosine%s, margin window %d, %s, known place when %s >= %g",
+                o.single.rerank ? "re-ranking" : "deciding on", o.single.candidates,
+                o.single.rerank ? (" (tolerance " + Trimmed(o.single.tolerance) + ", weight " + Trimmed(o.single.weight) + ")").c_str() : "",
+                o.single.margin.window,
+                o.sequence ? ("sequences of " + std::to_string(o.sequence_options.length)).c_str() : "no sequences",
+                ToString(o.decide_on), o.threshold);
+  return text;
 }
 
 }  // namespace vpr::matcher

@@ -3,6 +3,8 @@
 // The defaults are DeciderOptions' and those below; docs/dds.md ("Decisions") says why.
 #pragma once
 
+#include <string>
+
 #include "decision/query_decider.h"
 #include "shard_identity.h"
 #include "util/flags.h"
@@ -25,5 +27,9 @@ float DefaultThreshold(DecisionVariable variable);
 // Reads the decision flags into `options` (starting from their defaults) and checks them; throws
 // vpr::Error naming the flag. `shard`: a sharded matcher refuses --sequence L > 0.
 DeciderOptions DecisionOptionsFromFlags(const Flags& flags, const ShardIdentity& shard);
+
+// "re-ranking the 10 best by cosine (tolerance 2, weight 1), margin window 3, sequences of 10, known
+// place when margin >= 0.0852": the start-up log's line.
+std::string DescribeDecisions(const DeciderOptions& options);
 
 }  // namespace vpr::matcher

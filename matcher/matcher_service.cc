@@ -5,6 +5,7 @@
 
 #include "answer_wire.h"
 #include "db/database_file.h"
+#include "decision_flags.h"
 #include "dds/decode_guard.h"
 #include "dds/guid_text.h"
 #include "dds/middleware_log.h"
@@ -114,7 +115,8 @@ MatcherService::MatcherService(const MatcherOptions& options)
       " profile '" + options_.dds.profile + "'" +
       (options_.dds.topic_namespace.empty() ? "" : ", namespace '" + options_.dds.topic_namespace + "'") +
       ", participant " + participant_guid_ + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
-      (options_.half_precision ? ", values stored in half precision" : ""));
+      (options_.half_precision ? ", values stored in half precision" : "") + "; decisions: " +
+      DescribeDecisions(options_.decision));
 }
 
 MatcherService::~MatcherService() {
