@@ -32,9 +32,9 @@ void SetEnrolled(vpr_msgs::msg::Answer& answer, ReferenceId reference_id, bool d
 // (the decision list, then further references by cosine), `k` of them, each with its cosine, final
 // score and inliers (0 where re-ranking was unavailable). A shard sends its k too; the client merges
 // them by final score (matcher/client/shard_merge.h): equal to one matcher's for cosine scores, not
-// always with re-ranking (a reference outside the union's K best by cosine may re-rank in). The answer's margin, reranked, the decision
-// (decided_on, decision_value, threshold, known_place) and the sequence_* fields (the sequence
-// reference's id global).
+// always with re-ranking (a reference outside the union's K best by cosine may re-rank in). Then the
+// answer's margin, reranked, the decision (decided_on, decision_value, threshold, known_place) and
+// the sequence_* fields (the sequence reference's id global).
 void SetDecision(vpr_msgs::msg::Answer& answer, const DeciderAnswer& decision, const ShardIdentity& shard, int k);
 
 // ANSWER_MAPPED after SetDecision: whether the frame was enrolled and as which reference (0: not).

@@ -8,13 +8,13 @@
 
 namespace vpr::matcher {
 
-const char* const kDecisionFlagNames[] = {"rerank",   "rerank-tolerance", "rerank-weight",    "margin-window",
-                                          "sequence", "sequence-speeds",  "sequence-max-gap", "decide-on",
-                                          "threshold", nullptr};
+const char* const kDecisionFlagNames[] = {
+    "rerank",          "rerank-tolerance", "rerank-weight", "margin-window", "sequence",
+    "sequence-speeds", "sequence-max-gap", "decide-on",     "threshold",     nullptr};
 
 const char* kDecisionFlagsHelp =
     "  --rerank K              decision list: the K best by cosine, re-scored by spatial verification of\n"
-    "                          region signatures (default 10; 0 = no re-ranking: the margin over the 10 best by cosine)\n"
+    "                          region signatures (default 10; 0 = off: the margin over the 10 best cosines)\n"
     "  --rerank-tolerance T    cells an inlier's box displacement may differ from the consensus (default 2)\n"
     "  --rerank-weight W       re-ranked score = cosine + W * inliers / query regions (default 1)\n"
     "  --margin-window W       margin runner-up: best reference outside +-W frames of the best's source (default 3)\n"
@@ -58,7 +58,8 @@ DeciderOptions DecisionOptionsFromFlags(const Flags& flags, const ShardIdentity&
   s.tolerance = static_cast<float>(flags.Double("rerank-tolerance", s.tolerance));
   s.weight = static_cast<float>(flags.Double("rerank-weight", s.weight));
   s.margin.window = flags.Int("margin-window", s.margin.window);
-  VPR_CHECK(std::isfinite(s.tolerance) && s.tolerance >= 0.f, "--rerank-tolerance must be >= 0 cells, got ", s.tolerance);
+  VPR_CHECK(std::isfinite(s.tolerance) && s.tolerance >= 0.f, "--rerank-tolerance must be >= 0 cells, got ",
+            s.tolerance);
   VPR_CHECK(std::isfinite(s.weight) && s.weight >= 0.f, "--rerank-weight must be >= 0, got ", s.weight);
   VPR_CHECK(s.margin.window >= 0, "--margin-window must be >= 0 frames, got ", s.margin.window);
 
@@ -94,8 +95,9 @@ DeciderOptions DecisionOptionsFromFlags(const Flags& flags, const ShardIdentity&
   VPR_CHECK(!IsSequenceVariable(o.decide_on) || o.sequence, "--decide-on ", ToString(o.decide_on),
             " needs sequence matching (--sequence L >= 1, unsharded)");
   VPR_CHECK(!shard.sharded() || o.decide_on == DecisionVariable::kCosine || o.decide_on == DecisionVariable::kReranked,
-            "--decide-on ", ToString(o.decide_on), ": a sharded matcher decides on cosine or reranked (the "
-            "client's merge keeps the best score, not the merged list's margin; docs/dds.md, Sharding)");
+            "--decide-on ", ToString(o.decide_on),
+            ": a sharded matcher decides on cosine or reranked (the client's merge keeps the best score, not "
+            "the merged list's margin; docs/dds.md, Sharding)");
   o.threshold = static_cast<float>(flags.Double("threshold", DefaultThreshold(o.decide_on)));
   VPR_CHECK(std::isfinite(o.threshold), "--threshold must be a finite number");
   try {
@@ -108,12 +110,15 @@ DeciderOptions DecisionOptionsFromFlags(const Flags& flags, const ShardIdentity&
 
 std::string DescribeDecisions(const DeciderOptions& o) {
   char text[256];
-  std::snprintf(text, sizeof text, "%s the %d best by cosine%s, margin window %d, %s, known place when %s >= %g",
-                o.single.rerank ? "re-ranking" : "deciding on", o.single.candidates,
-                o.single.rerank ? (" (tolerance " + Trimmed(o.single.tolerance) + ", weight " + Trimmed(o.single.weight) + ")").c_str() : "",
-                o.single.margin.window,
-                o.sequence ? ("sequences of " + std::to_string(o.sequence_options.length)).c_str() : "no sequences",
-                ToString(o.decide_on), o.threshold);
+  std::snprintf(
+      text, sizeof text, "%s the %d best by cosine%s, margin window %d, %s, known place when %s >= %g",
+      o.single.rerank ? "re-ranking" : "deciding on", o.single.candidates,
+      o.single.rerank
+          ? (" (tolerance " + Trimmed(o.single.tolerance) + ", weight " + Trimmed(o.single.weight) + ")").c_str()
+          : "",
+      o.single.margin.window,
+      o.sequence ? ("sequences of " + std::to_string(o.sequence_options.length)).c_str() : "no sequences",
+      ToString(o.decide_on), o.threshold);
   return text;
 }
 

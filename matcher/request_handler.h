@@ -74,10 +74,11 @@ class RequestHandler {
   QueryDecider::Ticket Admit(const vpr_msgs::msg::Descriptor& request);
 
   // A QUERY, decided through the QueryDecider (re-ranked matches, margin, the source's sequence, the
-  // known-place decision; `ticket` from Admit, or none: then admitted now). Anything else is refused: enrolments go through HandleEnrolments). A refused request gives
-  // an ANSWER_ERROR with the reason, a log line naming source, frame and client, and one more
-  // `rejected`; an undecodable sample one more `refused_samples` (its log lines rate-limited). Only
-  // std::bad_alloc escapes. `request`'s words and values are moved out.
+  // known-place decision; `ticket` from Admit, or none: then admitted now). Anything else is refused
+  // (enrolments go through HandleEnrolments). A refused request gives an ANSWER_ERROR with the
+  // reason, a log line naming source, frame and client, and one more `rejected`; an undecodable
+  // sample one more `refused_samples` (its log lines rate-limited). Only std::bad_alloc escapes.
+  // `request`'s words and values are moved out.
   vpr_msgs::msg::Answer HandleQuery(vpr_msgs::msg::Descriptor& request, Clock::time_point received,
                                     QueryDecider::Ticket ticket = {});
 

@@ -117,7 +117,8 @@ int EvalAnswers(const Flags& flags) {
   VPR_CHECK(std::isfinite(precision) && precision >= 0.0 && precision <= 1.0, "--precision must be in [0, 1], got ",
             precision);
   std::vector<DecisionMetrics> metrics;
-  for (const DecisionSamples& s : AnswerDecisionSamples(rows, path)) metrics.push_back(EvaluateDecision(s, gt, precision));
+  for (const DecisionSamples& s : AnswerDecisionSamples(rows, path))
+    metrics.push_back(EvaluateDecision(s, gt, precision));
   const std::string out_dir = flags.Required("out");
   std::filesystem::create_directories(out_dir);
   WriteDecisionsCsv(out_dir + "/decisions.csv", metrics, nullptr);

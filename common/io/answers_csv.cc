@@ -152,8 +152,9 @@ std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   VPR_CHECK(line != kOldHeader, path, ":1: this is the older answers format (8 columns, before vpr_msgs wire "
                                       "version 1); write it again with this vpr-extractor --answers-csv");
-  VPR_CHECK(line != kWireV1Header, path, ":1: this answers file has no cosine and inliers columns (written before "
-                                         "re-ranking in the services); write it again with this vpr-extractor --answers-csv");
+  VPR_CHECK(line != kWireV1Header, path,
+            ":1: this answers file has no cosine and inliers columns (written before re-ranking in the "
+            "services); write it again with this vpr-extractor --answers-csv");
   VPR_CHECK(line == AnswersCsvHeader(), path, ":1: expected the header '", AnswersCsvHeader(),
             "' (a file written by vpr-extractor --answers-csv)");
   std::vector<AnswerRecord> out;

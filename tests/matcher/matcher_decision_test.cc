@@ -104,8 +104,9 @@ class MatcherDecisionTest : public MatcherFixture {
   std::vector<Reference> References(std::mt19937& rng) const {
     std::vector<Reference> refs;
     for (int f = 0; f < 6; ++f)
-      refs.push_back({"map", f, RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng),
-                      f == 5 ? RegionSignature{} : Signature({0x03, 0x0c, 0x30, 0xc0}, {static_cast<uint8_t>(f), 9, 20, 31})});
+      refs.push_back(
+          {"map", f, RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng),
+           f == 5 ? RegionSignature{} : Signature({0x03, 0x0c, 0x30, 0xc0}, {static_cast<uint8_t>(f), 9, 20, 31})});
     refs[2].regions = Signature({0x01, 0x02, 0x04, 0x08}, {1, 3, 5, 12});
     for (int f = 0; f < 2; ++f)
       refs.push_back({"other", f, RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng),
@@ -173,8 +174,8 @@ TEST_F(MatcherDecisionTest, AFrameGapRestartsTheSourcesSequence) {
   for (size_t i = 0; i < frames.size(); ++i) {
     SCOPED_TRACE("frame " + std::to_string(frames[i]));
     const int64_t f = frames[i];
-    const client::QueryAnswer a = QueryBoth(*c, decider, Perturbed(refs[static_cast<size_t>(f % 5)].descriptor, 0.02f, rng),
-                                            QuerySignature(), "robot", f);
+    const client::QueryAnswer a = QueryBoth(
+        *c, decider, Perturbed(refs[static_cast<size_t>(f % 5)].descriptor, 0.02f, rng), QuerySignature(), "robot", f);
     EXPECT_TRUE(a.sequence_valid);
     EXPECT_EQ(a.sequence_length, lengths[i]);
   }
