@@ -3,12 +3,14 @@
 add_library(vpr_extractor STATIC
   answer_table.cc
   dds_image_source.cc
-  descriptor_publisher.cc
+  delivery_report.cc
+  delivery_window.cc
   extraction_pipeline.cc
   extractor_status_wire.cc
   extractor_options.cc
   extractor_service.cc
   frame.cc
+  frame_message.cc
   image_folder_source.cc
   image_from_wire.cc
   log.cc
@@ -17,7 +19,7 @@ add_library(vpr_extractor STATIC
 )
 # Included as "extractor/<file>.h".
 target_include_directories(vpr_extractor PUBLIC ${PROJECT_SOURCE_DIR})
-# vpr_matcher_client: queries whose answers are wanted (--answers-csv) go through it.
+# vpr_matcher_client: every enrolment and query goes through it, and its answer comes back.
 target_link_libraries(vpr_extractor PUBLIC vpr_idl vpr_common vpr_matcher_client PRIVATE vpr_warnings)
 
 add_executable(vpr-extractor main.cc)

@@ -7,10 +7,7 @@
 
 namespace vpr::extractor {
 
-namespace {
-
-// A query not (yet) answered: its identity as sent.
-AnswerRecord Unanswered(const FrameInfo& query, const std::string& error) {
+AnswerRecord UnansweredRecord(const FrameInfo& query, const std::string& error) {
   AnswerRecord r;
   r.source = query.source;
   r.frame = query.frame;
@@ -20,15 +17,13 @@ AnswerRecord Unanswered(const FrameInfo& query, const std::string& error) {
   return r;
 }
 
-}  // namespace
-
 AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer& answer) {
   if (answer.kind() == vpr_msgs::msg::ANSWER_ERROR)
-    return Unanswered(query, answer.error().empty() ? "matcher error" : answer.error());
+    return UnansweredRecord(query, answer.error().empty() ? "matcher error" : answer.error());
   if (answer.kind() != vpr_msgs::msg::ANSWER_MATCHES)
-    return Unanswered(query, "unexpected answer kind " + vpr::client::AnswerKindName(answer.kind()));
+    return UnansweredRecord(query, "unexpected answer kind " + vpr::client::AnswerKindName(answer.kind()));
   // The query's identity as this extractor sent it (the answer echoes the same).
-  AnswerRecord r = Unanswered(query, "");
+  AnswerRecord r = UnansweredRecord(query, "");
   r.answered = true;
   for (const vpr_msgs::msg::Match& m : answer.matches()) {
     AnswerMatchRecord match;
@@ -54,40 +49,9 @@ AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer&
   return r;
 }
 
-void AnswerTable::Record(uint64_t sequence_number, const FrameInfo& query) {
+void AnswerTable::Add(AnswerRecord record) {
   std::lock_guard<std::mutex> lock(mutex_);
-  rows_[sequence_number] = Unanswered(query, "no answer");
-}
-
-size_t AnswerTable::Collect(vpr::client::MatcherClient& client, std::chrono::steady_clock::time_point deadline) {
-  std::map<uint64_t, FrameInfo> pending;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [seq, row] : rows_) {
-      if (row.answered) continue;
-      FrameInfo q;
-      q.source = row.source;
-      q.frame = row.frame;
-      q.stamp_ns = row.stamp_ns;
-      q.frame_id = row.frame_id;
-      pending[seq] = q;
-    }
-  }
-  size_t missing = 0;
-  for (const auto& [seq, query] : pending) {
-    const auto left = std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                                 deadline - std::chrono::steady_clock::now()));
-    AnswerRecord row;
-    try {
-      row = ToAnswerRecord(query, client.WaitAnswer(seq, left));
-    } catch (const vpr::Error&) {  // no answer by the deadline
-      row = Unanswered(query, "no answer");
-      ++missing;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    rows_[seq] = row;
-  }
-  return missing;
+  rows_.push_back(std::move(record));
 }
 
 size_t AnswerTable::size() const {
@@ -99,7 +63,7 @@ std::vector<AnswerRecord> AnswerTable::Records(const std::vector<std::string>& s
   std::vector<AnswerRecord> out;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [seq, row] : rows_) out.push_back(row);
+    out = rows_;
   }
   auto rank = [&](const std::string& s) {
     return std::find(source_order.begin(), source_order.end(), s) - source_order.begin();

@@ -1,36 +1,28 @@
 // --answers-csv: the matcher's answer to each query this run sent, written through the one answers
-// CSV format (common/io/answers_csv.h) that `vpr eval --answers` reads. The queries go out through
-// the matcher's client library (vpr_matcher_client), whose mailbox keeps the answers carrying its
-// client id; this table only remembers which frame each sequence number was and turns the answers
-// into records.
+// CSV format (common/io/answers_csv.h) that `vpr eval --answers` reads. The delivery window
+// (extractor/delivery_window.h) hands each query's answer, or its absence, over as it is known.
 #pragma once
 
-#include <chrono>
-#include <cstdint>
-#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "Answer.h"
-#include "extractor/descriptor_publisher.h"
+#include "extractor/frame_message.h"
 #include "io/answers_csv.h"
-#include "matcher_client.h"
 
 namespace vpr::extractor {
 
 // The record of `query` answered by `answer`: the query's identity as sent, every match, the
 // decision and the sequence result; for an ANSWER_ERROR, the matcher's reason (not answered).
 AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer& answer);
+// The record of a query that got no answer (`error` says why).
+AnswerRecord UnansweredRecord(const FrameInfo& query, const std::string& error);
 
-// Thread-safe: pipeline workers Record, the service Collects at the end.
+// Thread-safe: the delivery window adds, the service writes at the end.
 class AnswerTable {
  public:
-  // A query that was sent as request `sequence_number` of `client`.
-  void Record(uint64_t sequence_number, const FrameInfo& query);
-  // Takes the answer of every recorded query from `client`, waiting until `deadline` at most.
-  // Returns how many have no answer.
-  size_t Collect(vpr::client::MatcherClient& client, std::chrono::steady_clock::time_point deadline);
+  void Add(AnswerRecord record);
   size_t size() const;
 
   // Records ordered by the position of their source in `source_order`, then by frame.
@@ -40,7 +32,7 @@ class AnswerTable {
 
  private:
   mutable std::mutex mutex_;
-  std::map<uint64_t, AnswerRecord> rows_;  // by sequence number
+  std::vector<AnswerRecord> rows_;  // as resolved
 };
 
 }  // namespace vpr::extractor

@@ -13,8 +13,13 @@ int ResolveWorkers(int requested) {
 
 ExtractionPipeline::ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder,
                                        int workers, FrameQueue& queue, SourceStats& stats,
-                                       std::vector<std::string> source_names, Sink sink)
-    : encoder_(encoder), queue_(queue), stats_(stats), names_(std::move(source_names)), sink_(std::move(sink)) {
+                                       std::vector<std::string> source_names, Sink sink, Failed failed)
+    : encoder_(encoder),
+      queue_(queue),
+      stats_(stats),
+      names_(std::move(source_names)),
+      sink_(std::move(sink)),
+      failed_(std::move(failed)) {
   const int n = ResolveWorkers(workers);
   networks_.reserve(n);
   for (int i = 0; i < n; ++i) networks_.emplace_back(spec, blob);
@@ -44,7 +49,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   const Expected<cv::Mat> image = DecodeFrame(frame);
   if (!image) {
     c.failed++;
-    Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: ", image.error());
+    Fail(frame, "skipped: " + image.error());
     return;
   }
   VladDescriptor descriptor;
@@ -52,7 +57,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
     descriptor = encoder_.Encode(network.Compute(image.value()));
   } catch (const std::exception& e) {  // vpr::Error or cv::Exception from the network
     c.failed++;
-    Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: encoding failed: ", e.what());
+    Fail(frame, std::string("skipped: encoding failed: ") + e.what());
     return;
   }
   c.encoded++;
@@ -67,8 +72,13 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
     c.published++;
   } else {
     c.failed++;
-    Log("source ", names_[frame.source], " frame ", frame.frame, ": not published: ", error);
+    Fail(frame, "not published: " + error);
   }
+}
+
+void ExtractionPipeline::Fail(const Frame& frame, const std::string& reason) {
+  Log("source ", names_[frame.source], " frame ", frame.frame, ": ", reason);
+  if (failed_) failed_(frame, reason);
 }
 
 }  // namespace vpr::extractor

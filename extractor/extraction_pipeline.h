@@ -22,11 +22,15 @@ class ExtractionPipeline {
   // Called on a worker thread for each encoded frame; returns false (with `error` set) when the
   // descriptor could not be published. Must be thread-safe.
   using Sink = std::function<bool(const Frame& frame, const VladDescriptor& descriptor, std::string* error)>;
+  // Called on a worker thread for each frame that failed (unreadable, not encodable, or the sink
+  // refused it), with the reason logged. Must be thread-safe.
+  using Failed = std::function<void(const Frame& frame, const std::string& reason)>;
 
   // Loads `workers` copies of the network now, on this thread, so a bad model fails before any
   // frame is read. workers = 0: one per core.
   ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder, int workers,
-                     FrameQueue& queue, SourceStats& stats, std::vector<std::string> source_names, Sink sink);
+                     FrameQueue& queue, SourceStats& stats, std::vector<std::string> source_names, Sink sink,
+                     Failed failed = nullptr);
   ~ExtractionPipeline();
 
   void Start();
@@ -37,6 +41,7 @@ class ExtractionPipeline {
  private:
   void Work(FeatureNetwork& network);
   void Process(FeatureNetwork& network, const Frame& frame);
+  void Fail(const Frame& frame, const std::string& reason);
 
   std::vector<FeatureNetwork> networks_;
   const PlaceEncoder& encoder_;
@@ -44,6 +49,7 @@ class ExtractionPipeline {
   SourceStats& stats_;
   std::vector<std::string> names_;
   Sink sink_;
+  Failed failed_;
   std::vector<std::thread> threads_;
 };
 

@@ -66,6 +66,8 @@ void ExtractorOptions::Check() const {
             "--exclude-recent-seconds must be in [0, 9e9) (0 = off), got ", exclude_recent_seconds);
   VPR_CHECK(wait_matcher_ms >= 0, "--wait-matcher-ms must be >= 0, got ", wait_matcher_ms);
   VPR_CHECK(finish_timeout_ms >= 0, "--finish-timeout-ms must be >= 0, got ", finish_timeout_ms);
+  VPR_CHECK(max_in_flight >= 1, "--max-in-flight must be >= 1, got ", max_in_flight);
+  VPR_CHECK(resend_after_ms >= 1, "--resend-after-ms must be >= 1, got ", resend_after_ms);
   VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);
   std::map<std::string, std::string> seen;
   for (const auto& in : inputs) {

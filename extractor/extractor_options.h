@@ -53,9 +53,15 @@ struct ExtractorOptions {
   double exclude_recent_seconds = 0;  // queries: nor its references younger than this
   std::string answers_csv;    // wait for the answers to this run's queries and write them here
   int wait_matcher_ms = 10000;  // before folder/video input: wait this long for a subscriber; fail if none
-  int finish_timeout_ms = 30000;  // at the end: wait this long for acknowledgements and answers
+  int finish_timeout_ms = 30000;  // at the end: wait this long for the matcher's answers (a paused or
+                                  // restarted matcher included)
   int stats_interval_ms = 10000;  // period of the counters log line; 0 = only the final summary
-  bool exit_when_done = false;    // exit once every folder/video frame is acknowledged (and answered)
+  bool exit_when_done = false;    // exit once every folder/video frame is answered (stored or not)
+  // Delivery (docs/dds.md, "Extractor: acknowledgement and retries"):
+  int max_in_flight = 128;        // requests held until the matcher answers them; the pipeline waits beyond
+  int resend_after_ms = 2000;     // unanswered this long (and a probe answered): sent again
+  bool allow_duplicates = false;  // store frames even when an earlier run stored the same source and frame
+  std::string not_stored_file;    // write the frames not stored (or not answered) here as CSV
 
   // Throws vpr::Error naming the flag that is wrong.
   void Check() const;

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "extractor/dds_image_source.h"
+#include "extractor/frame_message.h"
 #include "extractor/image_folder_source.h"
 #include "extractor/log.h"
 #include "extractor/video_source.h"
@@ -56,7 +57,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
       inputs_(InputInfos(options_)),
       stats_(Labels(options_)),
       queue_(static_cast<size_t>(options_.queue)),
-      participant_(options_.dds, "vpr-extractor") {
+      report_(SourceIds(options_)) {
   const VocabularyInfo& info = vocabulary_.info();
   VPR_CHECK(spec_.name == info.model_id, "vocabulary ", vocabulary_.id(), " (", options_.vocab,
             ") was learned for model '", info.model_id, "' but --model gives '", spec_.name, "'");
@@ -69,20 +70,27 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   query_.exclude_recent_ns = static_cast<int64_t>(options_.exclude_recent_seconds * 1e9);
   bool references = false;
   for (const auto& in : options_.inputs) references |= in.role == Role::kReference;
-  // Writers only for what the inputs send: with --answers-csv the queries go through the client.
-  publisher_ = std::make_unique<DescriptorPublisher>(participant_, dds::Topics(options_.dds.topic_namespace),
-                                                     MakeExtractorClientId(), vocabulary_.id(), query_, references,
-                                                     options_.HasQueries() && options_.answers_csv.empty());
-  if (!options_.answers_csv.empty()) {
-    vpr::client::ClientOptions client;
-    client.dds = options_.dds;
-    client.vocabulary_id = vocabulary_.id();
-    client.name = "vpr-extractor-queries";
-    client.topics = {vpr::client::RequestTopic::kQueries};
-    query_client_ = std::make_unique<vpr::client::MatcherClient>(client);
-    Log("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
-        options_.answers_csv);
-  }
+
+  // Only the topics the inputs send on: an extractor of queries needs only the right to query.
+  vpr::client::ClientOptions client;
+  client.dds = options_.dds;
+  client.vocabulary_id = vocabulary_.id();
+  client.name = "vpr-extractor";
+  client.client_id_prefix = kExtractorClientIdPrefix;
+  client.topics.clear();
+  if (references) client.topics.push_back(vpr::client::RequestTopic::kEnrolments);
+  if (options_.HasQueries()) client.topics.push_back(vpr::client::RequestTopic::kQueries);
+  client_ = std::make_unique<vpr::client::MatcherClient>(client);
+  // A run-unique key prefix stores again what an earlier run stored, yet keeps this run's re-sends
+  // idempotent (allow_duplicate on the wire would store every re-send).
+  if (options_.allow_duplicates) keys_.run_prefix = client_->client_id();
+
+  DeliveryOptions delivery;
+  delivery.max_in_flight = options_.max_in_flight;
+  delivery.resend_after_ms = options_.resend_after_ms;
+  delivery.probe_on_enrolments = references;
+  window_ = std::make_unique<DeliveryWindow>(
+      *client_, delivery, [this](const FrameOutcome& o, const vpr_msgs::msg::Answer* a) { OnResolved(o, a); });
 
   for (size_t i = 0; i < options_.inputs.size(); ++i) {
     const InputOptions& in = options_.inputs[i];
@@ -97,45 +105,58 @@ ExtractorService::ExtractorService(ExtractorOptions options)
                                                          queue_, stats_));
         break;
       case InputKind::kDdsCamera:
-        sources_.push_back(std::make_unique<DdsImageSource>(participant_, in.location, s, queue_, stats_));
+        sources_.push_back(std::make_unique<DdsImageSource>(client_->participant(), in.location, s, queue_, stats_));
         break;
     }
   }
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
-      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); });
+      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); },
+      [this](const Frame& f, const std::string& reason) {
+        FrameOutcome o;
+        o.frame = InfoOf(f);
+        o.outcome = Outcome::kFailed;
+        o.reason = reason;
+        report_.Add(o);
+        if (o.frame.role == Role::kQuery) answers_.Add(UnansweredRecord(o.frame, reason));
+      });
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
-      options_.queue, ", DDS domain ", options_.dds.domain, " profile ", options_.dds.profile);
+      options_.queue, ", in flight at most ", options_.max_in_flight, ", DDS domain ", options_.dds.domain,
+      " profile ", options_.dds.profile);
 }
 
 ExtractorService::~ExtractorService() {
-  // Inputs first (no new frames), then the workers (drain), then the DDS writer and readers.
+  // Inputs first (no new frames), then the workers (drain), then the window and the client.
   StopInputs();
+  if (window_) window_->FinishBy(Clock::now());  // workers waiting for room give up
   pipeline_.reset();
   sources_.clear();
-  query_client_.reset();
-  publisher_.reset();
+  window_.reset();
+  client_.reset();
 }
 
-bool ExtractorService::Publish(const Frame& frame, const VladDescriptor& descriptor, std::string* error) {
+FrameInfo ExtractorService::InfoOf(const Frame& frame) const {
   FrameInfo info = inputs_[frame.source];
   info.frame = frame.frame;
   info.stamp_ns = frame.stamp_ns;
   info.frame_id = frame.frame_id;
   info.metadata = frame.metadata;
-  if (query_client_ && info.role == Role::kQuery) {
-    // The client keeps the answer in its mailbox until Finish() takes it; the matcher was matched
-    // before any input started, so no wait here (a matcher that left makes this throw: counted).
-    const uint64_t seq = query_client_->SendDescriptor(
-        FrameMessage(info, descriptor, vocabulary_.id(), query_), std::chrono::milliseconds(0));
-    answers_.Record(seq, info);
-    return true;
-  }
-  const Expected<uint64_t> sent = publisher_->Publish(info, descriptor);
-  if (!sent) *error = sent.error();
-  return sent.ok();
+  return info;
+}
+
+bool ExtractorService::Publish(const Frame& frame, const VladDescriptor& descriptor, std::string* error) {
+  const FrameInfo info = InfoOf(frame);
+  return window_->Submit(info, FrameMessage(info, descriptor, vocabulary_.id(), query_, keys_), error);
+}
+
+void ExtractorService::OnResolved(const FrameOutcome& outcome, const vpr_msgs::msg::Answer* answer) {
+  report_.Add(outcome);
+  if (outcome.frame.role == Role::kQuery)
+    answers_.Add(answer ? ToAnswerRecord(outcome.frame, *answer) : UnansweredRecord(outcome.frame, outcome.reason));
+  if (outcome.outcome == Outcome::kRejected)
+    Log("source ", outcome.frame.source, " frame ", outcome.frame.frame, ": rejected by the matcher: ", outcome.reason);
 }
 
 void ExtractorService::StartInputs(bool live) {
@@ -163,26 +184,16 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   bool has_finite = false;
   for (const auto& in : options_.inputs) has_finite |= !in.live();
   if (has_finite) {
-    // Folder and video frames are never dropped, so they wait for someone to receive them.
-    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher",
-        publisher_->writes() ? " on " + publisher_->TopicsWritten() : std::string());
+    // Folder and video frames are never dropped, so they wait for a matcher to answer the handshake.
+    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher");
     const auto deadline = Clock::now() + std::chrono::milliseconds(options_.wait_matcher_ms);
-    auto matched = [&] {
-      return (!publisher_->writes() || publisher_->subscribers() > 0) &&
-             (!query_client_ || query_client_->WaitForMatcher(Millis(0)));
-    };
     // In slices, so that SIGINT is not ignored while waiting.
-    while (!matched() && !stopping() && Clock::now() < deadline) {
-      if (publisher_->writes() && publisher_->subscribers() == 0) {
-        publisher_->WaitForSubscriber(Millis(100));
-      } else {
-        query_client_->WaitForMatcher(Millis(100));
-      }
-    }
+    bool matched = false;
+    while (!(matched = client_->WaitForMatcher(Millis(0))) && !stopping() && Clock::now() < deadline)
+      client_->WaitForMatcher(Millis(100));
     if (stopping()) return Finish();
-    if (!matched()) {
-      Fail("no matcher ", query_client_ ? "(descriptor subscriber and answer publisher) " : "",
-           "was discovered within ", options_.wait_matcher_ms, " ms on DDS domain ", options_.dds.domain,
+    if (!matched) {
+      Fail("no matcher answered within ", options_.wait_matcher_ms, " ms on DDS domain ", options_.dds.domain,
            " with profile '", options_.dds.profile,
            "': start vpr-matcher with the same --domain and profile, or raise --wait-matcher-ms");
     }
@@ -208,26 +219,26 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
 int ExtractorService::Finish() {
   StopInputs();
   queue_.Close();
-  pipeline_->Join();  // what was queued is still encoded and published
-  if (publisher_->published() > 0 || answers_.size() > 0)
-    Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting for acknowledgements",
-        query_client_ ? " and answers" : "");
-  int code = 0;
-  const auto timeout = std::chrono::milliseconds(options_.finish_timeout_ms);
-  if (publisher_->published() > 0 && !publisher_->WaitForAcknowledgments(timeout)) {
-    Log("warning: not every descriptor was acknowledged within ", options_.finish_timeout_ms, " ms (",
-        publisher_->subscribers(), " subscribers matched)");
-    code = 1;
-  }
-  if (query_client_) {
-    const size_t missing = answers_.Collect(*query_client_, Clock::now() + timeout);
-    if (missing > 0) {
-      Log("warning: ", missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms,
-          " ms");
-      code = 1;
+  // Workers waiting for room in the window give up at the deadline too.
+  window_->FinishBy(Clock::now() + std::chrono::milliseconds(options_.finish_timeout_ms));
+  pipeline_->Join();  // what was queued is still encoded and handed to the window
+  if (window_->in_flight() > 0)
+    Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting up to ",
+        options_.finish_timeout_ms, " ms for the matcher's answers to ", window_->in_flight(), " requests");
+  const size_t unconfirmed = window_->Drain();
+  if (unconfirmed > 0)
+    Log("warning: ", unconfirmed, " requests got no answer from the matcher within ", options_.finish_timeout_ms,
+        " ms");
+  int code = report_.AllDelivered() ? 0 : 1;
+  try {
+    if (!options_.answers_csv.empty()) {
+      answers_.WriteCsv(options_.answers_csv, SourceIds(options_));
+      Log("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
     }
-    answers_.WriteCsv(options_.answers_csv, SourceIds(options_));
-    Log("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
+    if (!options_.not_stored_file.empty()) report_.WriteNotDelivered(options_.not_stored_file);
+  } catch (const Error& e) {
+    Log("error: ", e.what());
+    code = 1;
   }
   const std::string summary = Summary();
   std::fwrite(summary.data(), 1, summary.size(), stdout);
@@ -268,6 +279,8 @@ std::string ExtractorService::Summary() const {
   char rate[64];
   std::snprintf(rate, sizeof rate, " (%.2f encoded/s)\n", elapsed > 0 ? total.encoded / elapsed : 0.0);
   text += "  total: " + SourceStats::Format(total) + rate;
+  text += detail::Concat("  requests sent ", window_->sent(), " (re-sent ", window_->resent(), ")\n");
+  text += report_.Summary(options_.not_stored_file);
   return text;
 }
 

@@ -1,6 +1,7 @@
 // vpr-extractor: camera images, video or image folders in, Region-VLAD descriptors out on
-// rt/vpr/enrolments and rt/vpr/queries (docs/dds.md, "Extractor"). Inputs feed one bounded queue; a pool of workers
-// (each with its own network) encodes; the descriptor publisher writes each result as it is done.
+// rt/vpr/enrolments and rt/vpr/queries (docs/dds.md, "Extractor"). Inputs feed one bounded queue; a
+// pool of workers (each with its own network) encodes; every descriptor goes to the matcher through
+// one MatcherClient and is held in the delivery window until the matcher's own answer resolves it.
 #pragma once
 
 #include <atomic>
@@ -10,12 +11,14 @@
 #include <vector>
 
 #include "cnn/model_spec.h"
-#include "dds/participant.h"
 #include "extractor/answer_table.h"
-#include "extractor/descriptor_publisher.h"
+#include "extractor/delivery_report.h"
+#include "extractor/delivery_window.h"
 #include "extractor/extraction_pipeline.h"
 #include "extractor/extractor_options.h"
+#include "extractor/frame_message.h"
 #include "extractor/frame_source.h"
+#include "matcher_client.h"
 #include "pipeline/place_encoder.h"
 #include "vlad/vocabulary.h"
 
@@ -30,17 +33,17 @@ class ExtractorService {
   ~ExtractorService();
 
   // Runs until stop() or `*interrupted` (checked every 100 ms), or, with exit_when_done, until every
-  // folder/video frame is encoded, published, acknowledged and (with answers_csv) answered. Then
-  // stops the inputs, drains the queue, waits for acknowledgements and answers (finish_timeout_ms),
-  // writes answers_csv and prints the summary on stdout. Returns the exit code: 0, or 1 when
-  // descriptors were left unacknowledged or queries unanswered. Throws vpr::Error when no matcher
-  // appears within wait_matcher_ms for folder/video input.
+  // folder/video frame is encoded and handed to the delivery window. Then stops the inputs, drains
+  // the queue, waits for the matcher's answers (finish_timeout_ms), writes answers_csv and
+  // not_stored_file and prints the summary on stdout. Returns the exit code: 0 when every frame was
+  // stored (or, a query, answered), else 1. Throws vpr::Error when no matcher appears within
+  // wait_matcher_ms for folder/video input.
   int run(const std::atomic<bool>* interrupted = nullptr);
   // Async-signal-safe: only sets a flag.
   void stop() { stop_ = true; }
 
   const SourceStats& stats() const { return stats_; }
-  const std::string& client_id() const { return publisher_->client_id(); }
+  const std::string& client_id() const { return client_->client_id(); }
   std::string Summary() const;
 
  private:
@@ -48,6 +51,8 @@ class ExtractorService {
   void StopInputs();
   bool FiniteInputsDone() const;
   bool Publish(const Frame& frame, const VladDescriptor& descriptor, std::string* error);
+  FrameInfo InfoOf(const Frame& frame) const;
+  void OnResolved(const FrameOutcome& outcome, const vpr_msgs::msg::Answer* answer);
   int Finish();
   void LogStats();
 
@@ -58,13 +63,14 @@ class ExtractorService {
   std::vector<FrameInfo> inputs_;  // per input: source id and role (frame fields unused)
   SourceStats stats_;
   FrameQueue queue_;
-  dds::Participant participant_;
-  std::unique_ptr<DescriptorPublisher> publisher_;
-  // With --answers-csv: queries go out through the matcher's client library, which collects their
-  // answers (it has its own participant and client id); enrolments still go through publisher_.
-  std::unique_ptr<vpr::client::MatcherClient> query_client_;
-  AnswerTable answers_;
   client::QueryOptions query_;
+  EnrolmentKeys keys_;
+  // Enrolments and queries go out through one client (one participant, one client id, answers
+  // collected for both); camera inputs read on its participant too.
+  std::unique_ptr<vpr::client::MatcherClient> client_;
+  DeliveryReport report_;
+  AnswerTable answers_;
+  std::unique_ptr<DeliveryWindow> window_;
   std::vector<std::unique_ptr<FrameSource>> sources_;
   std::unique_ptr<ExtractionPipeline> pipeline_;
   std::atomic<bool> stop_{false};

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "ExtractorStatus.h"
-#include "extractor/descriptor_publisher.h"
+#include "extractor/frame_message.h"
 #include "extractor/source_stats.h"
 
 namespace vpr::extractor {

@@ -43,17 +43,24 @@ const char* kUsage =
     "  --dds-profile NAME    participant profile in that file (default loopback)\n"
     "  --security DIR        DDS-Security credentials folder (default $VPR_DDS_SECURITY; docs/security.md)\n"
     "  --wait-matcher-ms MS  folder/video input: wait this long for a matcher, else fail (default 10000)\n"
-    "  --finish-timeout-ms MS  at the end: wait this long for acknowledgements/answers (default 30000)\n"
+    "  --finish-timeout-ms MS  at the end: wait this long for the matcher's answers (default 30000)\n"
     "  --stats-interval-ms MS  period of the counters log line, 0 = off (default 10000)\n"
-    "  --exit-when-done      folder/video input: exit once everything is acknowledged (and answered)\n";
+    "  --exit-when-done      folder/video input: exit once every frame is answered; exit 0 only when\n"
+    "                        every frame was stored (queries: answered), else 1\n"
+    "delivery (every enrolment is confirmed by the matcher's own answer, docs/dds.md):\n"
+    "  --max-in-flight N     requests held until answered, at most; the pipeline waits (default 128)\n"
+    "  --resend-after-ms MS  unanswered this long while a matcher answers: sent again (default 2000)\n"
+    "  --allow-duplicates    store frames even if an earlier run stored the same source and frame\n"
+    "  --not-stored FILE     write the frames not stored or answered here (CSV) instead of listing them\n";
 
 vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
-  const std::set<std::string> boolean = {"help", "exit-when-done"};
+  const std::set<std::string> boolean = {"help", "exit-when-done", "allow-duplicates"};
   const vpr::Flags flags(argc, argv, 1, boolean);
   flags.AllowOnly({"help", "vocab", "model", "norm", "power", "images", "video", "camera-device", "dds-camera",
                    "source", "role", "domain", "dds-profiles", "dds-profile", "security", "workers", "queue", "top-k",
                    "include-source", "exclude-source", "exclude-recent-frames", "exclude-recent-seconds", "answers-csv", "wait-matcher-ms", "finish-timeout-ms",
-                   "stats-interval-ms", "exit-when-done"});
+                   "stats-interval-ms", "exit-when-done", "max-in-flight", "resend-after-ms", "allow-duplicates",
+                   "not-stored"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::extractor::ExtractorOptions o;
   o.vocab = flags.Required("vocab");
@@ -77,6 +84,11 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   o.finish_timeout_ms = flags.Int("finish-timeout-ms", o.finish_timeout_ms);
   o.stats_interval_ms = flags.Int("stats-interval-ms", o.stats_interval_ms);
   o.exit_when_done = flags.Bool("exit-when-done");
+  // Delivery flags (one block: ported to CLI11 as a group).
+  o.max_in_flight = flags.Int("max-in-flight", o.max_in_flight);
+  o.resend_after_ms = flags.Int("resend-after-ms", o.resend_after_ms);
+  o.allow_duplicates = flags.Bool("allow-duplicates");
+  o.not_stored_file = flags.String("not-stored", o.not_stored_file);
   o.Check();
   return o;
 }

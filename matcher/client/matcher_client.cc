@@ -50,7 +50,9 @@ std::vector<vpr_msgs::msg::MatcherStatus> StatusesOf(const std::vector<HeardMatc
 }  // namespace
 
 MatcherClient::MatcherClient(ClientOptions options)
-    : options_(std::move(options)), client_id_(MakeClientId()), topics_(dds::Topics(options_.dds.topic_namespace)) {
+    : options_(std::move(options)),
+      client_id_(options_.client_id_prefix + MakeClientId()),
+      topics_(dds::Topics(options_.dds.topic_namespace)) {
   for (RequestWriter& w : writers_) w.listener = std::make_unique<EndpointListener>(signal_);
   participant_ = std::make_unique<dds::Participant>(options_.dds, options_.name + "/" + client_id_);
   fdds::Topic* status =

@@ -45,6 +45,7 @@ struct ClientOptions {
   dds::DdsOptions dds;          // domain, profile and topic namespace: the matcher's own
   std::string vocabulary_id;    // Vocabulary::id() of the descriptors sent (needed by Enrol and Query only)
   std::string name = "vpr-client";  // participant name (the client id is appended)
+  std::string client_id_prefix;     // put before the generated client id (e.g. "vpr-extractor-")
   // Shards the matcher is split into (docs/dds.md, "Sharding"): queries, commands and the handshake
   // wait for this many; 0 = learn it from the answers (each carries its shard_count).
   uint32_t shards = 0;
@@ -93,6 +94,9 @@ class MatcherClient {
   const std::string& client_id() const { return client_id_; }
   const ClientOptions& options() const { return options_; }
   bool UsesProfileTransportsOnly() const { return participant_->UsesProfileTransportsOnly(); }
+  // The client's participant, for a program's other endpoints on the same participant (the
+  // extractor's camera readers); create them before the first request (creation is not thread-safe).
+  dds::Participant& participant() { return *participant_; }
 
   // The handshake: pings on each of ClientOptions::topics (a Descriptor of kind PING on enrolments
   // or queries, a "ping" Command on commands; sequence number 0, which no request uses) every 100 ms

@@ -1,6 +1,6 @@
 // Library requests -> the wire's vpr_msgs::msg::Descriptor and vpr_msgs::msg::Command: the one place
 // where descriptor messages are built, for the client library's requests and the extractor's
-// (extractor/descriptor_publisher.h). client_id and sequence_number are set when the message is sent.
+// (extractor/frame_message.h). client_id and sequence_number are set when the message is sent.
 // Bounds are not checked here: the writer refuses a sample over one (dds/decode_guard.h), naming the
 // field (LastWriteRefusal), and the sender reports that.
 #pragma once
