@@ -29,11 +29,12 @@ vpr=$bin/common/cli/vpr
 matcher_exe=$bin/matcher/vpr-matcher
 extractor_exe=$bin/extractor/vpr-extractor
 work=$(mktemp -d)
+echo "work dir $work"
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -CONT "$p" 2>/dev/null || true; kill -KILL "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  rm -rf "$work"
+  [ -n "${VPR_KEEP_WORK:-}" ] || rm -rf "$work"
 }
 trap cleanup EXIT
 
@@ -63,12 +64,12 @@ start_matcher() {  # $1 = database, $2 = log
   pids+=("$matcher")
 }
 database_size() {
-  "$vpr" status --domain "$domain" --timeout-ms 3000 2>/dev/null | sed -n 's/.*database_size \([0-9]*\),.*/\1/p' | head -1
+  timeout 30 "$vpr" status --domain "$domain" --timeout-ms 3000 2>/dev/null | sed -n 's/.*database_size \([0-9]*\),.*/\1/p' | head -1
 }
 extractor() {  # $1 = robot, $2 = vocab, $3 = case dir; extra flags follow
   local robot=$1 vocab=$2 dir=$3
   shift 3
-  "$extractor_exe" --vocab "$vocab" --domain "$domain" --workers 1 --images "$work/$robot" --source "$robot" \
+  timeout 120 "$extractor_exe" --vocab "$vocab" --domain "$domain" --workers 1 --images "$work/$robot" --source "$robot" \
     --exit-when-done --stats-interval-ms 0 --max-in-flight 4 --resend-after-ms 500 \
     --not-stored "$dir/$robot.not_stored.csv" "$@" > "$dir/$robot.log" 2>&1
 }
@@ -83,7 +84,7 @@ check_agreement() {
   for robot in robot_a robot_b; do
     local csv=$dir/$robot.not_stored.csv out
     [ -f "$csv" ] || { echo "$robot: no --not-stored file"; cat "$dir/$robot.log"; return 1; }
-    out=$("$vpr" query --vocab "$work/v.vocab" --domain "$domain" --images "$work/$robot" --threads 1 --timeout-ms 20000)
+    out=$(timeout 120 "$vpr" query --vocab "$work/v.vocab" --domain "$domain" --images "$work/$robot" --threads 1 --timeout-ms 20000)
     local frame=0 listed=0
     for f in $(ls "$work/$robot"); do
       local row present=0
