@@ -35,13 +35,13 @@ TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
   const std::string db = dir_.File("cli.vprdb");
   StartMatcher({"--database", db, "--threshold", "0.5"});
   std::mt19937 rng(31);
-  DescriptorSet refs{vocabulary_.id, "global", 32, 8, {}, {}};
+  DescriptorSet refs{vocabulary_.id, "global", 32, 8, {}, {}, "", {}};
   for (int i = 0; i < 6; ++i) {
     refs.names.push_back("Image00" + std::to_string(i) + ".jpg");
     refs.descriptors.push_back(RandomDescriptor(32, 8, 6, rng));
   }
   WriteDescriptorSet(dir_.File("night.vpd"), refs);
-  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q1.jpg", "q4.jpg"}, {}};
+  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q1.jpg", "q4.jpg"}, {}, "", {}};
   queries.descriptors.push_back(Perturbed(refs.descriptors[1], 0.02f, rng));
   queries.descriptors.push_back(Perturbed(refs.descriptors[4], 0.02f, rng));
   WriteDescriptorSet(dir_.File("day.vpd"), queries);
@@ -96,7 +96,7 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
   // A descriptor file of another vocabulary: the matcher refuses, vpr exits 1 naming the file entry.
   const TestVocabulary other = WriteTestVocabulary(dir_.File("other.vocab"), 32, 8, 99);
   std::mt19937 rng(32);
-  DescriptorSet refs{other.id, "global", 32, 8, {"a.jpg"}, {RandomDescriptor(32, 8, 4, rng)}};
+  DescriptorSet refs{other.id, "global", 32, 8, {"a.jpg"}, {RandomDescriptor(32, 8, 4, rng)}, "", {}};
   WriteDescriptorSet(dir_.File("other.vpd"), refs);
   std::string out;
   std::vector<std::string> args{"enrol", "--descriptors", dir_.File("other.vpd")};
@@ -109,7 +109,7 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
 
 TEST_F(MatcherCliTest, LoopClosureFlagsAreCheckedBeforeConnecting) {
   std::mt19937 rng(33);
-  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q.jpg"}, {RandomDescriptor(32, 8, 4, rng)}};
+  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q.jpg"}, {RandomDescriptor(32, 8, 4, rng)}, "", {}};
   WriteDescriptorSet(dir_.File("q.vpd"), queries);
   std::string out;
   std::vector<std::string> base{"query", "--descriptors", dir_.File("q.vpd"), "--domain", std::to_string(domain_)};

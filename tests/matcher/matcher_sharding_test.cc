@@ -268,7 +268,7 @@ TEST_F(MatcherShardingTest, AKilledShardGivesAPartialAnswerWithinTheDeadline) {
   }
 
   // The command line says so too: a new client's handshake gets 2 of the 3 shards.
-  DescriptorSet set{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {"q.jpg"}, {query}};
+  DescriptorSet set{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {"q.jpg"}, {query}, "", {}};
   WriteDescriptorSet(dir_.File("q.vpd"), set);
   const std::string d = std::to_string(domain_);
   // Generous: the new process must discover the live shards within it (seconds on a loaded machine).
@@ -322,7 +322,10 @@ TEST_F(MatcherShardingTest, RestartKeepsIdsAndRefusesAnotherShardsFile) {
   // A file saved by an unsharded matcher (no shard record) is refused by a shard.
   {
     std::unique_ptr<ReferenceDatabase> db = CreateDatabase({vocabulary_.id, vocabulary_.V, vocabulary_.K, 1});
-    db->Add({0, "cam", 0, 0, ""}, RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng));
+    ReferenceInfo info;
+    info.source = "cam";
+    info.frame = 0;
+    db->Add(info, RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng));
     WriteDatabase(dir_.File("unsharded.vprdb"), *db);
     ChildProcess& m = StartShard(0, dir_.File("unsharded.vprdb"), kShards, "unsharded.log");
     ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Log();

@@ -75,7 +75,10 @@ class ShardRecordTest : public ::testing::Test {
     std::mt19937 rng(9);
     for (int frame = 0, added = 0; added < n; ++frame) {
       if (ExpectedShard("cam", frame, shard.count) != shard.index) continue;
-      d->Add({0, "cam", frame, 0, ""}, RandomDescriptor(16, 4, 3, rng));
+      ReferenceInfo info;
+      info.source = "cam";
+      info.frame = frame;
+      d->Add(info, RandomDescriptor(16, 4, 3, rng));
       ++added;
     }
     return d;
