@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(VPR_NATIVE_ARCH "Optimise for the CPU of the build machine (-march=native); turn off for portable binaries" ON)
+option(VPR_NATIVE_ARCH "Optimise for the CPU of the build machine (-march=native); OFF for portable binaries and packages (cpack refuses a native build)" ON)
 option(VPR_WERROR "Treat warnings in project code as errors" OFF)
 option(VPR_BUILD_TESTS "Build the tests" ON)
 option(VPR_BUILD_BENCH "Build the benchmarks" ON)
@@ -32,6 +32,10 @@ add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
+
+# Install, the exported package and the .deb (docs/deployment.md): one place, naming the targets.
+include(cmake/VprInstall.cmake)
+include(cmake/VprPackage.cmake)
 
 if(VPR_BUILD_TESTS)
   enable_testing()

@@ -48,6 +48,8 @@ add_library(vpr_common
   rerank/spatial_match.cc
   util/flags.cc
   util/progress.cc
+  util/build_info.cc
+  util/data_dir.cc
   vlad/distinct_rows.cc
   vlad/kmeans.cc
   vlad/nearest_word.cc
@@ -60,7 +62,6 @@ target_include_directories(vpr_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vpr_common
   PUBLIC ${OpenCV_LIBS} Threads::Threads
   PRIVATE Eigen3::Eigen ZLIB::ZLIB vpr_warnings)
-target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_SOURCE_DIR}/deploy/models")
 
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
 # are inlined here; the warning is in the compiler's headers, not in this code.

@@ -21,4 +21,3 @@ target_link_libraries(vpr_extractor PUBLIC vpr_idl vpr_common vpr_matcher_client
 
 add_executable(vpr-extractor main.cc)
 target_link_libraries(vpr-extractor PRIVATE vpr_extractor vpr_warnings)
-install(TARGETS vpr-extractor RUNTIME DESTINATION bin)

@@ -59,4 +59,3 @@ add_library(vpr_idl
 )
 target_include_directories(vpr_idl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vpr_idl PUBLIC vpr_idl_types vpr_common PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 vpr_warnings)
-target_compile_definitions(vpr_idl PRIVATE VPR_SOURCE_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")

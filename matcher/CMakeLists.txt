@@ -18,7 +18,6 @@ target_link_libraries(vpr_matcher_core PUBLIC vpr_idl vpr_common PRIVATE vpr_war
 
 add_executable(vpr-matcher main.cc matcher_service.cc)
 target_link_libraries(vpr-matcher PRIVATE vpr_matcher_core vpr_warnings)
-install(TARGETS vpr-matcher RUNTIME DESTINATION bin)
 
 add_subdirectory(client)
 

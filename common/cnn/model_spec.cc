@@ -8,10 +8,7 @@
 #include <sstream>
 
 #include "util/check.h"
-
-#ifndef VPR_SOURCE_MODEL_SPECS
-#define VPR_SOURCE_MODEL_SPECS "deploy/models"
-#endif
+#include "util/data_dir.h"
 
 namespace vpr {
 
@@ -176,7 +173,7 @@ ModelSpec ReadModelSpec(const std::string& path) {
 
 std::string ModelSpecDir() {
   const char* env = std::getenv("VPR_MODEL_SPECS");
-  return env && *env ? env : VPR_SOURCE_MODEL_SPECS;
+  return env && *env ? env : DataDir("models");
 }
 
 std::vector<ModelSpec> ListModelSpecs() {

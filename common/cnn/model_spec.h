@@ -45,7 +45,8 @@ struct ModelSpec {
 ModelSpec ReadModelSpec(const std::string& path);
 ModelSpec ParseModelSpec(const std::string& text, const std::string& source);
 
-// Folder of shipped specs: $VPR_MODEL_SPECS if set, else the source tree's deploy/models.
+// Folder of shipped specs: $VPR_MODEL_SPECS if set, else share/vpr/models of the install prefix (or
+// of the build tree: deploy/models), util/data_dir.h.
 std::string ModelSpecDir();
 // A spec by name (looked up in ModelSpecDir as NAME.model) or by path (anything containing '/' or
 // ending in .model). Throws listing the known names when not found.

@@ -8,10 +8,8 @@
 #include "dds/credential_check.h"
 #include "dds/security_properties.h"
 #include "util/check.h"
+#include "util/data_dir.h"
 
-#ifndef VPR_SOURCE_DDS_DIR
-#define VPR_SOURCE_DDS_DIR "deploy/dds"
-#endif
 
 namespace vpr::dds {
 
@@ -27,7 +25,7 @@ std::string ProfilesFile(const DdsOptions& options) {
   if (!options.profiles_file.empty()) return options.profiles_file;
   const char* env = std::getenv("VPR_DDS_PROFILES");
   if (env && *env) return env;
-  return std::string(VPR_SOURCE_DDS_DIR) + "/loopback.xml";
+  return DataDir("dds") + "/loopback.xml";
 }
 
 std::string SecurityDir(const DdsOptions& options) {

@@ -26,7 +26,7 @@ namespace vpr::dds {
 
 struct DdsOptions {
   int domain = 0;              // DDS domain id (tests give each run its own)
-  std::string profiles_file;   // Fast DDS XML; empty = $VPR_DDS_PROFILES, else deploy/dds/loopback.xml
+  std::string profiles_file;   // Fast DDS XML; empty = $VPR_DDS_PROFILES, else loopback.xml in share/vpr/dds (util/data_dir.h)
   std::string profile = "loopback";  // participant profile in that file: loopback | lan | ds_client | ...
   std::string security_dir = "";  // DDS-Security folder; "" = $VPR_DDS_SECURITY, else unsecured; "none" = unsecured
   void Check() const;
