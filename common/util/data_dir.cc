@@ -8,6 +8,11 @@
 #ifndef VPR_INSTALL_DATA_SUBDIR
 #define VPR_INSTALL_DATA_SUBDIR "share/vpr"
 #endif
+// The same under the prefix configured at build time (CMAKE_INSTALL_PREFIX): for programs that
+// link the library from elsewhere (a ROS 2 node using vpr::client); "" = none.
+#ifndef VPR_INSTALL_FULL_DATA_DIR
+#define VPR_INSTALL_FULL_DATA_DIR ""
+#endif
 
 namespace vpr {
 
@@ -20,17 +25,19 @@ std::string ExecutableDir() {
 }
 
 std::string DataDir(const std::string& subdir) {
-  const fs::path exe_dir = ExecutableDir();
   const fs::path relative = fs::path(VPR_INSTALL_DATA_SUBDIR) / subdir;
-  if (exe_dir.empty()) return relative.string();
+  std::error_code error;
+  const fs::path exe_dir = ExecutableDir();
   fs::path dir = exe_dir;
-  for (int up = 0; up <= 4; ++up) {
-    std::error_code error;
+  for (int up = 0; !dir.empty() && up <= 4; ++up) {
     if (fs::is_directory(dir / relative, error)) return (dir / relative).string();
-    if (!dir.has_parent_path() || dir.parent_path() == dir) break;
+    if (dir.parent_path() == dir) break;
     dir = dir.parent_path();
   }
-  return (exe_dir.parent_path() / relative).string();
+  const std::string configured_root = VPR_INSTALL_FULL_DATA_DIR;
+  const fs::path configured = fs::path(configured_root) / subdir;
+  if (!configured_root.empty() && fs::is_directory(configured, error)) return configured.string();
+  return exe_dir.empty() ? relative.string() : (exe_dir.parent_path() / relative).string();
 }
 
 }  // namespace vpr

@@ -14,7 +14,8 @@ std::string ExecutableDir();
 // The folder share/vpr/SUBDIR nearest above the running executable: <prefix>/bin/vpr finds
 // <prefix>/share/vpr/SUBDIR (installed), <build>/matcher/vpr-matcher finds <build>/share/vpr/SUBDIR
 // (the build tree's links to the source's deploy/ folders, made by cmake/VprInstall.cmake). Looks
-// at most 4 folders up. When none exists, the installed place <exe>/../share/vpr/SUBDIR, so that the
+// at most 4 folders up. Then share/vpr/SUBDIR of the prefix configured at build time
+// (CMAKE_INSTALL_PREFIX), for programs linking the library from elsewhere. When none exists, the installed place <exe>/../share/vpr/SUBDIR, so that the
 // caller's "not found" error names where the file was expected.
 std::string DataDir(const std::string& subdir);
 

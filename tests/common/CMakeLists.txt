@@ -55,6 +55,15 @@ target_compile_definitions(common_journal_crash_test PRIVATE
   VPR_JOURNAL_CRASH_HELPER="$<TARGET_FILE:vpr_journal_crash_helper>")
 vpr_add_gtest(common_half_precision_test db/half_precision_test.cc)
 vpr_add_gtest(common_bounded_queue_test util/bounded_queue_test.cc)
+vpr_add_gtest(common_data_dir_test util/data_dir_test.cc)
+target_compile_definitions(common_data_dir_test PRIVATE VPR_TEST_EXE_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  VPR_TEST_BUILD_DATA_DIR="${PROJECT_BINARY_DIR}/${VPR_INSTALL_DATA_DIR}" VPR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vpr_add_gtest(common_build_info_test util/build_info_test.cc)
+if(VPR_NATIVE_ARCH)
+  target_compile_definitions(common_build_info_test PRIVATE VPR_TEST_VERSION="${PROJECT_VERSION}" VPR_TEST_NATIVE=1)
+else()
+  target_compile_definitions(common_build_info_test PRIVATE VPR_TEST_VERSION="${PROJECT_VERSION}" VPR_TEST_NATIVE=0)
+endif()
 
 vpr_add_gtest(common_region_code_test rerank/region_code_test.cc)
 vpr_add_gtest(common_spatial_match_test rerank/spatial_match_test.cc)
