@@ -15,10 +15,12 @@ if(IS_ABSOLUTE "${CMAKE_INSTALL_DATADIR}")
 endif()
 
 # --- Finding the data (common/util/data_dir.h) --------------------------------------------------
-# Compiled in relative to the prefix, never as a path of this machine. The build tree gets the same
+# Compiled in relative to the prefix (and, for library users, the configured prefix), never as a
+# path of the source or build tree. The build tree gets the same
 # layout as links into the source's deploy/, so programs run from the build tree find it too.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/common/util/data_dir.cc TARGET_DIRECTORY vpr_common
-  PROPERTIES COMPILE_DEFINITIONS "VPR_INSTALL_DATA_SUBDIR=\"${VPR_INSTALL_DATA_DIR}\"")
+  PROPERTIES COMPILE_DEFINITIONS
+    "VPR_INSTALL_DATA_SUBDIR=\"${VPR_INSTALL_DATA_DIR}\";VPR_INSTALL_FULL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/vpr\"")
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/${VPR_INSTALL_DATA_DIR})
 foreach(data dds models)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/deploy/${data} ${PROJECT_BINARY_DIR}/${VPR_INSTALL_DATA_DIR}/${data} SYMBOLIC)
