@@ -6,6 +6,7 @@ add_library(vpr_matcher_core STATIC
   answer_wire.cc
   database_writer.cc
   latency_stats.cc
+  matcher_metrics.cc
   matcher_options.cc
   request_handler.cc
   request_validation.cc
@@ -14,7 +15,9 @@ add_library(vpr_matcher_core STATIC
   status_wire.cc
 )
 target_include_directories(vpr_matcher_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vpr_matcher_core PUBLIC vpr_idl vpr_common PRIVATE vpr_warnings)
+# Prometheus metrics (--metrics-port): Debian prometheus-cpp-dev.
+find_package(prometheus-cpp CONFIG REQUIRED)
+target_link_libraries(vpr_matcher_core PUBLIC vpr_idl vpr_common PRIVATE prometheus-cpp::pull vpr_warnings)
 
 add_executable(vpr-matcher main.cc matcher_service.cc)
 target_link_libraries(vpr-matcher PRIVATE vpr_matcher_core vpr_warnings)

@@ -40,12 +40,14 @@ const char* kUsage =
     "  --latency-window N      requests the status latency percentiles cover (default 1000)\n"
     "  --shards N              the references are split over N matchers (default 1: unsharded)\n"
     "  --shard-index I         this matcher's shard, in [0, N) (default 0); each shard needs its own\n"
-    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n";
+    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n"
+    "  --metrics-port P        serve Prometheus metrics on http://BIND:P/metrics (default 0: off)\n"
+    "  --metrics-bind ADDR     address the metrics listen on (default 127.0.0.1; 0.0.0.0 = every interface)\n";
 
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "security", "id", "top-k",
                    "threshold", "status-period-ms", "threads", "search-threads", "half-precision", "latency-window",
-                   "shards", "shard-index"});
+                   "shards", "shard-index", "metrics-port", "metrics-bind"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
@@ -62,6 +64,8 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   o.search_threads = flags.Int("search-threads", o.search_threads);
   o.half_precision = flags.Bool("half-precision");
   o.latency_window = flags.Int("latency-window", o.latency_window);
+  o.metrics.port = flags.Int("metrics-port", o.metrics.port);
+  o.metrics.bind = flags.String("metrics-bind", o.metrics.bind);
   const int shards = flags.Int("shards", static_cast<int>(o.shard.count));
   const int shard_index = flags.Int("shard-index", static_cast<int>(o.shard.index));
   VPR_CHECK(shards >= 1, "--shards must be in [1, ", vpr::matcher::kMaxShards, "], got ", shards);

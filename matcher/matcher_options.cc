@@ -20,6 +20,7 @@ void MatcherOptions::Check() const {
   VPR_CHECK(latency_window >= 1, "--latency-window must be >= 1, got ", latency_window);
   shard.Check();
   dds.Check();
+  metrics.Check();
 }
 
 }  // namespace vpr::matcher

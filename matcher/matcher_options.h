@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dds/participant.h"
+#include "matcher_metrics.h"
 #include "shard_identity.h"
 
 namespace vpr::matcher {
@@ -25,6 +26,7 @@ struct MatcherOptions {
   bool half_precision = false;      // --half-precision: rows stored in binary16 (half the memory; docs/scoring.md)
   int latency_window = 1000;        // --latency-window: requests the status percentiles are taken over
   ShardIdentity shard;              // --shards, --shard-index: which part of the references this matcher holds
+  MetricsOptions metrics;           // --metrics-port, --metrics-bind: the Prometheus endpoint (off by default)
 
   // Throws vpr::Error naming the first bad field as its flag.
   void Check() const;

@@ -85,6 +85,12 @@ MatcherService::MatcherService(const MatcherOptions& options)
   h.default_top_k = options_.top_k;
   h.new_place_threshold = options_.new_place_threshold;
   h.shard = options_.shard;
+  if (options_.metrics.port > 0) {
+    const DatabaseWriter* writer = writer_.get();
+    metrics_ = std::make_unique<MatcherMetrics>(options_.metrics, options_.matcher_id,
+                                                [writer] { return static_cast<uint64_t>(writer->database().size()); });
+    h.on_rejected = [metrics = metrics_.get()](const std::string& kind) { metrics->CountRejection(kind); };
+  }
   handler_ = std::make_unique<RequestHandler>(vocabulary_, writer_->database(), *writer_, h);
 
   participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
@@ -106,6 +112,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
       std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
       " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
       (options_.half_precision ? ", values stored in half precision" : ""));
+  if (metrics_) Log("metrics on http://" + metrics_->address() + "/metrics");
 }
 
 MatcherService::~MatcherService() {
@@ -234,7 +241,9 @@ void MatcherService::WriteAnswer(vpr::msg::Answer& answer, Clock::time_point rec
         std::to_string(answer.sequence_number()) + "): the answer writer refused it");
     return;
   }
-  if (record_latency) latency_.Record(MillisecondsSince(received));
+  const float ms = MillisecondsSince(received);
+  if (record_latency) latency_.Record(ms);
+  if (metrics_) metrics_->ObserveAnswer(answer.kind(), ms / 1000.0);
 }
 
 void MatcherService::StatusLoop() {

@@ -14,6 +14,7 @@
 #include "database_writer.h"
 #include "dds/participant.h"
 #include "latency_stats.h"
+#include "matcher_metrics.h"
 #include "matcher_options.h"
 #include "request_handler.h"
 #include "sample_signal.h"
@@ -61,6 +62,7 @@ class MatcherService {
   std::unique_ptr<ReferenceDatabase> memory_;  // without --database
   std::unique_ptr<DurableDatabase> durable_;   // with --database: snapshot + journal
   std::unique_ptr<DatabaseWriter> writer_;     // the one way to change either
+  std::unique_ptr<MatcherMetrics> metrics_;    // with --metrics-port
   std::unique_ptr<RequestHandler> handler_;
   LatencyStats latency_;
   BoundedQueue<ReceivedDescriptor> queries_;

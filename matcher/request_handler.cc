@@ -36,8 +36,10 @@ bool RequestHandler::IsMine(const vpr::msg::Descriptor& request) {
   return false;
 }
 
-vpr::msg::Answer RequestHandler::Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason) {
+vpr::msg::Answer RequestHandler::Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason,
+                                        const std::string& kind) {
   ++rejected_;
+  if (options_.on_rejected) options_.on_rejected(kind);
   options_.log("vpr-matcher " + options_.matcher_id + ": rejected " + who + ": " + reason);
   SetError(answer, reason);
   return answer;
@@ -47,7 +49,7 @@ vpr::msg::Answer RequestHandler::HandleDescriptor(vpr::msg::Descriptor& request,
   vpr::msg::Answer answer = Begin(request.client_id(), request.sequence_number());
   const RequestStatus status = ValidateDescriptor(request, vocabulary_);
   if (!status.ok()) {
-    answer = Refuse(std::move(answer), DescribeRequest(request), status.reason);
+    answer = Refuse(std::move(answer), DescribeRequest(request), status.reason, status.kind);
   } else {
     try {
       if (request.role() == vpr::msg::ROLE_REFERENCE) {
@@ -57,7 +59,8 @@ vpr::msg::Answer RequestHandler::HandleDescriptor(vpr::msg::Descriptor& request,
       }
     } catch (const Error& e) {
       // The database's own checks: validation above should have caught everything, so say so.
-      answer = Refuse(std::move(answer), DescribeRequest(request), std::string("database refused it: ") + e.what());
+      answer = Refuse(std::move(answer), DescribeRequest(request), std::string("database refused it: ") + e.what(),
+                      "database");
     }
   }
   answer.match_ms(MillisecondsSince(received));
@@ -104,7 +107,7 @@ std::vector<vpr::msg::Answer> RequestHandler::HandleEnrolments(std::vector<Recei
       vpr::msg::Answer& a = answers[i];
       a = Begin(requests[i].request.client_id(), requests[i].request.sequence_number());
       if (!failure.empty()) {
-        a = Refuse(std::move(a), DescribeRequest(requests[i].request), failure);
+        a = Refuse(std::move(a), DescribeRequest(requests[i].request), failure, "database");
       } else {
         SetEnrolled(a, options_.shard.GlobalId(ids[j]));
         a.database_size(size);
@@ -153,9 +156,11 @@ vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request,
     answer = Remove(request, std::move(answer), who);
   } else if (request.command() == client::kUndecodableCommand) {
     answer = Refuse(std::move(answer), "a command from client '" + request.client_id() + "'",
-                    "the sample could not be decoded (truncated, or written with another version of Command.idl)");
+                    "the sample could not be decoded (truncated, or written with another version of Command.idl)",
+                    "undecodable");
   } else {
-    answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping, remove, remove_source)");
+    answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping, remove, remove_source)",
+                    "command");
   }
   answer.match_ms(MillisecondsSince(received));
   return answer;
@@ -166,7 +171,9 @@ vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::m
   Mutation m;
   if (request.command() == "remove") {
     const std::optional<ReferenceId> id = dds::ParseReferenceId(request.argument());
-    if (!id) return Refuse(std::move(answer), who, "'" + request.argument() + "' is not a reference id (a decimal number above 0)");
+    if (!id)
+      return Refuse(std::move(answer), who, "'" + request.argument() + "' is not a reference id (a decimal number above 0)",
+                    "command");
     m.kind = Mutation::Kind::kRemove;
     // Every shard hears the command; only the one whose id it is holds the reference.
     if (!options_.shard.IsGlobalIdMine(*id)) {
@@ -175,11 +182,13 @@ vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::m
     }
     m.info.id = options_.shard.LocalId(*id);
   } else {
-    if (request.argument().empty()) return Refuse(std::move(answer), who, "remove_source needs the source name as its argument");
+    if (request.argument().empty())
+      return Refuse(std::move(answer), who, "remove_source needs the source name as its argument", "command");
     if (request.argument().size() > kMaxSourceLength)
       return Refuse(std::move(answer), who,
                     "source name of " + std::to_string(request.argument().size()) + " bytes exceeds the limit of " +
-                        std::to_string(kMaxSourceLength));
+                        std::to_string(kMaxSourceLength),
+                    "limit");
     m.kind = Mutation::Kind::kRemoveSource;
     m.info.source = request.argument();
   }

@@ -29,6 +29,9 @@ struct HandlerOptions {
   ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
   // Where refusals and failures are reported, one line each; default: stderr.
   std::function<void(const std::string& line)> log;
+  // Called with each refusal's kind ("vocabulary", "shape", "command", ...: RequestStatus::kind) for
+  // the metrics; empty = nothing. Runs on the handling thread: must not block.
+  std::function<void(const std::string& kind)> on_rejected;
 };
 
 // A request as taken off DDS, with when.
@@ -78,7 +81,8 @@ class RequestHandler {
   const HandlerOptions& options() const { return options_; }
 
  private:
-  vpr::msg::Answer Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason);
+  vpr::msg::Answer Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason,
+                          const std::string& kind);
   void Enrol(vpr::msg::Descriptor& request, vpr::msg::Answer& answer);
   void Query(vpr::msg::Descriptor& request, vpr::msg::Answer& answer);
   vpr::msg::Answer Remove(const vpr::msg::Command& request, vpr::msg::Answer answer, const std::string& who);

@@ -25,9 +25,15 @@ constexpr uint32_t kMaxTopK = 1000;
 // Outcome of a check: ok, or the reason a user can act on.
 struct RequestStatus {
   std::string reason;  // empty when ok
+  std::string kind;    // the reason's group as a metrics label ("vocabulary", "shape", ...); empty when ok
   bool ok() const { return reason.empty(); }
   static RequestStatus Ok() { return {}; }
-  static RequestStatus Refused(std::string why) { return {std::move(why)}; }
+  static RequestStatus Refused(std::string why, std::string kind = "other") {
+    RequestStatus status;
+    status.reason = std::move(why);
+    status.kind = std::move(kind);
+    return status;
+  }
 };
 
 // Checks, in this order: the sample was decoded whole (client/decode_guard.h), role (REFERENCE or
