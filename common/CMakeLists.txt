@@ -50,6 +50,7 @@ add_library(vpr_common
   util/progress.cc
   util/build_info.cc
   util/data_dir.cc
+  util/service_notify.cc
   vlad/distinct_rows.cc
   vlad/kmeans.cc
   vlad/nearest_word.cc

@@ -152,6 +152,9 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   auto stopping = [&] { return stop_ || (interrupted && *interrupted); };
   pipeline_->Start();
   StartInputs(/*live=*/true);
+  // Ready before waiting for a matcher: systemd would otherwise fail the start of a robot whose
+  // matcher is not up yet.
+  notifier_.Ready();
 
   bool has_finite = false;
   for (const auto& in : options_.inputs) has_finite |= !in.live();
@@ -164,6 +167,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
     };
     // In slices, so that SIGINT is not ignored while waiting.
     while (!matched() && !stopping() && Clock::now() < deadline) {
+      notifier_.WatchdogTick();
       if (publisher_->subscribers() == 0) {
         publisher_->WaitForSubscriber(Millis(100));
       } else {
@@ -184,6 +188,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   bool announced_done = false;
   while (!stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a flag a signal handler sets
+    notifier_.WatchdogTick();
     if (has_finite && !options_.HasLiveInputs() && FiniteInputsDone()) {
       if (options_.exit_when_done) break;
       if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
@@ -197,6 +202,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
 }
 
 int ExtractorService::Finish() {
+  notifier_.Stopping();
   StopInputs();
   queue_.Close();
   pipeline_->Join();  // what was queued is still encoded and published

@@ -17,6 +17,7 @@
 #include "extractor/extractor_options.h"
 #include "extractor/frame_source.h"
 #include "pipeline/place_encoder.h"
+#include "util/service_notify.h"
 #include "vlad/vocabulary.h"
 
 namespace vpr::extractor {
@@ -71,6 +72,7 @@ class ExtractorService {
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_stats_;
   std::vector<CountersSnapshot> last_snapshot_;
+  ServiceNotifier notifier_;  // systemd Type=notify: READY, WATCHDOG from run()'s loops, STOPPING
 };
 
 }  // namespace vpr::extractor

@@ -12,6 +12,7 @@
 #include "dds/qos.h"
 #include "dds/topics.h"
 #include "io/vocabulary_file.h"
+#include "util/service_notify.h"
 #include "shard_record.h"
 #include "status_wire.h"
 #include "util/check.h"
@@ -146,11 +147,17 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
   threads_.emplace_back(&MatcherService::DispatchLoop, this);
   for (int i = 0; i < options_.threads; ++i) threads_.emplace_back(&MatcherService::QueryLoop, this);
   threads_.emplace_back(&MatcherService::StatusLoop, this);
+  // systemd (Type=notify): ready once the threads serve; the watchdog is fed from this loop.
+  ServiceNotifier notifier;
+  notifier.Ready();
   {
     std::unique_lock<std::mutex> lock(run_mutex_);
-    while (!stop_requested_ && !(interrupted && interrupted->load()))
+    while (!stop_requested_ && !(interrupted && interrupted->load())) {
       run_cv_.wait_for(lock, std::chrono::milliseconds(50));
+      notifier.WatchdogTick();
+    }
   }
+  notifier.Stopping();
   Log("stopping");
   // Dispatcher first (no new work), then the workers finish what is queued, then the status.
   {

@@ -58,6 +58,7 @@ vpr_add_gtest(common_bounded_queue_test util/bounded_queue_test.cc)
 vpr_add_gtest(common_data_dir_test util/data_dir_test.cc)
 target_compile_definitions(common_data_dir_test PRIVATE VPR_TEST_EXE_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   VPR_TEST_BUILD_DATA_DIR="${PROJECT_BINARY_DIR}/${VPR_INSTALL_DATA_DIR}" VPR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vpr_add_gtest(common_service_notify_test util/service_notify_test.cc)
 vpr_add_gtest(common_build_info_test util/build_info_test.cc)
 if(VPR_NATIVE_ARCH)
   target_compile_definitions(common_build_info_test PRIVATE VPR_TEST_VERSION="${PROJECT_VERSION}" VPR_TEST_NATIVE=1)

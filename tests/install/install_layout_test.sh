@@ -31,6 +31,11 @@ grep -q "^ExecStart=$prefix/bin/vpr-matcher " "$prefix/lib/systemd/system/vpr-ma
 grep -q "^ExecStart=$prefix/bin/vpr-extractor " "$prefix/lib/systemd/system/vpr-extractor.service" ||
   fail "vpr-extractor.service does not start $prefix/bin/vpr-extractor"
 
+# The installed units are valid systemd units (where systemd-analyze exists).
+if command -v systemd-analyze > /dev/null; then
+  systemd-analyze verify "$prefix"/lib/systemd/system/vpr-*.service || fail "systemd-analyze verify refused the units"
+fi
+
 # No installed file (binaries included) names the source or the build tree.
 for tree in "$(realpath "$src")" "$(realpath "$build")"; do
   hits=$(grep -rlF "$tree" "$prefix" || true)
