@@ -12,7 +12,7 @@ packages=(
   libsuitesparse-dev libgraphblas-dev
   libgtest-dev cyclonedds-dev cyclonedds-tools
   libssl-dev libtinyxml2-dev openssl
-  prometheus-cpp-dev libsystemd-dev dpkg-dev file
+  prometheus-cpp-dev dpkg-dev file
 )
 missing=()
 for p in "${packages[@]}"; do
