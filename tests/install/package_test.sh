@@ -5,6 +5,9 @@
 # Debian packages of Fast DDS and OpenCV it links, and libvpr-dev holds the CMake package and vpr.pc.
 build=$1; native=$2
 set -euo pipefail
+for tool in dpkg-shlibdeps dpkg-deb file; do
+  command -v "$tool" > /dev/null || { echo "SKIP: cpack's DEB generator needs $tool (apt-get install dpkg-dev file)"; exit 77; }
+done
 work=$(mktemp -d /tmp/vpr_package.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
