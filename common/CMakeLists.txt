@@ -3,12 +3,17 @@ add_library(vpr_common
   cnn/feature_network.cc
   cnn/model_spec.cc
   db/database_file.cc
+  db/database_lock.cc
   db/durable_database.cc
+  db/file_vocabulary.cc
   db/inverted_word_store.cc
   db/inverted_word_store_search.cc
   db/journal.cc
+  db/memory_store.cc
   db/journal_format.cc
   db/journal_reader.cc
+  db/journal_replay.cc
+  db/journal_salvage.cc
   db/reference_database.cc
   db/reference_record.cc
   db/source_table.cc
@@ -24,6 +29,7 @@ add_library(vpr_common
   io/byte_io.cc
   io/descriptor_file.cc
   io/image_folder.cc
+  io/input_file.cc
   io/vocabulary_file.cc
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc

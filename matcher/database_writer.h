@@ -1,12 +1,12 @@
 // The single path by which the matcher changes its reference database, and takes snapshots of it.
 #pragma once
 
-#include <mutex>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "db/durable_database.h"
-#include "db/reference_database.h"
+#include "db/memory_store.h"
+#include "db/reference_store.h"
 
 namespace vpr::matcher {
 
@@ -25,22 +25,25 @@ struct Applied {
   size_t removed = 0;  // kRemove / kRemoveSource: references removed (0: no such id or source)
 };
 
-// Every mutation goes through Apply; nothing else in the matcher changes the database. Two modes:
+// Every mutation goes through Apply; nothing else in the matcher changes the database. It goes to a
+// ReferenceStore (db/reference_store.h), whichever kind the matcher runs with:
 // - durable (the matcher's --database FILE): a DurableDatabase (db/durable_database.h) with its
 //   snapshot at FILE and journal at FILE.journal. Apply appends the mutation to the journal and
 //   fdatasyncs it before applying and returning (write-ahead; concurrent Apply calls share writes and
 //   syncs); Save is a checkpoint (new snapshot, then a fresh journal); start-up replays the journal.
-// - plain: Apply changes `database` directly and Save writes it to `snapshot_path` (refused when
-//   that is empty: the matcher runs without --database). Used by tests and memory-only matchers.
+// - in memory (db/memory_store.h): Apply changes the database directly and Save writes it to the
+//   store's snapshot path (refused when there is none: the matcher runs without --database).
 // Thread-safety: Apply and Save may be called from any threads; concurrent searches on the database
 // go on meanwhile.
 class DatabaseWriter {
  public:
+  // `store` must outlive the writer.
+  explicit DatabaseWriter(ReferenceStore& store);
+  // Over a MemoryStore of `database` (tests): Save writes `snapshot_path` (refused when empty).
   DatabaseWriter(ReferenceDatabase& database, std::string snapshot_path);
-  explicit DatabaseWriter(DurableDatabase& durable);
 
   // For searches; change it only through Apply.
-  const ReferenceDatabase& database() const { return durable_ ? durable_->database() : *database_; }
+  const ReferenceDatabase& database() const { return store_.database(); }
 
   // On disk on return in durable mode; throws vpr::Error (database unchanged) on an invalid
   // descriptor, and when the journal cannot be written.
@@ -54,16 +57,16 @@ class DatabaseWriter {
   // journal); throws vpr::Error naming the file on failure, leaving the previous snapshot in place.
   void Save();
 
-  const std::string& snapshot_path() const { return snapshot_path_; }
+  std::string snapshot_path() const { return store_.snapshot_path(); }
 
  private:
-  ReferenceDatabase* database_ = nullptr;  // plain mode
-  DurableDatabase* durable_ = nullptr;     // durable mode
-  const std::string snapshot_path_;
-  std::mutex mutex_;  // plain mode: one mutation or snapshot at a time (durable mode orders itself)
+  std::unique_ptr<MemoryStore> owned_;  // the second constructor's store
+  ReferenceStore& store_;
 };
 
 // Where the journal of snapshot FILE lives.
 inline std::string JournalPathOf(const std::string& snapshot_path) { return snapshot_path + ".journal"; }
+// The lock file that keeps a second matcher off snapshot FILE (db/database_lock.h).
+inline std::string LockPathOf(const std::string& snapshot_path) { return snapshot_path + ".lock"; }
 
 }  // namespace vpr::matcher

@@ -24,7 +24,10 @@ const char* kUsage =
     "  with their best matches, runs commands (save, ping) and publishes its status.\n"
     "  --vocab FILE            vocabulary file; every descriptor must come from it (id, V, K)\n"
     "  --database FILE         snapshot: loaded at start if it exists (refused if damaged or of another\n"
-    "                          vocabulary), saved on the 'save' command and at clean shutdown\n"
+    "                          vocabulary), saved on the 'save' command and at clean shutdown; locked\n"
+    "                          (FILE.lock) so that no second matcher serves it\n"
+    "  --salvage               start even when FILE.journal is damaged in the middle: copy it aside,\n"
+    "                          keep every intact record, report what was lost (docs/formats.md)\n"
     "  --domain N              DDS domain id (default 0)\n"
     "  --dds-profiles FILE     Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)\n"
     "  --dds-profile NAME      participant profile in that file (default loopback)\n"
@@ -44,11 +47,12 @@ const char* kUsage =
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "id", "top-k", "threshold",
                    "status-period-ms", "threads", "search-threads", "half-precision", "latency-window", "shards",
-                   "shard-index"});
+                   "shard-index", "salvage"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
   o.database_path = flags.String("database", o.database_path);
+  o.salvage = flags.Bool("salvage");
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
@@ -74,7 +78,7 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
 int main(int argc, char** argv) {
   vpr::matcher::MatcherOptions options;
   try {
-    const vpr::Flags flags(argc, argv, 1, {"help", "half-precision"});
+    const vpr::Flags flags(argc, argv, 1, {"help", "half-precision", "salvage"});
     if (flags.Has("help")) {
       std::printf("%s", kUsage);
       return 0;

@@ -17,6 +17,7 @@ void MatcherOptions::Check() const {
             "--status-period-ms must be in [10, 3600000], got ", status_period_ms);
   VPR_CHECK(threads >= 1 && threads <= 256, "--threads must be in [1, 256], got ", threads);
   VPR_CHECK(search_threads >= 0, "--search-threads must be >= 0 (0 = all cores), got ", search_threads);
+  VPR_CHECK(!salvage || !database_path.empty(), "--salvage needs --database FILE (it salvages FILE.journal)");
   VPR_CHECK(latency_window >= 1, "--latency-window must be >= 1, got ", latency_window);
   shard.Check();
   dds.Check();

@@ -12,6 +12,7 @@ namespace vpr::matcher {
 struct MatcherOptions {
   std::string vocabulary_path;      // --vocab: vocabulary file (required); fixes the vocabulary id, V and K
   std::string database_path;        // --database: snapshot loaded at start if present, saved on "save" and exit; empty = memory only
+  bool salvage = false;             // --salvage: keep the intact records of a journal damaged in the middle (a copy is kept)
   dds::DdsOptions dds;              // --domain, --dds-profiles, --dds-profile (default "loopback")
   std::string matcher_id = "vpr-matcher";  // --id: names this matcher in answers and status
   int top_k = 10;                   // --top-k: matches per query when the query asks for 0

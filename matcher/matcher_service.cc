@@ -9,6 +9,8 @@
 #include "MatcherStatusPubSubTypes.h"
 #include "client/decode_guard.h"
 #include "db/database_file.h"
+#include "db/durable_database.h"
+#include "io/input_file.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
 #include "io/vocabulary_file.h"
@@ -28,11 +30,11 @@ constexpr size_t kQueryQueueCapacity = 256;
 // Most enrolments applied together (about 40 KB each at V=128, K=384, 22 words).
 constexpr size_t kMaxEnrolmentBatch = 128;
 
-// Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, opened
-// (snapshot loaded, journal replayed, a torn tail cut and logged) by DurableDatabase, which refuses
-// (naming both ids) files of another vocabulary, and any damage it cannot cut off.
-void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::unique_ptr<ReferenceDatabase>* memory,
-                  std::unique_ptr<DurableDatabase>* durable, std::string* origin) {
+// Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, locked
+// (FILE.lock) and opened (snapshot loaded, journal replayed, a torn tail cut and logged) by
+// DurableDatabase, which refuses (naming both ids) files of another vocabulary, and any damage it
+// cannot prove harmless unless --salvage.
+std::unique_ptr<ReferenceStore> OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::string* origin) {
   DatabaseOptions d;
   d.vocabulary_id = v.id;
   d.V = v.V;
@@ -41,9 +43,11 @@ void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::uni
   d.half_precision = o.half_precision;
   if (o.database_path.empty()) {
     *origin = "new in-memory database (no --database: nothing is saved)";
-    *memory = CreateDatabase(d);
-    return;
+    return std::make_unique<MemoryStore>(CreateDatabase(d));
   }
+  // A FIFO or device would block or never end when read: refused before anything is opened.
+  CheckRegularFileOrAbsent(o.database_path, "--database");
+  CheckRegularFileOrAbsent(JournalPathOf(o.database_path), "--database's journal");
   // Fail now rather than at the first enrolment.
   const std::filesystem::path parent = std::filesystem::absolute(o.database_path).parent_path();
   VPR_CHECK(std::filesystem::is_directory(parent), "--database '", o.database_path, "': folder '", parent.string(),
@@ -51,18 +55,21 @@ void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::uni
   DurableDatabaseOptions options;
   options.snapshot_file = o.database_path;
   options.journal_file = JournalPathOf(o.database_path);
+  options.lock_file = LockPathOf(o.database_path);
+  options.salvage = o.salvage;
   options.database = d;
-  *durable = std::make_unique<DurableDatabase>(options);
-  const RecoveryReport& r = (*durable)->recovery();
+  auto durable = std::make_unique<DurableDatabase>(options);
+  const RecoveryReport& r = durable->recovery();
   // A shard's snapshot holds only its references: refuse one saved by another shard (shard_record.h).
-  if (r.snapshot_loaded) CheckSnapshotShard(o.database_path, o.shard, (*durable)->database());
-  *origin = std::to_string((*durable)->database().size()) + " references loaded from " + o.database_path + " (" +
+  if (r.snapshot_loaded) CheckSnapshotShard(o.database_path, o.shard, durable->database());
+  *origin = std::to_string(durable->database().size()) + " references loaded from " + o.database_path + " (" +
             (r.snapshot_loaded ? std::to_string(r.snapshot_references) + " in the snapshot" : "no snapshot yet") +
             ", " + std::to_string(r.replay.records) + " records replayed from journal " + options.journal_file +
             (r.previous_journal_found ? " and " + std::to_string(r.previous.records) + " from " +
                                             options.journal_file + ".prev"
                                       : "") +
-            ")";
+            "; locked " + options.lock_file + ")";
+  return durable;
 }
 
 }  // namespace
@@ -76,10 +83,10 @@ MatcherService::MatcherService(const MatcherOptions& options)
     vocabulary_ = {vocabulary.id(), vocabulary.V(), vocabulary.K()};
   }
   std::string origin;
-  OpenDatabase(options_, vocabulary_, &memory_, &durable_, &origin);
+  store_ = OpenDatabase(options_, vocabulary_, &origin);
   // Recorded before any snapshot of this shard is written, so every one of them has its record.
   if (options_.shard.sharded() && !options_.database_path.empty()) WriteShardRecord(options_.database_path, options_.shard);
-  writer_ = durable_ ? std::make_unique<DatabaseWriter>(*durable_) : std::make_unique<DatabaseWriter>(*memory_, "");
+  writer_ = std::make_unique<DatabaseWriter>(*store_);
   HandlerOptions h;
   h.matcher_id = options_.matcher_id;
   h.default_top_k = options_.top_k;

@@ -58,9 +58,9 @@ class MatcherService {
   const MatcherOptions options_;
   const Clock::time_point started_;
   VocabularyIdentity vocabulary_;
-  std::unique_ptr<ReferenceDatabase> memory_;  // without --database
-  std::unique_ptr<DurableDatabase> durable_;   // with --database: snapshot + journal
-  std::unique_ptr<DatabaseWriter> writer_;     // the one way to change either
+  // In memory without --database (db/memory_store.h), else snapshot + journal (db/durable_database.h).
+  std::unique_ptr<ReferenceStore> store_;
+  std::unique_ptr<DatabaseWriter> writer_;  // the one way to change it
   std::unique_ptr<RequestHandler> handler_;
   LatencyStats latency_;
   BoundedQueue<ReceivedDescriptor> queries_;

@@ -13,7 +13,7 @@ std::string ShardRecordPath(const std::string& database_path) { return database_
 std::optional<ShardIdentity> ReadShardRecord(const std::string& database_path) {
   const std::string path = ShardRecordPath(database_path);
   if (!std::filesystem::exists(path)) return std::nullopt;
-  const std::vector<uint8_t> bytes = ReadFileBytes(path);
+  const std::vector<uint8_t> bytes = ReadFileBytes(path, 1 << 16);  // two short lines
   std::istringstream in(std::string(bytes.begin(), bytes.end()));
   std::optional<long long> index, count;
   std::string line;

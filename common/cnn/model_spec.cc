@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "util/check.h"
 
 #ifndef VPR_SOURCE_MODEL_SPECS
@@ -167,11 +167,10 @@ ModelSpec ParseModelSpec(const std::string& text, const std::string& source) {
 }
 
 ModelSpec ReadModelSpec(const std::string& path) {
-  std::ifstream in(path);
-  VPR_CHECK(in.good(), "cannot open model spec '", path, "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseModelSpec(ss.str(), path);
+  // A spec is a few hundred bytes of text: anything far larger is not one, and is not read whole.
+  constexpr uint64_t kMaxSpecBytes = 1 << 20;
+  const std::vector<uint8_t> bytes = InputFile(path, "model spec '" + path + "'").ReadAll(kMaxSpecBytes);
+  return ParseModelSpec(std::string(bytes.begin(), bytes.end()), path);
 }
 
 std::string ModelSpecDir() {

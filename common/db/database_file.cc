@@ -5,6 +5,7 @@
 
 #include "db/reference_record.h"
 #include "io/byte_io.h"
+#include "io/input_file.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -71,24 +72,57 @@ void StreamDatabase(const ReferenceDatabase& database, AtomicFileWriter& file) {
   file.Write(crc.bytes().data(), crc.bytes().size());
 }
 
-std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
-                                                int threads, bool half_precision) {
-  const std::vector<uint8_t> bytes = ReadFileBytes(path);
-  const std::string what = "reference database snapshot '" + path + "'";
-  VPR_CHECK(!bytes.empty(), what, ": empty file");
-  VPR_CHECK(std::memcmp(bytes.data(), kMagic, std::min(bytes.size(), sizeof kMagic)) == 0, what,
+namespace {
+
+// Magic, version and declared size, from the first bytes of a file of `file_size` bytes: another
+// kind of file, another version, a truncated or overlong file are named as such, before the
+// checksum is computed (and before a large file is read whole).
+void CheckPreamble(const uint8_t* bytes, size_t size, uint64_t file_size, const std::string& what) {
+  VPR_CHECK(file_size > 0, what, ": empty file");
+  VPR_CHECK(std::memcmp(bytes, kMagic, std::min(size, sizeof kMagic)) == 0, what,
             ": not a vpr reference database snapshot (bad magic)");
-  VPR_CHECK(bytes.size() >= kPreambleBytes, what, ": truncated (", bytes.size(), " bytes, the header alone is ",
-            kPreambleBytes, ")");
-  ByteReader preamble(bytes.data() + sizeof kMagic, kPreambleBytes - sizeof kMagic, what);
+  VPR_CHECK(file_size >= kPreambleBytes && size >= kPreambleBytes, what, ": truncated (", file_size,
+            " bytes, the header alone is ", kPreambleBytes, ")");
+  ByteReader preamble(bytes + sizeof kMagic, kPreambleBytes - sizeof kMagic, what);
   const uint32_t version = preamble.U32();
   VPR_CHECK(version == kVersion, what, ": format version ", version, " is not supported (this build reads version ",
             kVersion, ")");
   const uint64_t declared = preamble.U64();
-  VPR_CHECK(bytes.size() >= declared, what, ": truncated: ", bytes.size(), " bytes of the ", declared,
+  VPR_CHECK(file_size >= declared, what, ": truncated: ", file_size, " bytes of the ", declared,
             " its header declares (interrupted copy?)");
-  VPR_CHECK(bytes.size() == declared, what, ": ", bytes.size(), " bytes but its header declares ", declared,
+  VPR_CHECK(file_size == declared, what, ": ", file_size, " bytes but its header declares ", declared,
             " (trailing data or a corrupt header)");
+}
+
+}  // namespace
+
+SnapshotHeader ReadSnapshotHeader(const std::string& path) {
+  const InputFile file(path, "reference database snapshot '" + path + "'");
+  const std::vector<uint8_t> head = file.ReadPrefix(kPreambleBytes + 4 + kMaxVocabularyId + 4 + 4 + 8 + 8);
+  CheckPreamble(head.data(), head.size(), file.size(), file.what());
+  ByteReader r(head.data() + kPreambleBytes, head.size() - kPreambleBytes, file.what());
+  SnapshotHeader h;
+  h.vocabulary_id = r.String(kMaxVocabularyId);
+  h.V = static_cast<int>(r.U32());
+  h.K = static_cast<int>(r.U32());
+  h.next_id = r.U64();
+  h.count = r.U64();
+  return h;
+}
+
+std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
+                                                int threads, bool half_precision) {
+  const InputFile file(path, "reference database snapshot '" + path + "'");
+  const std::vector<uint8_t> preamble = file.ReadPrefix(kPreambleBytes);
+  CheckPreamble(preamble.data(), preamble.size(), file.size(), file.what());
+  return ParseDatabase(file.ReadAll(), file.what(), expected_vocabulary_id, threads, half_precision);
+}
+
+std::unique_ptr<ReferenceDatabase> ParseDatabase(const std::vector<uint8_t>& bytes, const std::string& what,
+                                                 const std::string& expected_vocabulary_id, int threads,
+                                                 bool half_precision) {
+  CheckPreamble(bytes.data(), bytes.size(), bytes.size(), what);
+  const uint64_t declared = bytes.size();
   VPR_CHECK(declared >= kPreambleBytes + 4, what, ": corrupt header (declares ", declared, " bytes)");
   const uint32_t stored_crc = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
   VPR_CHECK(Crc32(bytes.data(), bytes.size() - 4) == stored_crc, what, ": checksum mismatch; the file is corrupt");

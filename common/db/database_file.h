@@ -21,13 +21,28 @@ void WriteDatabase(const std::string& path, const ReferenceDatabase& database);
 // commits after letting them go on.
 void StreamDatabase(const ReferenceDatabase& database, AtomicFileWriter& file);
 
+// What a snapshot's header says, read (magic, version and size checked; not the checksum) without
+// loading the references: lets a caller name a mismatch of vocabulary or shape precisely.
+struct SnapshotHeader {
+  std::string vocabulary_id;
+  int V = 0, K = 0;
+  ReferenceId next_id = 0;
+  uint64_t count = 0;
+};
+SnapshotHeader ReadSnapshotHeader(const std::string& path);
+
 // Reads a snapshot into a new database (CreateDatabase) searching with `threads` (0 = all cores),
 // storing its rows in binary16 when `half_precision` (the file does not record how the database that
 // wrote it stored them: docs/formats.md).
 // Throws vpr::Error naming the file when it is missing, truncated, corrupt (checksum), of another
 // format version, holds invalid descriptors, or was made with a vocabulary other than
 // `expected_vocabulary_id` (both ids named; empty accepts any).
+// Magic, version and the header's file size are checked before the file is read whole.
 std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const std::string& expected_vocabulary_id,
                                                 int threads, bool half_precision = false);
+// The same from a snapshot's bytes in memory; `what` names them in errors.
+std::unique_ptr<ReferenceDatabase> ParseDatabase(const std::vector<uint8_t>& bytes, const std::string& what,
+                                                 const std::string& expected_vocabulary_id, int threads,
+                                                 bool half_precision = false);
 
 }  // namespace vpr

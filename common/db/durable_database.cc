@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "db/database_file.h"
+#include "db/file_vocabulary.h"
 #include "io/byte_io.h"
 #include "util/check.h"
 
@@ -16,6 +17,7 @@ namespace {
 
 constexpr const char* kSnapshotName = "snapshot.vdb";
 constexpr const char* kJournalName = "journal.log";
+constexpr const char* kLockName = "lock";
 
 // What InvertedWordStore::Add would refuse, checked before the record is journalled so that the
 // journal only ever holds changes that apply.
@@ -80,6 +82,10 @@ std::string DurableDatabase::snapshot_path() const {
 std::string DurableDatabase::journal_path() const {
   return options_.journal_file.empty() ? (fs::path(options_.directory) / kJournalName).string() : options_.journal_file;
 }
+std::string DurableDatabase::lock_path() const {
+  if (!options_.lock_file.empty()) return options_.lock_file;
+  return options_.directory.empty() ? options_.snapshot_file + ".lock" : (fs::path(options_.directory) / kLockName).string();
+}
 
 void DurableDatabase::Log(const std::string& line) { options_.log("vpr durable database: " + line); }
 
@@ -92,17 +98,22 @@ void DurableDatabase::Recover() {
               "': ", ec ? ec.message() : "a file of that name is in the way");
   }
   const std::string snapshot = snapshot_path(), journal = journal_path();
-  for (const std::string& file : {snapshot, journal}) {
+  for (const std::string& file : {snapshot, journal, lock_path()}) {
     VPR_CHECK(fs::is_directory(ParentOf(file)), "durable database: folder '", ParentOf(file), "' of '", file,
               "' does not exist");
   }
+  // Before anything is read or written: a second process on the same files would interleave its
+  // journal records with this one's.
+  lock_ = std::make_unique<DatabaseLock>(lock_path(), "database '" + snapshot + "'");
   RemoveLeftover(snapshot + ".tmp");
   RemoveLeftover(journal + ".tmp");
 
   if (fs::exists(snapshot)) {
-    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads, o.half_precision);  // refuses another vocabulary id
-    VPR_CHECK(database_->V() == o.V && database_->K() == o.K, "snapshot '", snapshot, "' has shape V=",
-              database_->V(), " K=", database_->K(), ", but the vocabulary in use has V=", o.V, " K=", o.K);
+    // The header first: a snapshot of another vocabulary or shape is named as such before it is loaded.
+    const SnapshotHeader header = ReadSnapshotHeader(snapshot);
+    CheckFileVocabulary("snapshot '" + snapshot + "'", header.vocabulary_id, header.V, header.K, o.vocabulary_id,
+                        o.V, o.K);
+    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads, o.half_precision);
     recovery_.snapshot_loaded = true;
     recovery_.snapshot_references = database_->size();
   } else {
@@ -114,10 +125,12 @@ void DurableDatabase::Recover() {
   const std::string previous = previous_journal_path();
   recovery_.previous_journal_found = fs::exists(previous);
   bool previous_replayed = false;
+  JournalReplayOptions replay_options;
+  replay_options.salvage = options_.salvage;
   if (recovery_.previous_journal_found) {
-    recovery_.previous = ReplayJournal(previous, *database_);
+    recovery_.previous = ReplayJournal(previous, *database_, replay_options);
     const JournalReplay& p = recovery_.previous;
-    if (p.damage) recovery_.messages.push_back(p.damage->message);
+    recovery_.messages.insert(recovery_.messages.end(), p.messages.begin(), p.messages.end());
     if (p.stale) {
       recovery_.messages.push_back("previous journal '" + previous + "' is already in snapshot '" + snapshot +
                                    "' (a checkpoint was interrupted after writing it); removed");
@@ -135,9 +148,9 @@ void DurableDatabase::Recover() {
     // Started at the rotation, the journal continues every id of the previous one (ids spent by
     // failed appends included).
     if (previous_replayed) database_->RaiseNextId(JournalReader(journal).header().base_next_id);
-    recovery_.replay = ReplayJournal(journal, *database_);
+    recovery_.replay = ReplayJournal(journal, *database_, replay_options);
     const JournalReplay& r = recovery_.replay;
-    if (r.damage) recovery_.messages.push_back(r.damage->message);
+    recovery_.messages.insert(recovery_.messages.end(), r.messages.begin(), r.messages.end());
     if (r.stale) {
       recovery_.messages.push_back(
           "journal '" + journal + "' continues next id " + std::to_string(r.header.base_next_id) + " but snapshot '" +

@@ -15,9 +15,11 @@
 #include <thread>
 #include <vector>
 
+#include "db/database_lock.h"
 #include "db/journal.h"
-#include "db/journal_reader.h"
+#include "db/journal_replay.h"
 #include "db/reference_database.h"
+#include "db/reference_store.h"
 #include "db/writer_priority_mutex.h"
 #include "io/atomic_file.h"
 
@@ -34,6 +36,12 @@ struct DurableDatabaseOptions {
   std::string directory;      // holds snapshot.vdb and journal.log; created if missing
   std::string snapshot_file;  // instead of <directory>/snapshot.vdb (e.g. a matcher's --database FILE)
   std::string journal_file;   // instead of <directory>/journal.log (e.g. FILE.journal)
+  // Locked (flock) from before anything is read until the database is closed, so that no second
+  // process opens it: instead of <directory>/lock, or <snapshot_file>.lock.
+  std::string lock_file;
+  // A journal damaged in the middle (valid records after the damage): copy it aside and keep every
+  // intact record, instead of refusing to open (docs/formats.md, "Damage and salvage").
+  bool salvage = false;
   DatabaseOptions database;  // vocabulary id, V, K (required) and search threads
   // Automatic checkpoint once the journal holds this many records (0: never by count) ...
   uint64_t checkpoint_every_records = 10000;
@@ -71,34 +79,38 @@ struct RecoveryReport {
 // Thread-safety: every method may be called from any threads at once; concurrent changes share
 // journal writes and syncs (group commit), searches run alongside. Checkpoint holds new changes back
 // while it writes the snapshot (the ones in flight finish first); searches go on.
-class DurableDatabase {
+class DurableDatabase : public ReferenceStore {
  public:
-  // Opens or creates the folder (files given directly need their folders to exist), loads the snapshot if there is one and replays the journal (cutting
-  // a damaged tail, reported in recovery()). Throws vpr::Error naming the file for a snapshot or
-  // journal of another vocabulary or shape, a corrupt snapshot or journal header, or a journal that
-  // continues another snapshot.
+  // Opens or creates the folder (files given directly need their folders to exist), locks the lock
+  // file, loads the snapshot if there is one and replays the journal (cutting a torn tail; a damaged
+  // tail is cut with a copy of its bytes kept; reported in recovery()). Throws vpr::Error naming the
+  // file for a database another process holds (naming it), a snapshot or journal of another
+  // vocabulary or shape, a corrupt snapshot or journal header, a journal that continues another
+  // snapshot, and a journal damaged in the middle (unless options.salvage).
   explicit DurableDatabase(DurableDatabaseOptions options);
   // Stops the background checkpoints; takes no checkpoint (the journal already holds everything).
-  ~DurableDatabase();
+  ~DurableDatabase() override;
   DurableDatabase(const DurableDatabase&) = delete;
   DurableDatabase& operator=(const DurableDatabase&) = delete;
 
   // For searches and reads; change it only through this class.
-  const ReferenceDatabase& database() const { return *database_; }
+  const ReferenceDatabase& database() const override { return *database_; }
 
   // As ReferenceDatabase::Add, durable on return. Throws vpr::Error (nothing journalled or changed)
   // on an invalid descriptor or info, and when the journal cannot be written.
-  ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor);
+  ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) override;
   // Several at once, with consecutive ids in the given order (the returned ids), durable on return:
   // one journal write and sync for all of them, which is what lets one stream of enrolments (the
   // matcher's dispatcher) go faster than one sync per enrolment. All or nothing: throws vpr::Error
   // naming the first invalid entry before anything is journalled.
   std::vector<ReferenceId> AddAll(const std::vector<ReferenceInfo>& infos,
-                                  const std::vector<VladDescriptor>& descriptors);
+                                  const std::vector<VladDescriptor>& descriptors) override;
   // false when no such id (nothing journalled).
-  bool Remove(ReferenceId id);
+  bool Remove(ReferenceId id) override;
   // Number removed.
-  size_t RemoveSource(const std::string& source);
+  size_t RemoveSource(const std::string& source) override;
+  // ReferenceStore's Save: a Checkpoint.
+  void Save() override { Checkpoint(); }
 
   // Writes a new snapshot and drops the journal it makes obsolete (steps and crash safety:
   // docs/formats.md). Changes are held back only while the point-in-time view is taken in memory
@@ -112,8 +124,9 @@ class DurableDatabase {
   bool CheckpointDue() const;
 
   const RecoveryReport& recovery() const { return recovery_; }
-  std::string snapshot_path() const;
+  std::string snapshot_path() const override;
   std::string journal_path() const;
+  std::string lock_path() const;
   std::string previous_journal_path() const { return journal_path() + ".prev"; }
   uint64_t journal_records() const { return journal_records_.load(); }  // since the last checkpoint
   uint64_t journal_bytes() const;                                       // header included
@@ -137,6 +150,7 @@ class DurableDatabase {
   void CheckpointLoop();
 
   DurableDatabaseOptions options_;
+  std::unique_ptr<DatabaseLock> lock_;  // held for the object's life, taken before anything is read
   std::unique_ptr<ReferenceDatabase> database_;
   RecoveryReport recovery_;
 

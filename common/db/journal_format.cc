@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "db/file_vocabulary.h"
 #include "db/reference_record.h"
 #include "io/byte_io.h"
 #include "util/check.h"
@@ -84,11 +85,7 @@ size_t DecodeJournalHeader(const uint8_t* bytes, size_t size, const std::string&
 
 void CheckJournalVocabulary(const JournalHeader& header, const std::string& what, const std::string& vocabulary_id,
                             int V, int K) {
-  VPR_CHECK(header.vocabulary_id == vocabulary_id, what, ": written with vocabulary '", header.vocabulary_id,
-            "', but the vocabulary in use is '", vocabulary_id,
-            "'; start with the vocabulary it was made with, or move the journal away");
-  VPR_CHECK(header.V == V && header.K == K, what, ": holds descriptors of shape V=", header.V, " K=", header.K,
-            ", but the database has V=", V, " K=", K);
+  CheckFileVocabulary(what, header.vocabulary_id, header.V, header.K, vocabulary_id, V, K);
 }
 
 uint64_t MaxJournalPayloadBytes(int V, int K) {

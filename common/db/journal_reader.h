@@ -1,86 +1,91 @@
-// Reading the enrolment journal back (docs/formats.md, "Enrolment journal"): records in file order,
-// stopping at the first damaged one, and replaying them over a database loaded from its snapshot.
+// Reading the enrolment journal (docs/formats.md, "Enrolment journal"): records in file order. A
+// damaged record does not end the reading: the reader resynchronises on the next valid record and
+// describes the damaged bytes in between, so that whoever replays the journal can tell a torn tail
+// (cut safely) from damage with intact records after it (never cut silently).
 #pragma once
 
 #include <cstdint>
-#include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "db/journal_format.h"
-#include "db/reference_database.h"
+#include "io/input_file.h"
 
 namespace vpr {
 
-// Where and why a journal stops being readable. Everything from `offset` to the end is dropped.
+// A stretch of bytes that holds no valid record: from the first byte of a record that fails to read
+// to the first byte of the next valid record, or to the end of the file.
 struct JournalDamage {
-  uint64_t offset = 0;         // first byte of the damaged record
-  uint64_t dropped_bytes = 0;  // from offset to the end of the file
-  bool torn = false;           // the record runs past the end of the file (an interrupted append)
-  std::string reason;          // e.g. "CRC mismatch (stored 0x..., computed 0x...)"
-  std::string message;         // one line for the log: file, offset, reason, bytes dropped
+  enum class Kind {
+    kTornTail,     // proven torn: the last record's frame or payload runs past the end of the file and no
+                   // valid record starts anywhere after its first byte (an append cut by a crash)
+    kDamagedTail,  // nothing valid follows, but the bytes are not a cut-short record (a complete record with
+                   // a bad checksum, an impossible length, bytes that do not decode): not provably torn
+    kMiddle,       // valid records follow it
+  };
+  Kind kind = Kind::kTornTail;
+  uint64_t offset = 0;  // first byte of the damaged record
+  uint64_t end = 0;     // first byte of the next valid record (kMiddle), or the file size
+  // The damaged record's own length field leads exactly to the next valid record: one record lost.
+  bool one_record = false;
+  std::string reason;   // e.g. "CRC mismatch (stored 0x..., computed 0x...)"
+
+  uint64_t bytes() const { return end - offset; }
+  bool torn() const { return kind == Kind::kTornTail; }
+  // One line naming the file, the offset, the reason and what the bytes are.
+  std::string Describe(const std::string& path) const;
 };
 
-// Reads a journal file record by record without loading it whole.
+// Reads a journal file record by record, through a bounded window (never the whole file at once).
 // Thread-safety: one reader per thread.
 class JournalReader {
  public:
-  // Opens `path` and reads its header; throws vpr::Error naming the file when it cannot be opened or
-  // its header is short, foreign, of another version or corrupt (nothing is cut in that case).
+  // Opens `path` (a regular file) and reads its header; throws vpr::Error naming the file when it
+  // cannot be opened or its header is short, foreign, of another version or corrupt.
   explicit JournalReader(const std::string& path);
-  ~JournalReader();
-  JournalReader(const JournalReader&) = delete;
-  JournalReader& operator=(const JournalReader&) = delete;
 
   const JournalHeader& header() const { return header_; }
   const std::string& path() const { return path_; }
+  uint64_t file_size() const { return file_->size(); }
+  uint64_t header_length() const { return header_length_; }
 
-  // The next record, or false at the end of the file or at the first damaged record (then
-  // damage() says what and where; nothing past it is ever returned).
-  bool Next(JournalRecord* record);
-  const std::optional<JournalDamage>& damage() const { return damage_; }
-  // End of the last good record read so far (the header's end before the first).
+  // The next valid record (and its first byte in `offset`), or false at the end of the file. Damage
+  // on the way is skipped and appended to damages(); the records after it are returned as usual.
+  bool Next(JournalRecord* record, uint64_t* offset = nullptr);
+  const std::vector<JournalDamage>& damages() const { return damages_; }
+  // End of the last valid record read so far (the header's end before the first).
   uint64_t good_length() const { return good_length_; }
-  uint64_t file_size() const { return file_size_; }
+  // Valid records read so far.
+  uint64_t records() const { return records_; }
 
  private:
-  bool Read(uint64_t offset, void* out, size_t size);
-  bool Damaged(bool torn, std::string reason);  // sets damage_; returns false
+  enum class Status { kOk, kFrameCut, kPayloadCut, kTooLong, kBadCrc, kUndecodable };
+  struct Probe {
+    Status status = Status::kOk;
+    uint32_t length = 0;  // the frame's length field (when the frame was whole)
+    std::string reason;
+  };
+  // Reads the record at `offset` (decoded into `record` when kOk).
+  Probe ProbeAt(uint64_t offset, JournalRecord* record);
+  // Whether a valid record starts at `offset`, with cheap checks of the frame first.
+  bool ValidAt(uint64_t offset, JournalRecord* record);
+  // The damage starting at `offset`, where `probe` failed: up to the next valid record, or the end.
+  JournalDamage Resynchronise(uint64_t offset, const Probe& probe);
+  // `n` bytes at `offset` (within the file), valid until the next call.
+  const uint8_t* Bytes(uint64_t offset, size_t n);
 
   std::string path_;
-  int fd_ = -1;
-  uint64_t file_size_ = 0;
+  std::unique_ptr<InputFile> file_;
   JournalHeader header_;
+  uint64_t header_length_ = 0;
+  uint64_t max_payload_ = 0;
+  uint64_t offset_ = 0;       // where the next record is looked for
   uint64_t good_length_ = 0;
-  std::optional<JournalDamage> damage_;
-  std::vector<uint8_t> payload_;
+  uint64_t records_ = 0;
+  std::vector<JournalDamage> damages_;
+  std::vector<uint8_t> window_;
+  uint64_t window_offset_ = 0;
 };
-
-// What replaying a journal did.
-struct JournalReplay {
-  JournalHeader header;
-  bool stale = false;          // the snapshot already holds every record: nothing applied (see below)
-  uint64_t records = 0;        // good records read
-  uint64_t adds = 0;           // ADDs restored
-  uint64_t skipped_adds = 0;   // ADDs whose id the database already held
-  uint64_t removals = 0;       // REMOVE records that removed a reference (absent ids are no-ops)
-  uint64_t source_removals = 0;  // references removed by REMOVE_SOURCE records
-  uint64_t kept_bytes = 0;     // length of the journal after replay (damage cut off)
-  std::optional<JournalDamage> damage;  // what was cut off, if anything
-};
-
-// Applies one record: ADD -> Restore under its id (skipped when the id is already present), REMOVE
-// -> Remove (an absent id is a no-op), REMOVE_SOURCE -> RemoveSource. Returns how many references it
-// added or removed (0 for a skipped ADD or a no-op removal).
-size_t ApplyJournalRecord(const JournalRecord& record, ReferenceDatabase& database);
-
-// Replays the journal at `path` over `database` (fresh, or just loaded from the snapshot the journal
-// continues). Refuses (vpr::Error naming both sides, nothing applied or cut) a journal of another
-// vocabulary id or shape, and one whose base next id is above database.next_id() (it continues a
-// snapshot that is not this one). A base below database.next_id() means a checkpoint wrote this
-// database's snapshot and crashed before replacing the journal: every record is already in it, so
-// nothing is applied and `stale` is set. Otherwise every good record is applied in order and a
-// damaged tail is cut off the file (TruncateFile) and described in `damage`.
-JournalReplay ReplayJournal(const std::string& path, ReferenceDatabase& database);
 
 }  // namespace vpr

@@ -1,10 +1,9 @@
 #include "eval/ground_truth.h"
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -21,9 +20,11 @@ GroundTruth GroundTruth::FromTolerance(int queries, int references, int toleranc
 }
 
 GroundTruth GroundTruth::FromFile(const std::string& path, int queries, int references) {
-  VPR_CHECK(std::filesystem::is_regular_file(path), "ground truth file '", path, "' does not exist or is not a file");
-  std::ifstream in(path);
-  VPR_CHECK(in.good(), "ground truth file '", path, "' cannot be opened");
+  // Text of a few bytes per query: a file far beyond any traverse is refused before it is read.
+  constexpr uint64_t kMaxGroundTruthBytes = uint64_t{1} << 30;
+  const std::vector<uint8_t> bytes =
+      InputFile(path, "ground truth file '" + path + "'").ReadAll(kMaxGroundTruthBytes);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
   GroundTruth gt;
   gt.correct_.resize(queries);
   std::string line;

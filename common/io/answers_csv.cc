@@ -1,8 +1,8 @@
 #include "io/answers_csv.h"
 
-#include <filesystem>
-#include <fstream>
+#include <sstream>
 
+#include "io/input_file.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -51,11 +51,24 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 }
 
 std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path) {
-  VPR_CHECK(std::filesystem::is_regular_file(path), "answers file '", path, "' does not exist or is not a file");
-  std::ifstream in(path);
+  const InputFile file(path, "answers file '" + path + "'");
+  // The header line is the magic: checked before the file is read whole (and that within a bound).
+  const std::string header = kHeader;
+  const std::vector<uint8_t> head = file.ReadPrefix(header.size() + 2);
+  const std::string first(head.begin(), head.end());
+  VPR_CHECK(first.rfind(header, 0) == 0 && (first.size() == header.size() || first[header.size()] == '\n' ||
+                                            first.substr(header.size()) == "\r\n"),
+            path, ":1: expected the header '", kHeader, "' (a file written by vpr-extractor --answers-csv)");
+  constexpr uint64_t kMaxAnswersBytes = uint64_t{4} << 30;  // ~40 million answers
+  const std::vector<uint8_t> bytes = file.ReadAll(kMaxAnswersBytes);
+  return ParseAnswersCsv(std::string(bytes.begin(), bytes.end()), path);
+}
+
+std::vector<AnswerRecord> ParseAnswersCsv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   std::string line;
-  VPR_CHECK(std::getline(in, line) && line == kHeader, path, ":1: expected the header '", kHeader,
-            "' (a file written by vpr-extractor --answers-csv)");
+  VPR_CHECK(std::getline(in, line) && (line == kHeader || line == std::string(kHeader) + "\r"), path,
+            ":1: expected the header '", kHeader, "' (a file written by vpr-extractor --answers-csv)");
   std::vector<AnswerRecord> out;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty()) continue;

@@ -21,7 +21,10 @@ struct AnswerRecord {
 };
 
 // Throws vpr::Error naming file and line for a malformed line or a wrong header.
+// The header line is checked before the file is read whole.
 std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path);
+// The same from the file's text in memory; `path` names it in errors.
+std::vector<AnswerRecord> ParseAnswersCsv(const std::string& text, const std::string& path);
 
 // Splits one CSV line into fields (RFC 4180 quoting: "a,b" and doubled quotes).
 std::vector<std::string> SplitCsvLine(const std::string& line);

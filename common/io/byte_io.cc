@@ -1,15 +1,9 @@
 #include "io/byte_io.h"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstring>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 #include "util/check.h"
 
@@ -118,15 +112,6 @@ void ByteReader::Bytes(void* out, size_t n) {
   Need(n);
   std::memcpy(out, p_, n);
   p_ += n;
-}
-
-std::vector<uint8_t> ReadFileBytes(const std::string& path) {
-  VPR_CHECK(!std::filesystem::is_directory(path), "'", path, "' is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
-  VPR_CHECK(in.good(), "cannot open '", path, "' for reading: ", std::strerror(errno));
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  VPR_CHECK(!in.bad(), "error while reading '", path, "'");
-  return bytes;
 }
 
 }  // namespace vpr

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"  // WriteFileAtomically, for the users of the whole-file helpers
+#include "io/input_file.h"   // ReadFileBytes, InputFile
 
 namespace vpr {
 
@@ -53,8 +54,5 @@ class ByteReader {
   const uint8_t* end_;
   std::string what_;
 };
-
-// Whole-file helpers; errors name the path and the OS reason.
-std::vector<uint8_t> ReadFileBytes(const std::string& path);
 
 }  // namespace vpr

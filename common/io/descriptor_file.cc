@@ -1,8 +1,10 @@
 #include "io/descriptor_file.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "io/byte_io.h"
+#include "io/input_file.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -37,28 +39,51 @@ void WriteDescriptorSet(const std::string& path, const DescriptorSet& set) {
   WriteFileAtomically(path, w.bytes());
 }
 
-DescriptorSet ReadDescriptorSet(const std::string& path) {
-  const std::vector<uint8_t> bytes = ReadFileBytes(path);
-  const std::string what = "descriptor file '" + path + "'";
-  VPR_CHECK(bytes.size() >= sizeof kMagic + 8 && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0, what,
-            ": not a vpr descriptor file (bad magic)");
-  const uint32_t stored = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
-  VPR_CHECK(Crc32(bytes.data(), bytes.size() - 4) == stored, what, ": checksum mismatch; the file is corrupt");
-  ByteReader r(bytes.data(), bytes.size() - 4, what);
-  char magic[8];
-  r.Bytes(magic, sizeof magic);
+namespace {
+
+// magic, version, vocabulary id, normalisation, V, K, count.
+constexpr size_t kMaxHeaderBytes = sizeof kMagic + 4 + (4 + kMaxName) * 2 + 4 * 3;
+// Smallest descriptor: an empty name and no words.
+constexpr size_t kMinDescriptorBytes = 4 + 4;
+
+// Parses the header from the front of the file (`size` bytes present, of `file_size`): magic and
+// version first, so that another kind of file or version is named as such, not as corruption.
+DescriptorSet ParseHeader(ByteReader& r, size_t size, uint64_t file_size, const std::string& what, uint32_t* count) {
+  VPR_CHECK(size > 0, what, ": empty file (0 bytes), not a descriptor file");
+  char magic[sizeof kMagic] = {};
+  const size_t have = std::min(size, sizeof kMagic);
+  r.Bytes(magic, have);
+  VPR_CHECK(std::memcmp(magic, kMagic, have) == 0, what, ": not a vpr descriptor file (bad magic)");
+  VPR_CHECK(size >= sizeof kMagic + 4, what, ": truncated (", size,
+            " bytes; the magic and version alone take 12): an interrupted copy?");
   const uint32_t version = r.U32();
-  VPR_CHECK(version == kVersion, what, ": format version ", version, " is not supported (this build reads ", kVersion,
-            ")");
+  VPR_CHECK(version == kVersion, what, ": descriptor file format version ", version,
+            " is not supported (this build reads version ", kVersion, ")");
   DescriptorSet set;
   set.vocabulary_id = r.String(kMaxName);
   set.normalization = r.String(kMaxName);
   set.V = static_cast<int>(r.U32());
   set.K = static_cast<int>(r.U32());
-  const uint32_t count = r.U32();
+  *count = r.U32();
   VPR_CHECK(set.V > 0 && set.K > 0 && set.V <= (1 << 16) && set.K <= (1 << 16), what, ": implausible V=", set.V,
             " K=", set.K);
-  VPR_CHECK(count <= r.remaining() / 8, what, ": count ", count, " exceeds the file size (corrupt file?)");
+  const uint64_t header = size - r.remaining();
+  VPR_CHECK(file_size >= header + 4, what, ": truncated (", file_size, " bytes, no room for the checksum)");
+  VPR_CHECK(*count <= (file_size - header - 4) / kMinDescriptorBytes, what, ": count ", *count,
+            " exceeds the file size (", file_size, " bytes; corrupt file?)");
+  return set;
+}
+
+}  // namespace
+
+DescriptorSet ParseDescriptorSet(const std::vector<uint8_t>& bytes, const std::string& what) {
+  ByteReader header(bytes.data(), bytes.size(), what);
+  uint32_t count = 0;
+  DescriptorSet set = ParseHeader(header, bytes.size(), bytes.size(), what, &count);
+  const uint32_t stored = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
+  VPR_CHECK(Crc32(bytes.data(), bytes.size() - 4) == stored, what, ": checksum mismatch; the file is corrupt");
+  const size_t body = bytes.size() - header.remaining();
+  ByteReader r(bytes.data() + body, bytes.size() - body - 4, what);
   for (uint32_t i = 0; i < count; ++i) {
     set.names.push_back(r.String(kMaxName));
     VladDescriptor d;
@@ -66,6 +91,8 @@ DescriptorSet ReadDescriptorSet(const std::string& path) {
     d.K = set.K;
     const uint32_t nw = r.U32();
     VPR_CHECK(nw <= static_cast<uint32_t>(set.V), what, ": descriptor ", i, " claims ", nw, " words of V=", set.V);
+    VPR_CHECK(static_cast<uint64_t>(nw) * (4 + 4 * static_cast<uint64_t>(set.K)) <= r.remaining(), what,
+              ": truncated in descriptor ", i, " (", nw, " words of K=", set.K, ", ", r.remaining(), " bytes left)");
     d.words.resize(nw);
     for (auto& u : d.words) u = r.I32();
     d.values.resize(static_cast<size_t>(nw) * set.K);
@@ -79,6 +106,16 @@ DescriptorSet ReadDescriptorSet(const std::string& path) {
   }
   VPR_CHECK(r.remaining() == 0, what, ": ", r.remaining(), " unexpected trailing bytes");
   return set;
+}
+
+DescriptorSet ReadDescriptorSet(const std::string& path) {
+  const InputFile file(path, "descriptor file '" + path + "'");
+  // Magic, version and count first: the file is read whole only when it can be what it claims.
+  const std::vector<uint8_t> head = file.ReadPrefix(kMaxHeaderBytes);
+  ByteReader r(head.data(), head.size(), file.what());
+  uint32_t count = 0;
+  ParseHeader(r, head.size(), file.size(), file.what(), &count);
+  return ParseDescriptorSet(file.ReadAll(), file.what());
 }
 
 }  // namespace vpr

@@ -20,6 +20,9 @@ struct DescriptorSet {
 
 void WriteDescriptorSet(const std::string& path, const DescriptorSet& set);
 // Validates every descriptor; throws naming the file for a truncated, corrupt or inconsistent file.
+// Magic, version and count are checked against the file size before the file is read whole.
 DescriptorSet ReadDescriptorSet(const std::string& path);
+// The same from bytes in memory; `what` names them in errors.
+DescriptorSet ParseDescriptorSet(const std::vector<uint8_t>& bytes, const std::string& what);
 
 }  // namespace vpr

@@ -1,10 +1,12 @@
 #include "io/vocabulary_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "io/byte_io.h"
+#include "io/input_file.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -38,36 +40,71 @@ std::vector<uint8_t> SerializeVocabulary(const Vocabulary& v) {
   return std::move(w.bytes());
 }
 
-Vocabulary DeserializeVocabulary(const std::vector<uint8_t>& bytes, const std::string& what) {
-  VPR_CHECK(bytes.size() >= sizeof kMagic + 4 && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0, what,
+namespace {
+
+// What precedes the centroids: magic, version, V, K, N, q, model id, blob.
+struct Header {
+  uint32_t V = 0, K = 0;
+  VocabularyInfo info;
+  size_t length = 0;  // bytes of the header
+  uint64_t FileSize() const { return length + static_cast<uint64_t>(V) * K * 4 + 4; }
+};
+
+constexpr size_t kMaxHeaderBytes = sizeof kMagic + 4 * 5 + (4 + kMaxName) * 2;
+
+// Parses the header from the first bytes of a file (all of them, or at least kMaxHeaderBytes).
+Header ParseHeader(const uint8_t* bytes, size_t size, const std::string& what) {
+  VPR_CHECK(size > 0, what, ": empty file (0 bytes), not a vocabulary");
+  VPR_CHECK(std::memcmp(bytes, kMagic, std::min(size, sizeof kMagic)) == 0, what,
             ": not a vpr vocabulary file (bad magic)");
-  ByteReader r(bytes.data(), bytes.size(), what);
-  char magic[8];
-  r.Bytes(magic, sizeof magic);
+  VPR_CHECK(size >= sizeof kMagic + 4, what, ": truncated (", size,
+            " bytes; the magic and version alone take 12): an interrupted copy?");
+  ByteReader r(bytes + sizeof kMagic, size - sizeof kMagic, what + ": truncated header");
   const uint32_t version = r.U32();
   VPR_CHECK(version == kVersion, what, ": vocabulary format version ", version, " is not supported (this build reads ",
             kVersion, ")");
-  VPR_CHECK(bytes.size() >= 4, what, ": truncated");
-  const uint32_t stored_crc = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
-  const uint32_t V = r.U32(), K = r.U32();
-  VPR_CHECK(V > 0 && V <= kMaxDim && K > 0 && K <= kMaxDim, what, ": implausible header V=", V, " K=", K,
+  Header h;
+  h.V = r.U32();
+  h.K = r.U32();
+  VPR_CHECK(h.V > 0 && h.V <= kMaxDim && h.K > 0 && h.K <= kMaxDim, what, ": implausible header V=", h.V, " K=", h.K,
             " (corrupt file?)");
-  VocabularyInfo info;
-  info.top_n = r.I32();
-  info.step = r.F32();
-  info.model_id = r.String(kMaxName);
-  info.blob = r.String(kMaxName);
-  const size_t expected = static_cast<size_t>(V) * K * 4 + 4;
-  VPR_CHECK(r.remaining() == expected, what, ": expected ", expected, " bytes of centroids and checksum for V=", V,
-            " K=", K, ", found ", r.remaining(), " (truncated or corrupt file)");
+  h.info.top_n = r.I32();
+  h.info.step = r.F32();
+  h.info.model_id = r.String(kMaxName);
+  h.info.blob = r.String(kMaxName);
+  h.length = size - r.remaining();
+  return h;
+}
+
+// The header's V and K fix the file size: checked before the centroids are read.
+void CheckFileSize(const Header& h, uint64_t size, const std::string& what) {
+  const uint64_t expected = h.FileSize();
+  VPR_CHECK(size >= expected, what, ": truncated: ", size, " bytes, but V=", h.V, " K=", h.K, " need ", expected,
+            " (expected ", expected - h.length, " bytes of centroids and checksum, found ", size - h.length, ")");
+  VPR_CHECK(size == expected, what, ": ", size - expected, " bytes after the checksum (expected ",
+            expected - h.length, " bytes of centroids and checksum for V=", h.V, " K=", h.K, ", found ",
+            size - h.length, "): a corrupt header, or not a vocabulary file");
+}
+
+}  // namespace
+
+Vocabulary DeserializeVocabulary(const std::vector<uint8_t>& bytes, const std::string& what) {
+  Header h = ParseHeader(bytes.data(), bytes.size(), what);
+  CheckFileSize(h, bytes.size(), what);
+  const uint32_t stored_crc = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
   const uint32_t crc = Crc32(bytes.data(), bytes.size() - 4);
   VPR_CHECK(crc == stored_crc, what, ": checksum mismatch (stored ", HexId(stored_crc), ", computed ", HexId(crc),
             "); the file is corrupt");
-  VPR_CHECK(info.top_n > 0 && std::isfinite(info.step) && info.step > 0, what, ": invalid N=", info.top_n,
-            " or q=", info.step);
-  std::vector<float> centroids(static_cast<size_t>(V) * K);
+  VPR_CHECK(h.info.top_n > 0 && std::isfinite(h.info.step) && h.info.step > 0, what, ": invalid N=", h.info.top_n,
+            " or q=", h.info.step);
+  std::vector<float> centroids(static_cast<size_t>(h.V) * h.K);
+  ByteReader r(bytes.data() + h.length, bytes.size() - h.length - 4, what);
   r.Floats(centroids.data(), centroids.size());
-  Vocabulary vocabulary(std::move(info), static_cast<int>(V), static_cast<int>(K), std::move(centroids));
+  for (size_t i = 0; i < centroids.size(); ++i) {
+    VPR_CHECK(std::isfinite(centroids[i]), what, ": centroid of word ", i / h.K, " holds a non-finite value (",
+              centroids[i], " at dimension ", i % h.K, "); the file was written from a broken training run");
+  }
+  Vocabulary vocabulary(std::move(h.info), static_cast<int>(h.V), static_cast<int>(h.K), std::move(centroids));
   vocabulary.set_id(HexId(crc));
   return vocabulary;
 }
@@ -79,7 +116,11 @@ void WriteVocabulary(const std::string& path, Vocabulary& vocabulary) {
 }
 
 Vocabulary ReadVocabulary(const std::string& path) {
-  return DeserializeVocabulary(ReadFileBytes(path), "vocabulary '" + path + "'");
+  const InputFile file(path, "vocabulary '" + path + "'");
+  // Magic, version and shape first: the size they imply is checked before the file is read whole.
+  const std::vector<uint8_t> head = file.ReadPrefix(kMaxHeaderBytes);
+  CheckFileSize(ParseHeader(head.data(), head.size(), file.what()), file.size(), file.what());
+  return DeserializeVocabulary(file.ReadAll(), file.what());
 }
 
 }  // namespace vpr

@@ -35,6 +35,8 @@ vpr_add_gtest(common_database_file_test db/database_file_test.cc LIBS ZLIB::ZLIB
 vpr_add_gtest(common_writer_priority_mutex_test db/writer_priority_mutex_test.cc)
 vpr_add_gtest(common_journal_test db/journal_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_journal_reader_test db/journal_reader_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_journal_replay_test db/journal_replay_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_journal_salvage_test db/journal_salvage_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_durable_database_test db/durable_database_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_durable_database_checkpoint_test db/durable_database_checkpoint_test.cc LIBS ZLIB::ZLIB)
 # Enrols until killed, printing each durable id (and, with --count, the durable rate): the kill -9 test's subject.

@@ -200,12 +200,12 @@ TEST(DurableDatabase, AFailedSnapshotIsCoveredByTheNextCheckpoint) {
   o.on_checkpoint_step = [&](CheckpointStep step) {
     if (step == CheckpointStep::kJournalRotated && fail-- > 0) throw Error("injected: disk full");
   };
-  DurableDatabase db(o);
-  for (uint64_t seed = 0; seed < 3; ++seed) AddSeeded(db, seed, &enrolled);
-  EXPECT_VPR_ERROR(db.Checkpoint(), "injected");
-  EXPECT_EQ(AddSeeded(db, 3, &enrolled), 4u);  // not refused
-  EXPECT_TRUE(fs::exists(db.previous_journal_path()));
-  EXPECT_FALSE(fs::exists(db.snapshot_path()));
+  auto db = std::make_unique<DurableDatabase>(o);
+  for (uint64_t seed = 0; seed < 3; ++seed) AddSeeded(*db, seed, &enrolled);
+  EXPECT_VPR_ERROR(db->Checkpoint(), "injected");
+  EXPECT_EQ(AddSeeded(*db, 3, &enrolled), 4u);  // not refused
+  EXPECT_TRUE(fs::exists(db->previous_journal_path()));
+  EXPECT_FALSE(fs::exists(db->snapshot_path()));
   {
     const std::string copy = root.File("crash");
     fs::copy(dir, copy, fs::copy_options::recursive);  // a crash now
@@ -214,10 +214,11 @@ TEST(DurableDatabase, AFailedSnapshotIsCoveredByTheNextCheckpoint) {
     EXPECT_EQ(reopened.recovery().replay.records, 1u);
     ExpectExactly(reopened.database(), enrolled);
   }
-  db.Checkpoint();
-  EXPECT_FALSE(fs::exists(db.previous_journal_path()));
-  EXPECT_EQ(db.journal_records(), 0u);
-  EXPECT_EQ(AddSeeded(db, 4, &enrolled), 5u);
+  db->Checkpoint();
+  EXPECT_FALSE(fs::exists(db->previous_journal_path()));
+  EXPECT_EQ(db->journal_records(), 0u);
+  EXPECT_EQ(AddSeeded(*db, 4, &enrolled), 5u);
+  db.reset();  // closed (and unlocked) before it is opened again
   DurableDatabase reopened(Options(dir));
   EXPECT_FALSE(reopened.recovery().previous_journal_found);
   EXPECT_EQ(reopened.recovery().snapshot_references, 4u);

@@ -110,8 +110,8 @@ TEST(DurableDatabase, TornJournalTailIsReportedCutAndAppendedAfter) {
   {
     DurableDatabase db(o);
     const RecoveryReport& r = db.recovery();
-    ASSERT_TRUE(r.replay.damage.has_value());
-    EXPECT_TRUE(r.replay.damage->torn);
+    ASSERT_EQ(r.replay.damages.size(), 1u);
+    EXPECT_TRUE(r.replay.damages[0].torn());
     ASSERT_EQ(r.messages.size(), 1u);
     EXPECT_TRUE(Contains(r.messages[0], "torn tail at byte")) << r.messages[0];
     ASSERT_EQ(logged.size(), 1u);
@@ -122,7 +122,7 @@ TEST(DurableDatabase, TornJournalTailIsReportedCutAndAppendedAfter) {
     EXPECT_EQ(AddSeeded(db, 3, &enrolled), 3u);
   }
   DurableDatabase db(Options(dir.path()));
-  EXPECT_FALSE(db.recovery().replay.damage.has_value());
+  EXPECT_TRUE(db.recovery().replay.damages.empty());
   ExpectExactly(db.database(), enrolled);
 }
 
@@ -141,7 +141,25 @@ TEST(DurableDatabase, AnotherVocabularyIsRefusedNamingBoth) {
   EXPECT_VPR_ERROR(DurableDatabase(Options(with_snapshot, "vocab-zz")), "snapshot.vdb", "vocab-d1", "vocab-zz");
   DurableDatabaseOptions wide = Options(journal_only);
   wide.database.V = 2 * kV;
-  EXPECT_VPR_ERROR(DurableDatabase(wide), "shape V=16 K=8", "V=32 K=8");
+  EXPECT_VPR_ERROR(DurableDatabase(wide), "holds descriptors of V=16 K=8", "in use has V=32 K=8", "V differs");
+}
+
+// A snapshot of another K (features of another layer) says so, with both shapes and ids, before it is
+// loaded; the journal of another K too.
+TEST(DurableDatabase, ASnapshotOfAnotherKSaysSo) {
+  TempDir dir;
+  {
+    DurableDatabase db(Options(dir.path()));
+    db.Add(SeededInfo(1), DescriptorOf(1));
+    db.Checkpoint();
+  }
+  DurableDatabaseOptions deeper = Options(dir.path(), "vocab-k16");
+  deeper.database.K = 2 * kK;
+  EXPECT_VPR_ERROR(DurableDatabase(deeper), "snapshot '" + dir.File("snapshot.vdb") + "'",
+                   "holds descriptors of V=16 K=8 (vocabulary 'vocab-d1')",
+                   "in use has V=16 K=16 (vocabulary 'vocab-k16')", "K differs", "another network layer or model");
+  fs::remove(dir.File("snapshot.vdb"));
+  EXPECT_VPR_ERROR(DurableDatabase(deeper), "journal '" + dir.File("journal.log") + "'", "K differs");
 }
 
 TEST(DurableDatabase, RefusesAJournalWhoseSnapshotIsMissing) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "db/journal_reader.h"
+#include "db/journal_replay.h"
 #include "db/journal_test_support.h"
 #include "testing/test_support.h"
 
@@ -156,7 +157,7 @@ TEST(JournalWriter, AppendsAreReadBackInOrderWithTheirBytes) {
   EXPECT_EQ(record.type, JournalRecordType::kRemoveSource);
   EXPECT_EQ(record.info.source, "robot-1");
   EXPECT_FALSE(reader.Next(&record));
-  EXPECT_FALSE(reader.damage().has_value());
+  EXPECT_TRUE(reader.damages().empty());
   EXPECT_EQ(reader.good_length(), expected.size());
 }
 
@@ -198,7 +199,7 @@ void AppendConcurrently(int max_syncs_in_flight) {
     EXPECT_EQ(record.descriptor.values, SeededDescriptor(record.info.id, kV, kK, 2).values);
   }
   EXPECT_FALSE(reader.Next(&record));
-  EXPECT_FALSE(reader.damage().has_value());
+  EXPECT_TRUE(reader.damages().empty());
 }
 
 TEST(JournalWriter, ConcurrentAppendersOneSyncAtATime) { AppendConcurrently(1); }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "db/journal_format.h"
 #include "db/reference_database.h"
 #include "db/seeded_reference.h"
 
@@ -104,6 +105,29 @@ inline ::testing::AssertionResult SameReference(const ReferenceDatabase& db, Ref
       std::memcmp(got_d.values.data(), d.values.data(), d.values.size() * sizeof(float)) != 0)
     return ::testing::AssertionFailure() << "reference " << id << ": descriptor bytes differ";
   return ::testing::AssertionSuccess();
+}
+
+// The journals the reader and replay tests build: V=16, K=8, seeded references under their own ids.
+constexpr int kJournalV = 16, kJournalK = 8;
+constexpr const char* kJournalVocabulary = "vocab-j1";
+
+inline ReferenceInfo JournalInfo(ReferenceId id) {
+  ReferenceInfo info = SeededInfo(id);
+  info.id = id;
+  return info;
+}
+inline VladDescriptor JournalDescriptor(ReferenceId id) { return SeededDescriptor(id, kJournalV, kJournalK, 1 + id % 4); }
+
+// A journal of ADDs 1..n (header base 1); `ends` receives the header's end and each record's end.
+inline std::vector<uint8_t> JournalOfAdds(int n, std::vector<size_t>* ends) {
+  HandBytes j;
+  j.Append(HandHeader(kJournalVocabulary, kJournalV, kJournalK, 1));
+  ends->assign(1, j.b.size());
+  for (ReferenceId id = 1; id <= static_cast<ReferenceId>(n); ++id) {
+    j.Append(EncodeJournalAdd(JournalInfo(id), JournalDescriptor(id)));
+    ends->push_back(j.b.size());
+  }
+  return j.b;
 }
 
 }  // namespace vpr::testing
