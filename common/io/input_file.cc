@@ -28,8 +28,13 @@ const char* KindOf(mode_t mode) {
 InputFile::InputFile(const std::string& path, std::string what) : path_(path), what_(std::move(what)) {
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer (and ignore SIGTERM).
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  VPR_CHECK(fd_ >= 0, what_, ": cannot open for reading: ",
-            errno == ENOENT ? std::string("the file does not exist") : std::strerror(errno));
+  if (fd_ < 0) {
+    const int e = errno;
+    struct stat st;
+    // A socket cannot be opened at all (ENXIO): name what it is rather than the errno.
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) Fail(what_, ": is ", KindOf(st.st_mode), ", not a regular file");
+    Fail(what_, ": cannot open for reading: ", e == ENOENT ? std::string("the file does not exist") : std::strerror(e));
+  }
   struct stat st;
   if (::fstat(fd_, &st) != 0) {
     const int e = errno;

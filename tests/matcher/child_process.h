@@ -70,6 +70,7 @@ class ChildProcess {
   ChildProcess& operator=(const ChildProcess&) = delete;
 
   bool running() const { return pid_ > 0 && !exit_code_; }
+  pid_t pid() const { return pid_; }
 
   // The exit code (128 + signal number when killed by a signal); nullopt when still running at the
   // deadline. Waits on a pidfd, not by sleeping.

@@ -98,6 +98,21 @@ TEST(DescriptorFile, MissingFileAndBadMagic) {
   EXPECT_VPR_ERROR(ReadDescriptorSet(dir.File("short.vdesc")), "short.vdesc");
 }
 
+// A file of another format version is named as such even though its checksum (of another layout)
+// does not match: the version is read before the checksum.
+TEST(DescriptorFile, AnotherVersionSaysSoNotChecksumMismatch) {
+  TempDir dir;
+  std::vector<uint8_t> b = SampleBytes(dir);
+  PutU32(b, 8, 2);  // not resealed
+  WriteFileAtomically(dir.File("v2.vdesc"), b);
+  const std::string message = testing::ErrorMessage([&] { ReadDescriptorSet(dir.File("v2.vdesc")); });
+  EXPECT_TRUE(testing::Contains(message, "v2.vdesc")) << message;
+  EXPECT_TRUE(testing::Contains(message, "format version 2 is not supported (this build reads version 1)")) << message;
+  EXPECT_FALSE(testing::Contains(message, "checksum")) << message;
+  WriteFileAtomically(dir.File("cut.vdesc"), {'V', 'P', 'R', 'D', 'E'});
+  EXPECT_VPR_ERROR(ReadDescriptorSet(dir.File("cut.vdesc")), "cut.vdesc", "truncated");
+}
+
 TEST(DescriptorFile, EveryTruncationIsRejected) {
   TempDir dir;
   const std::vector<uint8_t> b = SampleBytes(dir);

@@ -90,6 +90,41 @@ TEST(VocabularyFile, BadMagic) {
   EXPECT_VPR_ERROR(ReadVocabulary(text), "text.vocab", "bad magic");
 }
 
+// A file cut inside its magic or version is named truncated, not foreign.
+TEST(VocabularyFile, AShortFileIsTruncatedNotBadMagic) {
+  TempDir dir;
+  const std::vector<uint8_t> b = SerializeVocabulary(Sample());
+  for (size_t len : {size_t{1}, size_t{5}, size_t{8}, size_t{11}, size_t{20}, size_t{40}}) {
+    const std::string path = dir.File("short.vocab");
+    WriteFileAtomically(path, std::vector<uint8_t>(b.begin(), b.begin() + len));
+    SCOPED_TRACE("length " + std::to_string(len));
+    const std::string message = testing::ErrorMessage([&] { ReadVocabulary(path); });
+    EXPECT_TRUE(testing::Contains(message, "vocabulary '" + path + "'")) << message;
+    EXPECT_TRUE(testing::Contains(message, "truncated")) << message;
+    EXPECT_FALSE(testing::Contains(message, "bad magic")) << message;
+  }
+  WriteFileAtomically(dir.File("empty.vocab"), {});
+  EXPECT_VPR_ERROR(ReadVocabulary(dir.File("empty.vocab")), "empty.vocab", "empty file");
+}
+
+// A non-finite centroid behind a valid checksum: the error names the file, the word and the dimension.
+TEST(VocabularyFile, NonFiniteCentroidNamesTheFile) {
+  TempDir dir;
+  Vocabulary v = Sample();
+  std::vector<uint8_t> b = SerializeVocabulary(v);
+  // Centroids start after the header: 28 bytes, then the two strings (4 + 23, 4 + 12).
+  const size_t centroids = 28 + 4 + 23 + 4 + 12;
+  PutU32(b, centroids + 4 * (1 * 4 + 2), 0x7FC00000u);  // word 1, dimension 2: NaN
+  Reseal(b);
+  const std::string path = dir.File("nan.vocab");
+  WriteFileAtomically(path, b);
+  EXPECT_VPR_ERROR(ReadVocabulary(path), "vocabulary '" + path + "'", "centroid of word 1", "non-finite",
+                   "dimension 2");
+  PutU32(b, centroids, 0x7F800000u);  // word 0, dimension 0: +inf
+  Reseal(b);
+  EXPECT_VPR_ERROR(DeserializeVocabulary(b, "vocabulary 'mem'"), "vocabulary 'mem'", "centroid of word 0", "inf");
+}
+
 TEST(VocabularyFile, OtherVersion) {
   std::vector<uint8_t> b = SerializeVocabulary(Sample());
   PutU32(b, 8, 2);
