@@ -166,11 +166,35 @@ void DurableDatabase::Recover() {
   }
   for (const std::string& m : recovery_.messages) Log(m);
   next_id_ = database_->next_id();
-  journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);
+  journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight, options_.journal_calls);
 }
 
 void DurableDatabase::CheckWritable() const {
   VPR_CHECK(journal_ != nullptr, refusal_);
+}
+
+void DurableDatabase::RestartJournalIfMissing() {
+  if (!journal_missing_) return;
+  std::unique_lock<WriterPriorityMutex> hold(gate_);
+  if (journal_) return;
+  // The checkpoint that could not start it (a full disk) left everything else consistent: the journal
+  // it would have started is started now, once there is space.
+  const std::string refusal = restart_refusal_;
+  try {
+    StartJournal(restart_base_);
+    refusal_.clear();
+    Log("started journal '" + journal_path() + "' that a failed checkpoint could not: changes are accepted again");
+  } catch (const Error& e) {
+    restart_refusal_ = refusal;
+    refusal_ = refusal + " (starting it again failed: " + e.what() + ")";
+  }
+}
+
+void DurableDatabase::GiveBackRefusedIds() {
+  // Exclusive: no change in flight, so memory holds every change the journal does. Ids above the
+  // last one stored are free again, unless a failure left records in doubt in the file.
+  std::unique_lock<WriterPriorityMutex> hold(gate_);
+  if (journal_ && !journal_->poisoned()) next_id_ = database_->next_id();
 }
 
 size_t DurableDatabase::Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply) {
@@ -203,8 +227,9 @@ size_t DurableDatabase::Commit(std::vector<std::vector<uint8_t>> records, const 
 
 ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {
   CheckAddable(info, descriptor, *database_);
+  RestartJournalIfMissing();
   ReferenceId id = 0;
-  {
+  try {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
     CheckWritable();
     // Taken under the gate, so every ADD of a journal has an id at or above its base next id.
@@ -215,6 +240,9 @@ ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor
       database_->Restore(with_id, descriptor);
       return size_t{1};
     });
+  } catch (const JournalRefused&) {
+    GiveBackRefusedIds();  // nothing of it is in the journal: its id is not spent
+    throw;
   }
   WakeCheckpointerIfDue();
   return id;
@@ -233,7 +261,8 @@ std::vector<ReferenceId> DurableDatabase::AddAll(const std::vector<ReferenceInfo
   }
   std::vector<ReferenceId> ids;
   if (infos.empty()) return ids;
-  {
+  RestartJournalIfMissing();
+  try {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
     CheckWritable();
     const ReferenceId first = next_id_.fetch_add(infos.size());
@@ -249,12 +278,16 @@ std::vector<ReferenceId> DurableDatabase::AddAll(const std::vector<ReferenceInfo
       for (size_t i = 0; i < with_ids.size(); ++i) database_->Restore(with_ids[i], descriptors[i]);
       return with_ids.size();
     });
+  } catch (const JournalRefused&) {
+    GiveBackRefusedIds();
+    throw;
   }
   WakeCheckpointerIfDue();
   return ids;
 }
 
 bool DurableDatabase::Remove(ReferenceId id) {
+  RestartJournalIfMissing();
   size_t removed = 0;
   {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
@@ -272,6 +305,7 @@ bool DurableDatabase::Remove(ReferenceId id) {
 size_t DurableDatabase::RemoveSource(const std::string& source) {
   VPR_CHECK(source.size() <= kMaxSourceLength, "durable database: source name of ", source.size(),
             " bytes exceeds the limit of ", kMaxSourceLength);
+  RestartJournalIfMissing();
   size_t removed = 0;
   {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
@@ -282,10 +316,20 @@ size_t DurableDatabase::RemoveSource(const std::string& source) {
   return removed;
 }
 
+void DurableDatabase::MarkJournalMissing(ReferenceId base_next_id) {
+  restart_base_ = base_next_id;
+  restart_refusal_ = refusal_;
+  journal_missing_ = true;
+}
+
 void DurableDatabase::StartJournal(ReferenceId base_next_id) {
   const DatabaseOptions& o = options_.database;
+  // Until it is in place, a change retries it (RestartJournalIfMissing) with the refusal to give.
+  MarkJournalMissing(base_next_id);
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalStarting);
   CreateJournalFile(journal_path(), JournalHeader{o.vocabulary_id, o.V, o.K, base_next_id});
-  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight);
+  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight, options_.journal_calls);
+  journal_missing_ = false;
 }
 
 void DurableDatabase::ResetCheckpointPolicy() {
@@ -329,13 +373,15 @@ void DurableDatabase::Checkpoint() {
     fs::rename(journal, previous, ec);
     if (ec) {
       // Nothing changed on disk: go on appending to the same journal (a new writer numbers from 1).
-      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);
+      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight, options_.journal_calls);
       applied_ = 0;
       Fail("durable database: cannot rename journal '", journal, "' to '", previous, "': ", ec.message());
     }
     previous_pending_ = true;
     refusal_ = "durable database '" + snapshot_path() + "': a checkpoint rotated journal '" + journal +
-               "' but could not start a new one; changes are refused until a checkpoint succeeds";
+               "' but could not start a new one; changes are refused until it can be started (each change tries "
+               "again) or a checkpoint succeeds";
+    MarkJournalMissing(next);
     SyncDirectory(ParentOf(journal));
     StartJournal(next);
     refusal_.clear();
@@ -368,8 +414,9 @@ void DurableDatabase::BlockingCheckpoint(AtomicFileWriter& snapshot, ReferenceId
   // it holds an ADD): appending to it would put acknowledged changes where open discards them.
   journal_.reset();
   refusal_ = "durable database '" + snapshot_path() +
-             "': a checkpoint wrote the snapshot but could not start a new journal; changes are refused until a "
-             "checkpoint succeeds";
+             "': a checkpoint wrote the snapshot but could not start a new journal; changes are refused until it "
+             "can be started (each change tries again) or a checkpoint succeeds";
+  MarkJournalMissing(next);
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kSnapshotWritten);
   std::error_code ec;
   fs::remove(previous_journal_path(), ec);

@@ -30,6 +30,7 @@ enum class CheckpointStep {
   kJournalRotated,          // journal renamed to <journal>.prev, a new empty one in place; old snapshot
   kSnapshotWritten,         // new snapshot renamed into place and the folder synced; <journal>.prev still there
   kPreviousJournalRemoved,  // <journal>.prev deleted: the checkpoint is complete
+  kJournalStarting,         // about to create a new journal (a checkpoint's, or the retry of one that failed)
 };
 
 struct DurableDatabaseOptions {
@@ -40,7 +41,7 @@ struct DurableDatabaseOptions {
   // process opens it: instead of <directory>/lock, or <snapshot_file>.lock.
   std::string lock_file;
   // A journal damaged in the middle (valid records after the damage): copy it aside and keep every
-  // intact record, instead of refusing to open (docs/formats.md, "Damage and salvage").
+  // intact record, instead of refusing to open (docs/formats.md, "Enrolment journal": reading, damage and salvage).
   bool salvage = false;
   DatabaseOptions database;  // vocabulary id, V, K (required) and search threads
   // Automatic checkpoint once the journal holds this many records (0: never by count) ...
@@ -52,6 +53,8 @@ struct DurableDatabaseOptions {
   // Where recovery notes (damage cut off, stale journal) and background checkpoint failures go,
   // one line each; default: stderr.
   std::function<void(const std::string& line)> log;
+  // Test seam: the journal writer's system calls (a full disk on demand).
+  JournalSystemCalls journal_calls = JournalSystemCalls::Real();
   // Test seam: called after each step of Checkpoint (changes flow meanwhile in a rotating checkpoint,
   // are held back in a blocking one); may throw to stop it there.
   std::function<void(CheckpointStep step)> on_checkpoint_step;
@@ -141,8 +144,13 @@ class DurableDatabase : public ReferenceStore {
   size_t Commit(std::vector<std::vector<uint8_t>> records, const std::function<size_t()>& apply);
   size_t Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply);
   void CheckWritable() const;  // gate_ held
+  // A checkpoint that failed to start the new journal left none: try again (takes gate_ exclusively).
+  void RestartJournalIfMissing();
+  // After a refused append (nothing of it in the journal): the ids it took are handed out again.
+  void GiveBackRefusedIds();
   // The parts of Checkpoint (gate_ held exclusively by the caller where noted).
   void StartJournal(ReferenceId base_next_id);  // a new empty journal in place, writer open (gate_)
+  void MarkJournalMissing(ReferenceId base_next_id);  // journal_ is null: changes retry StartJournal (gate_)
   void ResetCheckpointPolicy();                  // counters for a fresh journal (gate_)
   void BlockingCheckpoint(AtomicFileWriter& snapshot, ReferenceId next);  // gate_
   bool DueLocked() const;      // gate_ held
@@ -159,6 +167,9 @@ class DurableDatabase : public ReferenceStore {
   mutable WriterPriorityMutex gate_;
   std::unique_ptr<JournalWriter> journal_;  // null after a checkpoint failed half-way
   std::string refusal_;                     // why changes are refused while journal_ is null
+  std::atomic<bool> journal_missing_{false};  // journal_ is null: a change first retries StartJournal
+  ReferenceId restart_base_ = 1;              // ... with this base next id (gate_)
+  std::string restart_refusal_;               // ... and refuses with this while it fails (gate_)
   std::atomic<ReferenceId> next_id_{1};     // the id the next Add takes
   std::atomic<uint64_t> journal_records_{0};
   // Journal records / bytes at which a checkpoint is due (0: never); moved on after a failed one.

@@ -1,5 +1,5 @@
 // What replaying a damaged journal does to the file, so that no evidence is destroyed: the bytes it
-// cuts off are copied first (docs/formats.md, "Damage and salvage").
+// cuts off are copied first (docs/formats.md, "Enrolment journal": reading, damage and salvage).
 #pragma once
 
 #include <cstdint>

@@ -80,7 +80,7 @@ TEST(DurableDatabase, ACrashBetweenCheckpointStepsLosesNothingAndAppliesNothingT
     crash.at.clear();
     db.Checkpoint();
   }
-  ASSERT_EQ(crash.at.size(), 3u);
+  ASSERT_EQ(crash.at.size(), 4u);  // and before the new journal is created (kJournalStarting)
   // After the rotation: the old snapshot (next id 7), journal.log.prev (base 7) and an empty journal
   // (base 11): both journals replayed, the older first.
   for (int open = 0; open < 2; ++open) {  // and again: the previous journal stays until a checkpoint
@@ -163,7 +163,9 @@ TEST(DurableDatabase, ChangesGoOnWhileTheSnapshotIsWritten) {
   CrashCopies crash{dir, {}, root.File("crash")};
   DurableDatabaseOptions o = Options(dir);
   DurableDatabase* live = nullptr;
+  Enrolled before_rotation;
   o.on_checkpoint_step = [&](CheckpointStep step) {
+    if (step == CheckpointStep::kJournalStarting) before_rotation = enrolled;
     if (step == CheckpointStep::kJournalRotated) {
       for (uint64_t seed = 50; seed < 53; ++seed) AddSeeded(*live, seed, &enrolled);  // would deadlock if held back
       EXPECT_TRUE(live->Remove(2));
@@ -178,10 +180,11 @@ TEST(DurableDatabase, ChangesGoOnWhileTheSnapshotIsWritten) {
     db.Checkpoint();
     EXPECT_EQ(db.journal_records(), 4u);  // the changes made during the checkpoint, in the new journal
   }
-  ASSERT_EQ(crash.at.size(), 3u);
+  ASSERT_EQ(crash.at.size(), 4u);  // and before the new journal is created (kJournalStarting)
   for (const auto& [step, folder] : crash.at) {
     DurableDatabase db(Options(folder));
-    ExpectExactly(db.database(), enrolled);
+    // Before the new journal exists the changes made during the checkpoint have not happened yet.
+    ExpectExactly(db.database(), step == CheckpointStep::kJournalStarting ? before_rotation : enrolled);
   }
   DurableDatabase db(Options(dir));
   EXPECT_EQ(db.recovery().snapshot_references, 5u);  // the view taken before the rotation
@@ -226,19 +229,24 @@ TEST(DurableDatabase, AFailedSnapshotIsCoveredByTheNextCheckpoint) {
 }
 
 // A blocking checkpoint (one with journal.log.prev to cover) that stops between its snapshot and its
-// new journal refuses changes until a checkpoint succeeds.
-TEST(DurableDatabase, HalfFailedCheckpointRefusesChangesUntilOneSucceeds) {
+// new journal refuses changes while the journal cannot be started; each change tries again, so once
+// there is space changes go on, with no id spent by the refused ones.
+TEST(DurableDatabase, HalfFailedCheckpointRefusesChangesUntilTheJournalCanBeStarted) {
   TempDir dir;
   Enrolled enrolled;
+  std::vector<std::string> logged;
   DurableDatabaseOptions o = Options(dir.path());
+  o.log = [&](const std::string& line) { logged.push_back(line); };
   int rotations = 0;
-  bool fail_blocking = true;
+  bool fail_blocking = true, disk_full = false;
   o.on_checkpoint_step = [&](CheckpointStep step) {
     if (step == CheckpointStep::kJournalRotated && rotations++ == 0) throw Error("injected: first snapshot fails");
     if (step == CheckpointStep::kSnapshotWritten && rotations == 1 && fail_blocking) {
       fail_blocking = false;
+      disk_full = true;
       throw Error("injected: disk gone");
     }
+    if (step == CheckpointStep::kJournalStarting && disk_full) throw Error("injected: disk still full");
   };
   {
     DurableDatabase db(o);
@@ -246,10 +254,12 @@ TEST(DurableDatabase, HalfFailedCheckpointRefusesChangesUntilOneSucceeds) {
     EXPECT_VPR_ERROR(db.Checkpoint(), "first snapshot fails");  // leaves journal.log.prev
     EXPECT_VPR_ERROR(db.Checkpoint(), "disk gone");             // blocking: snapshot written, no journal
     EXPECT_TRUE(db.CheckpointDue());
-    EXPECT_VPR_ERROR(db.Add(SeededInfo(3), DescriptorOf(3)), "refused until a checkpoint succeeds");
+    EXPECT_VPR_ERROR(db.Add(SeededInfo(3), DescriptorOf(3)), "could not start a new journal",
+                     "refused until it can be started", "starting it again failed: injected: disk still full");
     EXPECT_VPR_ERROR(db.RemoveSource("robot-0"), "refused");
-    db.Checkpoint();
+    disk_full = false;  // space again: the next change starts the journal
     EXPECT_EQ(AddSeeded(db, 3, &enrolled), 4u);
+    EXPECT_TRUE(testing::Contains(logged.back(), "started journal '" + db.journal_path() + "'")) << logged.back();
   }
   DurableDatabase db(Options(dir.path()));
   ExpectExactly(db.database(), enrolled);

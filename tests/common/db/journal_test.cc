@@ -6,6 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -205,14 +210,210 @@ void AppendConcurrently(int max_syncs_in_flight) {
 TEST(JournalWriter, ConcurrentAppendersOneSyncAtATime) { AppendConcurrently(1); }
 TEST(JournalWriter, ConcurrentAppendersOverlappingSyncs) { AppendConcurrently(4); }
 
-TEST(JournalWriter, AFailedWriteRefusesEveryLaterAppend) {
-  // /dev/full accepts the open and refuses every write with ENOSPC.
+TEST(JournalWriter, RefusesWhatIsNotARegularFile) {
+  // /dev/full accepts the open and refuses every write, but a failed write could not be taken back.
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
-  JournalWriter writer("/dev/full", 1);
-  EXPECT_VPR_ERROR(writer.Append(EncodeJournalRemove(1)), "journal '/dev/full'", "write failed",
-                   "No space left on device", "refused until a checkpoint");
-  EXPECT_VPR_ERROR(writer.Append(EncodeJournalRemove(2)), "write failed");
-  EXPECT_EQ(writer.records(), 0u);
+  EXPECT_VPR_ERROR(JournalWriter("/dev/full", 1), "journal '/dev/full' is not a regular file");
+}
+
+// System calls that fail on demand: a disk that fills up and empties again.
+struct FlakyDisk {
+  std::atomic<bool> full{false};        // write(2): ENOSPC
+  std::atomic<int> short_writes{0};     // write(2): this many more take half the bytes, then ENOSPC
+  std::atomic<int> sync_errno{0};       // fdatasync: fails once with this errno
+  std::atomic<bool> cut_fails{false};   // ftruncate: EIO
+  JournalSystemCalls Calls() {
+    JournalSystemCalls real = JournalSystemCalls::Real(), calls;
+    calls.write = [this, real](int fd, const void* data, size_t size) -> ssize_t {
+      if (short_writes > 0) {
+        --short_writes;
+        full = true;
+        return real.write(fd, data, size / 2);
+      }
+      if (full) {
+        errno = ENOSPC;
+        return -1;
+      }
+      return real.write(fd, data, size);
+    };
+    calls.fdatasync = [this, real](int fd) {
+      const int e = sync_errno.exchange(0);
+      if (e != 0) {
+        errno = e;
+        return -1;
+      }
+      return real.fdatasync(fd);
+    };
+    calls.ftruncate = [this, real](int fd, off_t length) {
+      if (cut_fails) {
+        errno = EIO;
+        return -1;
+      }
+      return real.ftruncate(fd, length);
+    };
+    return calls;
+  }
+};
+
+std::vector<uint8_t> HeaderAnd(const std::vector<std::vector<uint8_t>>& records) {
+  std::vector<uint8_t> bytes = HandHeader("vocab-j1", kV, kK, 1);
+  for (const auto& r : records) bytes.insert(bytes.end(), r.begin(), r.end());
+  return bytes;
+}
+
+// A full disk refuses the append (JournalRefused: nothing of it in the file) and the writer goes on
+// once there is space again, numbering on from the last stored record.
+TEST(JournalWriter, AFullDiskRefusesTheAppendAndLaterOnesSucceed) {
+  TempDir dir;
+  const std::string path = dir.File("j.log");
+  CreateJournalFile(path, kHeader);
+  FlakyDisk disk;
+  JournalWriter writer(path, 2, disk.Calls());
+  const std::vector<uint8_t> r1 = EncodeJournalRemove(1), r2 = EncodeJournalRemove(2), r3 = EncodeJournalRemove(3);
+  EXPECT_EQ(writer.Append(r1), 1u);
+  disk.full = true;
+  try {
+    writer.Append(r2);
+    ADD_FAILURE() << "the append was not refused";
+  } catch (const JournalRefused& e) {
+    EXPECT_TRUE(testing::Contains(e.what(), "journal '" + path + "': write failed: No space left on device"))
+        << e.what();
+    EXPECT_TRUE(testing::Contains(e.what(), "was not stored")) << e.what();
+  }
+  EXPECT_VPR_ERROR(writer.AppendAll({r2, r3}), "No space left on device");
+  EXPECT_EQ(FileBytes(path), HeaderAnd({r1}));
+  EXPECT_EQ(writer.records(), 1u);
+  disk.full = false;
+  EXPECT_EQ(writer.Append(r3), 2u);
+  EXPECT_EQ(writer.AppendAll({r2, r1}), 4u);
+  EXPECT_FALSE(writer.poisoned());
+  EXPECT_EQ(FileBytes(path), HeaderAnd({r1, r3, r2, r1}));
+  EXPECT_EQ(writer.size_bytes(), FileBytes(path).size());
+}
+
+TEST(JournalWriter, APartialWriteIsTakenBack) {
+  TempDir dir;
+  const std::string path = dir.File("j.log");
+  CreateJournalFile(path, kHeader);
+  FlakyDisk disk;
+  JournalWriter writer(path, 1, disk.Calls());
+  const std::vector<uint8_t> a = EncodeJournalAdd(InfoWithId(1, 1), SeededDescriptor(1, kV, kK, 3));
+  EXPECT_EQ(writer.Append(a), 1u);
+  disk.short_writes = 1;  // half the record reaches the file, then the disk is full
+  EXPECT_THROW(writer.Append(a), JournalRefused);
+  EXPECT_EQ(FileBytes(path), HeaderAnd({a}));
+  disk.full = false;
+  EXPECT_EQ(writer.Append(a), 2u);
+  EXPECT_EQ(FileBytes(path), HeaderAnd({a, a}));
+}
+
+// A full disk reported by fdatasync: the file is cut back to the last record a sync covered.
+TEST(JournalWriter, AFullDiskAtSyncCutsBackToTheLastDurableRecord) {
+  TempDir dir;
+  const std::string path = dir.File("j.log");
+  CreateJournalFile(path, kHeader);
+  FlakyDisk disk;
+  JournalWriter writer(path, 3, disk.Calls());
+  const std::vector<uint8_t> r1 = EncodeJournalRemove(1), r2 = EncodeJournalRemove(2), r3 = EncodeJournalRemove(3);
+  EXPECT_EQ(writer.Append(r1), 1u);
+  disk.sync_errno = ENOSPC;
+  EXPECT_VPR_ERROR(writer.Append(r2), "fdatasync failed: No space left on device", "cut back to its last durable record");
+  EXPECT_EQ(FileBytes(path), HeaderAnd({r1}));
+  EXPECT_EQ(writer.Append(r3), 2u);
+  EXPECT_EQ(FileBytes(path), HeaderAnd({r1, r3}));
+  EXPECT_FALSE(writer.poisoned());
+}
+
+// An I/O error at sync (the kernel may have dropped the data) or a take-back that fails leave the
+// file in doubt: every later append is refused (vpr::Error, not JournalRefused).
+TEST(JournalWriter, AnIoErrorOrAFailedTakeBackPoisons) {
+  TempDir dir;
+  FlakyDisk eio;
+  CreateJournalFile(dir.File("eio.log"), kHeader);
+  JournalWriter a(dir.File("eio.log"), 1, eio.Calls());
+  eio.sync_errno = EIO;
+  try {
+    a.Append(EncodeJournalRemove(1));
+    ADD_FAILURE() << "not refused";
+  } catch (const JournalRefused&) {
+    ADD_FAILURE() << "an append in doubt was reported as not stored";
+  } catch (const Error& e) {
+    EXPECT_TRUE(testing::Contains(e.what(), "fdatasync failed: Input/output error")) << e.what();
+    EXPECT_TRUE(testing::Contains(e.what(), "refused until a checkpoint")) << e.what();
+  }
+  EXPECT_VPR_ERROR(a.Append(EncodeJournalRemove(2)), "Input/output error");
+  EXPECT_TRUE(a.poisoned());
+
+  FlakyDisk stuck;
+  CreateJournalFile(dir.File("stuck.log"), kHeader);
+  JournalWriter b(dir.File("stuck.log"), 1, stuck.Calls());
+  stuck.full = true;
+  stuck.cut_fails = true;
+  EXPECT_VPR_ERROR(b.Append(EncodeJournalRemove(1)), "could not be taken back");
+  stuck.full = false;
+  EXPECT_VPR_ERROR(b.Append(EncodeJournalRemove(2)), "refused until a checkpoint");
+}
+
+// Many appenders while the disk fills and empties (writes and syncs), each retrying what is refused:
+// every append that returned is in the file once, in the order of its sequence number, with no gap;
+// no refused attempt is.
+TEST(JournalWriter, ConcurrentAppendersOnAFlakyDiskKeepExactlyTheStoredRecords) {
+  TempDir dir;
+  const std::string path = dir.File("j.log");
+  CreateJournalFile(path, kHeader);
+  FlakyDisk disk;
+  constexpr int kThreads = 6, kEach = 40;
+  std::mutex m;
+  std::map<uint64_t, ReferenceId> stored;  // sequence number -> id of the REMOVE record
+  std::atomic<int> refused{0};
+  {
+    JournalWriter writer(path, 3, disk.Calls());
+    std::atomic<bool> done{false};
+    std::thread weather([&] {
+      for (int i = 0; !done; ++i) {
+        disk.full = i % 4 == 1;
+        if (i % 7 == 3) disk.sync_errno = ENOSPC;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      disk.full = false;
+    });
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&, t] {
+        for (int i = 0; i < kEach; ++i) {
+          const ReferenceId id = 1 + static_cast<ReferenceId>(t * kEach + i);
+          for (int attempt = 0;; ++attempt) {  // as a client does: again until it is stored
+            ASSERT_LT(attempt, 100000) << "never stored";
+            try {
+              const uint64_t seq = writer.Append(EncodeJournalRemove(id));
+              std::lock_guard<std::mutex> lock(m);
+              EXPECT_TRUE(stored.emplace(seq, id).second) << "sequence number " << seq << " returned twice";
+              break;
+            } catch (const JournalRefused&) {
+              ++refused;
+            }
+          }
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    done = true;
+    weather.join();
+    EXPECT_FALSE(writer.poisoned());
+  }
+  JournalReader reader(path);
+  JournalRecord record;
+  uint64_t seq = 0;
+  while (reader.Next(&record)) {
+    ++seq;
+    ASSERT_EQ(stored.count(seq), 1u) << "record " << seq << " in the file was never acknowledged";
+    EXPECT_EQ(record.info.id, stored[seq]) << "file order differs from sequence order at " << seq;
+  }
+  EXPECT_TRUE(reader.damages().empty());
+  EXPECT_EQ(seq, stored.size());
+  EXPECT_EQ(stored.size(), static_cast<size_t>(kThreads * kEach));
+  EXPECT_GT(refused, 0) << "the disk never filled while appending";
+  std::printf("%zu appends stored, %d attempts refused by the full disk\n", stored.size(), refused.load());
 }
 
 TEST(JournalWriter, RefusesAMissingFileAndBadOptions) {
