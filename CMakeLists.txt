@@ -26,6 +26,9 @@ endif()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
+# Image headers and strict JPEG checking before OpenCV decodes (common/io/image_*.cc).
+find_package(JPEG REQUIRED)
+find_package(TIFF REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(common)

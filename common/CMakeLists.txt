@@ -28,7 +28,9 @@ add_library(vpr_common
   io/atomic_file.cc
   io/byte_io.cc
   io/descriptor_file.cc
+  io/image_decode.cc
   io/image_folder.cc
+  io/image_header.cc
   io/input_file.cc
   io/vocabulary_file.cc
   pipeline/place_encoder.cc
@@ -47,7 +49,7 @@ target_include_directories(vpr_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(vpr_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vpr_common
   PUBLIC ${OpenCV_LIBS} Threads::Threads
-  PRIVATE Eigen3::Eigen ZLIB::ZLIB vpr_warnings)
+  PRIVATE Eigen3::Eigen ZLIB::ZLIB JPEG::JPEG TIFF::TIFF vpr_warnings)
 target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_SOURCE_DIR}/deploy/models")
 
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels

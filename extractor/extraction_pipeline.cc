@@ -13,8 +13,9 @@ int ResolveWorkers(int requested) {
 
 ExtractionPipeline::ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder,
                                        int workers, FrameQueue& queue, SourceStats& stats,
-                                       std::vector<std::string> source_names, Sink sink)
-    : encoder_(encoder), queue_(queue), stats_(stats), names_(std::move(source_names)), sink_(std::move(sink)) {
+                                       std::vector<std::string> source_names, Sink sink, uint64_t max_pixels)
+    : encoder_(encoder), queue_(queue), stats_(stats), names_(std::move(source_names)), sink_(std::move(sink)),
+      max_pixels_(max_pixels) {
   const int n = ResolveWorkers(workers);
   networks_.reserve(n);
   for (int i = 0; i < n; ++i) networks_.emplace_back(spec, blob);
@@ -41,7 +42,7 @@ void ExtractionPipeline::Work(FeatureNetwork& network) {
 
 void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   SourceCounters& c = stats_.at(frame.source);
-  const Expected<cv::Mat> image = DecodeFrame(frame);
+  const Expected<cv::Mat> image = DecodeFrame(frame, max_pixels_);
   if (!image) {
     c.failed++;
     Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: ", image.error());

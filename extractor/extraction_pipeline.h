@@ -24,9 +24,10 @@ class ExtractionPipeline {
   using Sink = std::function<bool(const Frame& frame, const VladDescriptor& descriptor, std::string* error)>;
 
   // Loads `workers` copies of the network now, on this thread, so a bad model fails before any
-  // frame is read. workers = 0: one per core.
+  // frame is read. workers = 0: one per core. Frames larger than `max_pixels` fail undecoded.
   ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder, int workers,
-                     FrameQueue& queue, SourceStats& stats, std::vector<std::string> source_names, Sink sink);
+                     FrameQueue& queue, SourceStats& stats, std::vector<std::string> source_names, Sink sink,
+                     uint64_t max_pixels = kDefaultMaxPixels);
   ~ExtractionPipeline();
 
   void Start();
@@ -44,6 +45,7 @@ class ExtractionPipeline {
   SourceStats& stats_;
   std::vector<std::string> names_;
   Sink sink_;
+  const uint64_t max_pixels_;
   std::vector<std::thread> threads_;
 };
 

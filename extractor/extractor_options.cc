@@ -60,6 +60,7 @@ void ExtractorOptions::Check() const {
   dds.Check();
   VPR_CHECK(workers >= 0, "--workers must be >= 0 (0 = number of cores), got ", workers);
   VPR_CHECK(queue >= 1, "--queue must be >= 1, got ", queue);
+  VPR_CHECK(max_pixels >= 1, "--max-pixels must be at least 1, got ", max_pixels);
   VPR_CHECK(top_k >= 0, "--top-k must be >= 0 (0 = matcher default), got ", top_k);
   VPR_CHECK(exclude_recent_frames >= 0, "--exclude-recent-frames must be >= 0 (0 = off), got ", exclude_recent_frames);
   VPR_CHECK(exclude_recent_seconds >= 0 && exclude_recent_seconds < 9e9,

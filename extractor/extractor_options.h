@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dds/participant.h"
+#include "io/image_decode.h"
 #include "vlad/vlad_encoder.h"
 
 namespace vpr::extractor {
@@ -46,6 +47,7 @@ struct ExtractorOptions {
   dds::DdsOptions dds;        // --domain, --dds-profiles, --dds-profile
   int workers = 0;            // pipeline workers, one network each; 0 = number of cores
   int queue = 16;             // frames waiting between the inputs and the workers, at most
+  int max_pixels = static_cast<int>(kDefaultMaxPixels);  // --max-pixels: larger frames are refused undecoded (failed)
   int top_k = 0;              // queries: matches asked for; 0 = the matcher's default
   std::vector<std::string> include_sources;  // queries: match only these reference sources (empty = all)
   std::vector<std::string> exclude_sources;  // queries: never match these sources

@@ -97,7 +97,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   }
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
-      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); });
+      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); },
+      static_cast<uint64_t>(options_.max_pixels));
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",

@@ -11,6 +11,7 @@
 #include "CompressedImage.h"
 #include "Image.h"
 #include "extractor/expected.h"
+#include "io/image_decode.h"
 
 namespace vpr::extractor {
 
@@ -26,7 +27,8 @@ struct Frame {
       payload;
 };
 
-// The frame's 8-bit BGR image, or why there is none (unreadable file, malformed sample).
-Expected<cv::Mat> DecodeFrame(const Frame& frame);
+// The frame's 8-bit BGR image, or why there is none (unreadable file, malformed sample, more than
+// `max_pixels` pixels by its header, a damaged JPEG: io/image_decode.h).
+Expected<cv::Mat> DecodeFrame(const Frame& frame, uint64_t max_pixels = kDefaultMaxPixels);
 
 }  // namespace vpr::extractor

@@ -1,7 +1,6 @@
 #include "extractor/image_from_wire.h"
 
 #include <cstdint>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace vpr::extractor {
@@ -47,10 +46,13 @@ int BytesPerPixel(const std::string& encoding) {
   return e ? static_cast<int>(CV_ELEM_SIZE(e->cv_type)) : 0;
 }
 
-Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image) {
+Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image, uint64_t max_pixels) {
   const uint64_t width = image.width(), height = image.height(), step = image.step();
   if (width == 0 || height == 0)
     return Expected<cv::Mat>::Failure(detail::Concat("zero-size image (", width, "x", height, ")"));
+  if (width * height > max_pixels)
+    return Expected<cv::Mat>::Failure(detail::Concat("image of ", width, "x", height, " = ", width * height,
+                                                     " pixels exceeds the limit of ", max_pixels, " (--max-pixels)"));
   const RawEncoding* e = FindEncoding(image.encoding());
   if (e == nullptr)
     return Expected<cv::Mat>::Failure(
@@ -95,21 +97,13 @@ Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image) {
   return bgr;
 }
 
-Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::CompressedImage& image) {
+Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::CompressedImage& image, uint64_t max_pixels) {
   const std::string format = image.format().empty() ? "unspecified format" : "format '" + image.format() + "'";
   if (image.data().empty()) return Expected<cv::Mat>::Failure("empty compressed image (" + format + ")");
-  cv::Mat bgr;
-  try {
-    const cv::Mat bytes(1, static_cast<int>(image.data().size()), CV_8UC1, const_cast<uint8_t*>(image.data().data()));
-    bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& ex) {
-    return Expected<cv::Mat>::Failure(detail::Concat("cannot decode compressed image (", format, ", ",
-                                                     image.data().size(), " bytes): ", ex.what()));
-  }
-  if (bgr.empty())
-    return Expected<cv::Mat>::Failure(
-        detail::Concat("cannot decode compressed image (", format, ", ", image.data().size(), " bytes)"));
-  return bgr;
+  DecodedImage d = DecodeImage(image.data().data(), image.data().size(), max_pixels,
+                               detail::Concat("compressed image (", format, ", ", image.data().size(), " bytes)"));
+  if (!d.ok()) return Expected<cv::Mat>::Failure(std::move(d.error));
+  return std::move(d.image);
 }
 
 }  // namespace vpr::extractor

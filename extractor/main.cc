@@ -29,6 +29,8 @@ const char* kUsage =
     "  --norm global|intra   VLAD normalisation (default global); --power G (default 0.5)\n"
     "  --workers N           pipeline workers, one network each (default: all cores)\n"
     "  --queue N             frames waiting for a worker, at most (default 16)\n"
+    "  --max-pixels N        a frame whose header says more than N pixels is refused before decoding,\n"
+    "                        counted as failed (default 50000000)\n"
     "queries:\n"
     "  --top-k K             matches per query (default: the matcher's)\n"
     "  --include-source ID   match only these reference sources (repeatable)\n"
@@ -49,7 +51,7 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   const std::set<std::string> boolean = {"help", "exit-when-done"};
   const vpr::Flags flags(argc, argv, 1, boolean);
   flags.AllowOnly({"help", "vocab", "model", "norm", "power", "images", "video", "camera-device", "dds-camera",
-                   "source", "role", "domain", "dds-profiles", "dds-profile", "workers", "queue", "top-k",
+                   "source", "role", "domain", "dds-profiles", "dds-profile", "workers", "queue", "max-pixels", "top-k",
                    "include-source", "exclude-source", "exclude-recent-frames", "exclude-recent-seconds", "answers-csv", "wait-matcher-ms", "finish-timeout-ms",
                    "stats-interval-ms", "exit-when-done"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
@@ -64,6 +66,7 @@ vpr::extractor::ExtractorOptions ParseOptions(int argc, char** argv) {
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
   o.workers = flags.Int("workers", o.workers);
   o.queue = flags.Int("queue", o.queue);
+  o.max_pixels = flags.Int("max-pixels", o.max_pixels);
   o.top_k = flags.Int("top-k", o.top_k);
   o.include_sources = flags.All("include-source");
   o.exclude_sources = flags.All("exclude-source");

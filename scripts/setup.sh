@@ -7,7 +7,7 @@ build=${1:-$root/build}
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libopencv-dev libeigen3-dev zlib1g-dev
+  libopencv-dev libeigen3-dev zlib1g-dev libjpeg-dev libtiff-dev
   libfastrtps-dev fastddsgen fastdds-tools
   libsuitesparse-dev libgraphblas-dev
   libgtest-dev cyclonedds-dev cyclonedds-tools

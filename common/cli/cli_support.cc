@@ -12,7 +12,9 @@ const char* kEncoderFlagsHelp =
     "  --model NAME|PATH   model spec; default: the vocabulary's model\n"
     "  --norm global|intra VLAD normalisation (default global)\n"
     "  --power G           signed power normalisation exponent (default 0.5)\n"
-    "  --threads T         worker threads, one network each (default: all cores)\n";
+    "  --threads T         worker threads, one network each (default: all cores)\n"
+    "  --max-pixels N      an image whose header says more than N pixels is refused before decoding\n"
+    "                      (default 50000000)\n";
 
 LoadedVocabulary LoadVocabularyAndModel(const Flags& flags) {
   LoadedVocabulary out{ReadVocabulary(flags.Required("vocab")), {}};
@@ -35,6 +37,9 @@ TraverseOptions TraverseOptionsFromFlags(const Flags& flags, const std::string& 
   TraverseOptions o;
   o.threads = flags.Int("threads", o.threads);
   VPR_CHECK(o.threads >= 0, "--threads must be >= 0");
+  const int max_pixels = flags.Int("max-pixels", static_cast<int>(o.max_pixels));
+  VPR_CHECK(max_pixels >= 1, "--max-pixels must be at least 1, got ", max_pixels);
+  o.max_pixels = static_cast<uint64_t>(max_pixels);
   o.label = label;
   return o;
 }

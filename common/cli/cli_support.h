@@ -21,7 +21,7 @@ LoadedVocabulary LoadVocabularyAndModel(const Flags& flags);
 
 // --norm global|intra, --power.
 VladOptions VladOptionsFromFlags(const Flags& flags);
-// --threads, and the progress label.
+// --threads, --max-pixels, and the progress label.
 TraverseOptions TraverseOptionsFromFlags(const Flags& flags, const std::string& label);
 
 // The encoder flags' help text, shared by encode and eval.

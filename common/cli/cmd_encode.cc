@@ -17,7 +17,7 @@ int RunEncode(int argc, char** argv) {
                 kEncoderFlagsHelp);
     return 0;
   }
-  flags.AllowOnly({"help", "vocab", "model", "norm", "power", "threads", "images", "out"});
+  flags.AllowOnly({"help", "vocab", "model", "norm", "power", "threads", "max-pixels", "images", "out"});
   const LoadedVocabulary lv = LoadVocabularyAndModel(flags);
   const VladOptions vlad = VladOptionsFromFlags(flags);
   const std::vector<std::string> images = ListImages(flags.Required("images"));

@@ -122,7 +122,7 @@ int RunEval(int argc, char** argv) {
                 kEncoderFlagsHelp);
     return 0;
   }
-  flags.AllowOnly({"help", "quiet", "vocab", "model", "norm", "power", "threads", "queries", "references",
+  flags.AllowOnly({"help", "quiet", "vocab", "model", "norm", "power", "threads", "max-pixels", "queries", "references",
                    "tolerance", "ground-truth", "out", "top-k", "answers"});
   VPR_CHECK(flags.Has("tolerance") != flags.Has("ground-truth"), "give exactly one of --tolerance and --ground-truth");
   if (flags.Has("answers")) return EvalAnswers(flags);

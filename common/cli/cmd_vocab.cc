@@ -25,7 +25,9 @@ const char* kTrainHelp =
     "  --step Q           quantisation step of the region levels (default 1.0)\n"
     "  --iterations I     Lloyd iterations at most (default 100)\n"
     "  --seed S           k-means seed (default 20190101)\n"
-    "  --threads T        worker threads (default: all cores)\n";
+    "  --threads T        worker threads (default: all cores)\n"
+    "  --max-pixels N     an image whose header says more than N pixels is refused before decoding\n"
+    "                     (default 50000000)\n";
 
 int Train(int argc, char** argv) {
   const Flags flags(argc, argv, 1, {"help"});
@@ -34,7 +36,7 @@ int Train(int argc, char** argv) {
     return 0;
   }
   flags.AllowOnly({"help", "model", "blob", "images", "out", "words", "regions", "step", "iterations", "seed",
-                   "threads"});
+                   "threads", "max-pixels"});
   const ModelSpec spec = FindModelSpec(flags.Required("model"));
   const std::string blob = flags.String("blob", spec.default_blob);
   const std::string out = flags.Required("out");

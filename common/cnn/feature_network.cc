@@ -103,16 +103,10 @@ FeatureMaps FeatureNetwork::Forward(const cv::Mat& input) {
   return maps;
 }
 
-cv::Mat ReadImage(const std::string& path) {
-  VPR_CHECK(std::filesystem::is_regular_file(path), "image '", path, "' not found");
-  cv::Mat img;
-  try {
-    img = cv::imread(path, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    Fail("image '", path, "' could not be decoded: ", e.what());
-  }
-  VPR_CHECK(!img.empty(), "image '", path, "' could not be decoded (not an image, or a corrupt file)");
-  return img;
+cv::Mat ReadImage(const std::string& path, uint64_t max_pixels) {
+  DecodedImage d = ReadImageFile(path, max_pixels);
+  VPR_CHECK(d.ok(), d.error);
+  return std::move(d.image);
 }
 
 }  // namespace vpr

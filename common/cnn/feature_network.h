@@ -7,6 +7,7 @@
 
 #include "cnn/feature_maps.h"
 #include "cnn/model_spec.h"
+#include "io/image_decode.h"
 
 namespace vpr {
 
@@ -39,7 +40,9 @@ class FeatureNetwork {
   cv::dnn::Net net_;
 };
 
-// Reads an image as 8-bit BGR; throws naming the file when it is missing or cannot be decoded.
-cv::Mat ReadImage(const std::string& path);
+// Reads an image as 8-bit BGR (io/image_decode.h: header checked against `max_pixels` before
+// decoding, damaged JPEGs refused); throws vpr::Error naming the file when it is missing, too large,
+// damaged or cannot be decoded.
+cv::Mat ReadImage(const std::string& path, uint64_t max_pixels = kDefaultMaxPixels);
 
 }  // namespace vpr

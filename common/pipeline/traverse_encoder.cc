@@ -29,7 +29,7 @@ void ForEachFeatureMaps(const ModelSpec& spec, const std::string& blob, const st
   auto work = [&](FeatureNetwork& net) {
     for (size_t i; !failed && (i = next++) < images.size();) {
       try {
-        per_image(i, net.Compute(ReadImage(images[i])));
+        per_image(i, net.Compute(ReadImage(images[i], options.max_pixels)));
         progress.Tick();
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_mutex);

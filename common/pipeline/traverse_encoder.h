@@ -6,12 +6,14 @@
 #include <vector>
 
 #include "cnn/model_spec.h"
+#include "io/image_decode.h"
 #include "pipeline/place_encoder.h"
 
 namespace vpr {
 
 struct TraverseOptions {
   int threads = 0;             // worker threads, each with its own network; 0 = number of cores
+  uint64_t max_pixels = kDefaultMaxPixels;  // images with more pixels (width x height) are refused undecoded
   bool show_progress = true;   // progress line on stderr
   std::string label = "images";
 };

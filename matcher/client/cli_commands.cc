@@ -110,7 +110,8 @@ Inputs LoadInputs(const Flags& flags, bool allow_single_image) {
   return in;
 }
 
-const std::set<std::string> kInputFlags = {"descriptors", "images", "vocab", "model", "norm", "power", "threads"};
+const std::set<std::string> kInputFlags = {"descriptors", "images", "vocab", "model", "norm", "power", "threads",
+                                           "max-pixels"};
 
 }  // namespace
 

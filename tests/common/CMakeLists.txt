@@ -3,6 +3,8 @@ vpr_add_gtest(common_byte_io_test io/byte_io_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_vocabulary_file_test io/vocabulary_file_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_descriptor_file_test io/descriptor_file_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_image_folder_test io/image_folder_test.cc)
+vpr_add_gtest(common_image_header_test io/image_header_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_image_decode_test io/image_decode_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_input_file_test io/input_file_test.cc)
 vpr_add_gtest(common_answers_csv_test io/answers_csv_test.cc)
 

@@ -135,7 +135,7 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
   const std::string out = extractor.Output();
   EXPECT_NE(out.find("source test_cam frame 2: skipped: step 1439 < width 480"), std::string::npos) << out;
   EXPECT_NE(out.find("source test_cam frame 3: skipped: unsupported encoding 'yuv422_yuy2'"), std::string::npos) << out;
-  EXPECT_NE(out.find("source test_cam frame 5: skipped: cannot decode compressed image (format 'jpeg'"),
+  EXPECT_NE(out.find("source test_cam frame 5: skipped: compressed image (format 'jpeg', 6 bytes): JPEG header unreadable"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("test_cam (dds camera, query): received 7, encoded 4, published 4, dropped 0, lost 0, failed 3"),

@@ -11,7 +11,11 @@
 #include <set>
 #include <sstream>
 
+#include <sys/resource.h>
+
+#include "io/atomic_file.h"
 #include "testing/child_process.h"
+#include "testing/png_bomb.h"
 #include "testing/dds_endpoints.h"
 #include "testing/extractor_fixture.h"
 #include "testing/synthetic_images.h"
@@ -104,13 +108,78 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   EXPECT_EQ(sequence_numbers, (std::set<uint64_t>{1, 2, 3, 4, 5}));
 
   const std::string out = extractor.Output();
-  EXPECT_NE(out.find("source queries frame 2: skipped: cannot read or decode image file"), std::string::npos) << out;
+  EXPECT_NE(out.find("source queries frame 2: skipped: image file '" + queries_ + "/q2.jpg': JPEG header unreadable"),
+            std::string::npos)
+      << out;
   EXPECT_NE(out.find("refs (folder, reference): received 2, encoded 2, published 2, dropped 0, lost 0, failed 0"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("queries (folder, query): received 4, encoded 3, published 3, dropped 0, lost 0, failed 1"),
             std::string::npos)
       << out;
+}
+
+// Peak resident memory of the largest child this process has reaped, in bytes.
+uint64_t PeakRssOfChildren() {
+  rusage u{};
+  ::getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<uint64_t>(u.ru_maxrss) * 1024;
+}
+
+// Truncated and corrupt JPEGs (which libjpeg decodes with a warning) and a 30000 x 30000 PNG bomb
+// (1.5 MB that would take 2.7 GB per worker as BGR) in a real run: each a failed frame, named in the
+// log, while the good images are published as usual and the extractor stays small.
+TEST_F(ExtractorFolder, DamagedJpegsAndAPixelBombAreFailedFramesWithinBoundedMemory) {
+  const std::string dir = tmp_.File("hostile");
+  std::filesystem::create_directories(dir);
+  std::vector<uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", SyntheticImage(31), jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}));
+  const std::vector<uint8_t> truncated(jpeg.begin(), jpeg.begin() + static_cast<long>(jpeg.size() * 6 / 10));
+  // Two bytes of the entropy-coded data overwritten with a marker (a flat synthetic image can take
+  // random bytes without libjpeg noticing: JPEG has no checksum, so only what the decoder sees counts).
+  std::vector<uint8_t> corrupt = jpeg;
+  corrupt[corrupt.size() / 2] = 0xFF;
+  corrupt[corrupt.size() / 2 + 1] = 0xD9;
+  ASSERT_FALSE(cv::imdecode(truncated, cv::IMREAD_COLOR).empty()) << "OpenCV alone refuses it: the test proves nothing";
+  ASSERT_FALSE(cv::imdecode(corrupt, cv::IMREAD_COLOR).empty()) << "OpenCV alone refuses it: the test proves nothing";
+  // Frames in file-name order: 0 good, 1 truncated, 2 corrupt, 3 bomb, 4 good.
+  const std::vector<std::string> good = {WriteSyntheticImage(dir + "/0_good.png", 41), WriteSyntheticImage(dir + "/4_good.jpg", 42)};
+  vpr::WriteFileAtomically(dir + "/1_truncated.jpg", truncated);
+  vpr::WriteFileAtomically(dir + "/2_corrupt.jpg", corrupt);
+  vpr::WriteFileAtomically(dir + "/3_bomb.png", vpr::testing::PngBomb(30000, 30000));
+
+  const int domain = TestDomain();
+  DescriptorSink sink(domain);
+  std::vector<std::string> args = BaseArgs(domain);
+  for (std::string a : {"--images", dir.c_str(), "--source", "hostile", "--exit-when-done"}) args.push_back(a);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  const std::optional<int> code = extractor.WaitExit(kRunTimeout);
+  ASSERT_TRUE(code.has_value()) << "extractor did not finish:\n" << extractor.Output();
+  const uint64_t peak = PeakRssOfChildren();
+  ASSERT_EQ(*code, 0) << extractor.Output();
+  const std::string out = extractor.Output();
+  EXPECT_NE(out.find("hostile (folder, reference): received 5, encoded 2, published 2, dropped 0, lost 0, failed 3"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("frame 1: skipped: image file '" + dir + "/1_truncated.jpg': damaged JPEG (Premature end of JPEG file)"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("frame 2: skipped: image file '" + dir + "/2_corrupt.jpg': damaged JPEG (Corrupt JPEG data"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("frame 3: skipped: image file '" + dir + "/3_bomb.png': PNG of 30000x30000 = 900000000 pixels "
+                     "exceeds the limit of 50000000 (--max-pixels); not decoded"),
+            std::string::npos)
+      << out;
+  ASSERT_TRUE(sink.BlockFor(2, Millis(10000))) << out;
+  const std::vector<VladDescriptor> expected = vocab_->EncodeFiles(good);
+  for (const vpr::msg::Descriptor& d : sink.Received()) {
+    ASSERT_TRUE(d.frame() == 0 || d.frame() == 4) << "frame " << d.frame() << " was published";
+    ExpectSameDescriptor(d, expected[d.frame() == 0 ? 0 : 1], "frame " + std::to_string(d.frame()));
+  }
+  // The bomb alone would have taken 2.7 GB in a worker; the whole extractor stays far below it.
+  std::printf("vpr-extractor peak resident memory: %.0f MB\n", static_cast<double>(peak) / (1 << 20));
+  EXPECT_LT(peak, uint64_t{1} << 30);
 }
 
 // A fake matcher: enrolments are acknowledged; query frame f gets reference 1000+f of source "refs",

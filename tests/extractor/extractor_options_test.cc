@@ -73,6 +73,10 @@ TEST(ExtractorOptions, CheckNamesTheWrongFlag) {
   o.workers = -1;
   EXPECT_VPR_ERROR(o.Check(), "--workers");
   o = Valid();
+  EXPECT_EQ(o.max_pixels, 50000000);
+  o.max_pixels = 0;
+  EXPECT_VPR_ERROR(o.Check(), "--max-pixels must be at least 1, got 0");
+  o = Valid();
   o.dds.domain = 300;
   EXPECT_VPR_ERROR(o.Check(), "domain");
   o = Valid();

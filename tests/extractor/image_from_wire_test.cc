@@ -191,7 +191,7 @@ TEST(ImageFromWire, JpegRoundTripIsClose) {
 TEST(ImageFromWire, RejectsCorruptOrEmptyCompressedData) {
   const auto garbage = ImageFromWire(Compressed("jpeg", {0x12, 0x34, 0x56, 0x78, 0x9a}));
   ASSERT_FALSE(garbage.ok());
-  EXPECT_NE(garbage.error().find("cannot decode"), std::string::npos) << garbage.error();
+  EXPECT_NE(garbage.error().find("not an image of a known format"), std::string::npos) << garbage.error();
   EXPECT_NE(garbage.error().find("'jpeg'"), std::string::npos) << garbage.error();
   // A JPEG cut to its first 20 bytes: the header starts right but there is no image.
   std::vector<uint8_t> jpeg;
@@ -201,6 +201,47 @@ TEST(ImageFromWire, RejectsCorruptOrEmptyCompressedData) {
   const auto empty = ImageFromWire(Compressed("png", {}));
   ASSERT_FALSE(empty.ok());
   EXPECT_NE(empty.error().find("empty"), std::string::npos) << empty.error();
+}
+
+// A truncated or corrupt JPEG, which libjpeg decodes anyway with a warning (OpenCV returns a picture),
+// is a failed frame.
+TEST(ImageFromWire, TruncatedOrCorruptJpegIsRefused) {
+  cv::Mat noise(48, 64, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  std::vector<uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", noise, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}));
+  std::vector<uint8_t> cut(jpeg.begin(), jpeg.begin() + static_cast<long>(jpeg.size() * 6 / 10));
+  ASSERT_FALSE(cv::imdecode(cut, cv::IMREAD_COLOR).empty()) << "OpenCV alone no longer decodes it: the test proves nothing";
+  const auto truncated = ImageFromWire(Compressed("jpeg", cut));
+  ASSERT_FALSE(truncated.ok());
+  EXPECT_NE(truncated.error().find("damaged JPEG (Premature end of JPEG file)"), std::string::npos) << truncated.error();
+  std::vector<uint8_t> corrupt = jpeg;
+  std::fill(corrupt.begin() + static_cast<long>(corrupt.size() / 2), corrupt.begin() + static_cast<long>(corrupt.size() / 2 + 64), 0x55);
+  const auto c = ImageFromWire(Compressed("jpeg", corrupt));
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().find("damaged JPEG (Corrupt JPEG data"), std::string::npos) << c.error();
+}
+
+// Images larger than the pixel limit, compressed or raw, are refused from their header: the raw one
+// here carries no pixel data at all, so refusing it proves nothing was allocated or read for it.
+TEST(ImageFromWire, PixelLimitRefusesLargeImagesBeforeDecoding) {
+  std::vector<uint8_t> png;
+  ASSERT_TRUE(cv::imencode(".png", Pattern(), png));
+  EXPECT_TRUE(ImageFromWire(Compressed("png", png), 48).ok());  // 8 x 6
+  const auto over = ImageFromWire(Compressed("png", png), 47);
+  ASSERT_FALSE(over.ok());
+  EXPECT_NE(over.error().find("PNG of 8x6 = 48 pixels exceeds the limit of 47 (--max-pixels); not decoded"),
+            std::string::npos)
+      << over.error();
+  sensor_msgs::msg::Image raw;
+  raw.width(30000);
+  raw.height(30000);
+  raw.encoding("bgr8");
+  raw.step(90000);
+  const auto bomb = ImageFromWire(raw);
+  ASSERT_FALSE(bomb.ok());
+  EXPECT_NE(bomb.error().find("30000x30000 = 900000000 pixels exceeds the limit of 50000000"), std::string::npos)
+      << bomb.error();
 }
 
 }  // namespace

@@ -253,9 +253,9 @@ TEST(FeatureNetwork, SpecFilesMissingOrUnreadable) {
 
 TEST(FeatureNetwork, ReadImage) {
   TempDir dir;
-  EXPECT_VPR_ERROR(ReadImage(dir.File("absent.jpg")), dir.File("absent.jpg"), "not found");
+  EXPECT_VPR_ERROR(ReadImage(dir.File("absent.jpg")), dir.File("absent.jpg"), "does not exist");
   const std::string text = dir.Write("text.jpg", "this is not a JPEG file");
-  EXPECT_VPR_ERROR(ReadImage(text), text, "could not be decoded");
+  EXPECT_VPR_ERROR(ReadImage(text), text, "not an image of a known format");
   const std::string empty = dir.Write("empty.png", "");
   EXPECT_VPR_ERROR(ReadImage(empty), empty);
   // A real PNG (lossless) reads back as the same 8-bit BGR pixels; a grey one comes back as BGR.
@@ -267,6 +267,9 @@ TEST(FeatureNetwork, ReadImage) {
   const std::string grey = dir.File("grey.png");
   ASSERT_TRUE(cv::imwrite(grey, PoolImage()));
   EXPECT_EQ(ReadImage(grey).type(), CV_8UC3);
+  // The pixel limit: 4 x 3 = 12 pixels pass a limit of 12, not one of 11.
+  EXPECT_EQ(ReadImage(png, 12).cols, 4);
+  EXPECT_VPR_ERROR(ReadImage(png, 11), png, "PNG of 4x3 = 12 pixels exceeds the limit of 11");
 }
 
 }  // namespace
