@@ -5,6 +5,7 @@
 
 #include "CompressedImagePubSubTypes.h"
 #include "ImagePubSubTypes.h"
+#include "decode_guard.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
 #include "extractor/log.h"
@@ -86,9 +87,13 @@ void DdsImageSource::Start() {
   raw_listener_ = std::make_unique<Listener<sensor_msgs::msg::Image>>(*this, raw_topic, matched_raw_);
   compressed_listener_ =
       std::make_unique<Listener<sensor_msgs::msg::CompressedImage>>(*this, compressed_topic, matched_compressed_);
-  fdds::Topic* raw = participant_.GetTopic(raw_topic, fdds::TypeSupport(new sensor_msgs::msg::ImagePubSubType()));
-  fdds::Topic* compressed = participant_.GetTopic(
-      compressed_topic, fdds::TypeSupport(new sensor_msgs::msg::CompressedImagePubSubType()));
+  // Decoded through the guard: a sample that does not decode (a bad encapsulation header throws out
+  // of the generated type support, which would end the process inside Fast DDS) arrives marked.
+  using GuardedImage = client::DecodeGuardedType<sensor_msgs::msg::ImagePubSubType, sensor_msgs::msg::Image>;
+  using GuardedCompressed =
+      client::DecodeGuardedType<sensor_msgs::msg::CompressedImagePubSubType, sensor_msgs::msg::CompressedImage>;
+  fdds::Topic* raw = participant_.GetTopic(raw_topic, fdds::TypeSupport(new GuardedImage()));
+  fdds::Topic* compressed = participant_.GetTopic(compressed_topic, fdds::TypeSupport(new GuardedCompressed()));
   raw_reader_ = participant_.CreateReader(raw, dds::ImageReaderQos(), raw_listener_.get());
   compressed_reader_ = participant_.CreateReader(compressed, dds::ImageReaderQos(), compressed_listener_.get());
   Log("dds camera '", camera_, "': subscribed to ", raw_topic, " and ", compressed_topic);

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
 
+#include "decode_guard.h"
+
 namespace vpr::extractor {
 
 namespace {
@@ -47,6 +49,8 @@ int BytesPerPixel(const std::string& encoding) {
 }
 
 Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image, uint64_t max_pixels) {
+  if (image.encoding() == client::kUndecodableEncoding)
+    return Expected<cv::Mat>::Failure("the sample could not be decoded (truncated, or not a sensor_msgs/Image)");
   const uint64_t width = image.width(), height = image.height(), step = image.step();
   if (width == 0 || height == 0)
     return Expected<cv::Mat>::Failure(detail::Concat("zero-size image (", width, "x", height, ")"));
@@ -98,6 +102,8 @@ Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image, uint64_t m
 }
 
 Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::CompressedImage& image, uint64_t max_pixels) {
+  if (image.format() == client::kUndecodableEncoding)
+    return Expected<cv::Mat>::Failure("the sample could not be decoded (truncated, or not a sensor_msgs/CompressedImage)");
   const std::string format = image.format().empty() ? "unspecified format" : "format '" + image.format() + "'";
   if (image.data().empty()) return Expected<cv::Mat>::Failure("empty compressed image (" + format + ")");
   DecodedImage d = DecodeImage(image.data().data(), image.data().size(), max_pixels,

@@ -33,3 +33,30 @@ add_subdirectory(extractor)
 add_subdirectory(matcher)
 add_subdirectory(deploy)
 add_subdirectory(integration)
+
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md): a small project of its own, built with clang and
+# the sanitizers while this build stays GCC; every target runs on its seed corpus plus 2 seconds of
+# fuzzing as a test (fuzz.smoke.<target>). Long runs: scripts/fuzz.sh SECONDS.
+find_program(VPR_CLANGXX NAMES clang++-14 clang++)
+option(VPR_BUILD_FUZZ "Build the libFuzzer targets with clang (when found) and smoke-test them" ON)
+if(VPR_BUILD_FUZZ AND VPR_CLANGXX)
+  include(ExternalProject)
+  include(${PROJECT_SOURCE_DIR}/tests/fuzz/targets.cmake)
+  set(fuzz_dir ${CMAKE_BINARY_DIR}/fuzz)
+  ExternalProject_Add(vpr_fuzz
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/tests/fuzz
+    BINARY_DIR ${fuzz_dir}
+    CMAKE_GENERATOR ${CMAKE_GENERATOR}
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${VPR_CLANGXX} -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+               -DVPR_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DVPR_IDL_GEN_DIR=${CMAKE_BINARY_DIR}/idl/gen
+    BUILD_ALWAYS ON  # its own build decides what changed
+    INSTALL_COMMAND ""
+    DEPENDS vpr_idl_types
+    USES_TERMINAL_BUILD ON)
+  foreach(t ${VPR_FUZZ_TARGETS})
+    add_test(NAME fuzz.smoke.${t} COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --smoke 2 ${t})
+    set_tests_properties(fuzz.smoke.${t} PROPERTIES ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}" TIMEOUT 120)
+  endforeach()
+elseif(VPR_BUILD_FUZZ)
+  message(STATUS "fuzz targets: no clang++ found (apt-get install clang-14 libclang-rt-14-dev): not built")
+endif()

@@ -110,6 +110,7 @@ void ByteReader::Floats(float* out, size_t n) {
 }
 void ByteReader::Bytes(void* out, size_t n) {
   Need(n);
+  if (n == 0) return;  // `out` may then be null (an empty vector's data()): memcpy must not see it
   std::memcpy(out, p_, n);
   p_ += n;
 }

@@ -11,7 +11,9 @@
 
 #include "Answer.h"
 #include "Command.h"
+#include "CompressedImage.h"
 #include "Descriptor.h"
+#include "Image.h"
 
 namespace vpr::client {
 
@@ -20,9 +22,20 @@ constexpr uint8_t kUndecodableRole = 0xFF;      // Descriptor::role
 constexpr uint8_t kUndecodableKind = 0xFF;      // Answer::kind
 inline const char* const kUndecodableCommand = "\x01undecodable";  // Command::command
 
+inline const char* const kUndecodableEncoding = "\x01undecodable";  // Image::encoding, CompressedImage::format
+
 inline void MarkUndecodable(vpr::msg::Descriptor& m) { m.role(kUndecodableRole); }
 inline void MarkUndecodable(vpr::msg::Answer& m) { m.kind(kUndecodableKind); }
 inline void MarkUndecodable(vpr::msg::Command& m) { m.command(kUndecodableCommand); }
+// Camera samples (the extractor's --dds-camera): the half-decoded pixels are dropped too.
+inline void MarkUndecodable(sensor_msgs::msg::Image& m) {
+  m.encoding(kUndecodableEncoding);
+  m.data().clear();
+}
+inline void MarkUndecodable(sensor_msgs::msg::CompressedImage& m) {
+  m.format(kUndecodableEncoding);
+  m.data().clear();
+}
 
 template <typename PubSubType, typename Message>
 class DecodeGuardedType : public PubSubType {

@@ -2,6 +2,8 @@
 // row padding, every rejection, and compressed round trips through cv::imencode.
 #include "extractor/image_from_wire.h"
 
+#include "decode_guard.h"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -201,6 +203,18 @@ TEST(ImageFromWire, RejectsCorruptOrEmptyCompressedData) {
   const auto empty = ImageFromWire(Compressed("png", {}));
   ASSERT_FALSE(empty.ok());
   EXPECT_NE(empty.error().find("empty"), std::string::npos) << empty.error();
+}
+
+// A sample the decode guard marked (it did not decode) is refused as such.
+TEST(ImageFromWire, RefusesASampleThatDidNotDecode) {
+  sensor_msgs::msg::Image raw;
+  client::MarkUndecodable(raw);
+  const auto r = ImageFromWire(raw);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("the sample could not be decoded"), std::string::npos) << r.error();
+  sensor_msgs::msg::CompressedImage compressed;
+  client::MarkUndecodable(compressed);
+  EXPECT_NE(ImageFromWire(compressed).error().find("the sample could not be decoded"), std::string::npos);
 }
 
 // A truncated or corrupt JPEG, which libjpeg decodes anyway with a warning (OpenCV returns a picture),

@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "AnswerPubSubTypes.h"
 #include "CommandPubSubTypes.h"
+#include "CompressedImagePubSubTypes.h"
 #include "DescriptorPubSubTypes.h"
+#include "ImagePubSubTypes.h"
 #include "request_validation.h"
 
 namespace vpr::client {
@@ -79,6 +83,29 @@ TEST(DecodeGuard, MarksTruncatedAnswersAndCommands) {
   vpr::msg::Command c_out;
   EXPECT_FALSE(command_type.deserialize(&cp, &c_out));
   EXPECT_EQ(c_out.command(), kUndecodableCommand);
+}
+
+// Found by fuzz_wire_image (docs/fuzzing.md): a payload whose encapsulation header is not CDR makes
+// the generated type support throw out of deserialize, which inside Fast DDS's receive thread ends
+// the process. Behind the guard it is a marked sample with no pixels, which the extractor refuses.
+TEST(DecodeGuard, ABadEncapsulationIsAMarkedCameraSampleNotAThrow) {
+  const std::vector<uint8_t> bytes = {0x07, 0x01, 0x00, 0x00, 0x10, 0x00, 0x00, 0x00};
+  SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<uint32_t>(bytes.size());
+  sensor_msgs::msg::ImagePubSubType plain;
+  sensor_msgs::msg::Image image;
+  EXPECT_ANY_THROW(plain.deserialize(&payload, &image)) << "the type support no longer throws: the guard is moot";
+  DecodeGuardedType<sensor_msgs::msg::ImagePubSubType, sensor_msgs::msg::Image> raw;
+  EXPECT_FALSE(raw.deserialize(&payload, &image));
+  EXPECT_EQ(image.encoding(), kUndecodableEncoding);
+  EXPECT_TRUE(image.data().empty());
+  DecodeGuardedType<sensor_msgs::msg::CompressedImagePubSubType, sensor_msgs::msg::CompressedImage> compressed;
+  sensor_msgs::msg::CompressedImage c;
+  c.data({1, 2, 3});
+  EXPECT_FALSE(compressed.deserialize(&payload, &c));
+  EXPECT_EQ(c.format(), kUndecodableEncoding);
+  EXPECT_TRUE(c.data().empty());
 }
 
 }  // namespace
