@@ -183,6 +183,7 @@ void DurableDatabase::RestartJournalIfMissing() {
   try {
     StartJournal(restart_base_);
     refusal_.clear();
+    ResetCheckpointPolicy();  // the new writer numbers its records from 1
     Log("started journal '" + journal_path() + "' that a failed checkpoint could not: changes are accepted again");
   } catch (const Error& e) {
     restart_refusal_ = refusal;

@@ -44,6 +44,7 @@ vpr_add_gtest(common_journal_salvage_test db/journal_salvage_test.cc LIBS ZLIB::
 vpr_add_gtest(common_durable_database_test db/durable_database_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_durable_database_checkpoint_test db/durable_database_checkpoint_test.cc LIBS ZLIB::ZLIB)
 vpr_add_gtest(common_durable_database_full_disk_test db/durable_database_full_disk_test.cc LIBS ZLIB::ZLIB)
+vpr_add_gtest(common_memory_store_test db/memory_store_test.cc LIBS ZLIB::ZLIB)
 # Enrols until killed, printing each durable id (and, with --count, the durable rate): the kill -9 test's subject.
 add_executable(vpr_journal_crash_helper db/journal_crash_helper.cc)
 target_include_directories(vpr_journal_crash_helper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -252,13 +252,15 @@ TEST(DurableDatabase, HalfFailedCheckpointRefusesChangesUntilTheJournalCanBeStar
     DurableDatabase db(o);
     for (uint64_t seed = 0; seed < 3; ++seed) AddSeeded(db, seed, &enrolled);
     EXPECT_VPR_ERROR(db.Checkpoint(), "first snapshot fails");  // leaves journal.log.prev
+    EXPECT_EQ(AddSeeded(db, 3, &enrolled), 4u);                 // into the new journal
     EXPECT_VPR_ERROR(db.Checkpoint(), "disk gone");             // blocking: snapshot written, no journal
     EXPECT_TRUE(db.CheckpointDue());
-    EXPECT_VPR_ERROR(db.Add(SeededInfo(3), DescriptorOf(3)), "could not start a new journal",
+    EXPECT_VPR_ERROR(db.Add(SeededInfo(4), DescriptorOf(4)), "could not start a new journal",
                      "refused until it can be started", "starting it again failed: injected: disk still full");
     EXPECT_VPR_ERROR(db.RemoveSource("robot-0"), "refused");
     disk_full = false;  // space again: the next change starts the journal
-    EXPECT_EQ(AddSeeded(db, 3, &enrolled), 4u);
+    EXPECT_EQ(AddSeeded(db, 4, &enrolled), 5u);
+    EXPECT_EQ(AddSeeded(db, 5, &enrolled), 6u);
     EXPECT_TRUE(testing::Contains(logged.back(), "started journal '" + db.journal_path() + "'")) << logged.back();
   }
   DurableDatabase db(Options(dir.path()));
