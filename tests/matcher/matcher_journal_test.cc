@@ -1,6 +1,7 @@
 // The real vpr-matcher and its journal: damage in the middle refuses the start (the journal left
 // byte for byte) and --salvage keeps every intact record; a second matcher on the same --database is
-// refused naming the first; a FIFO or a device given as --database or --vocab is refused at once.
+// refused naming the first; a full disk refuses only the enrolments it hits; a FIFO or a device given
+// as --database or --vocab is refused at once.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,6 +12,7 @@
 #include "db/database_file.h"
 #include "io/byte_io.h"
 #include "matcher_fixture.h"
+#include "testing/small_filesystem.h"
 
 namespace vpr::matcher_testing {
 namespace {
@@ -143,6 +145,53 @@ TEST_F(MatcherJournalTest, ASecondMatcherOnTheSameDatabaseIsRefusedNamingTheFirs
   StartMatcher({"--database", db_path()}, "after.log");
   EXPECT_EQ(Connect()->LatestStatus(kTimeout).database_size(), 2u);
   EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Log();
+}
+
+// The real matcher on a 1 MiB filesystem that fills up: the enrolments it cannot journal are
+// answered with the error, spend no id and are not kept; once there is space again enrolments go on
+// (no save, no restart), and a restart holds exactly what was acknowledged.
+TEST_F(MatcherJournalTest, AFullDiskRefusesOnlyTheEnrolmentsItHits) {
+  vpr::testing::SmallFilesystem disk(dir_.File("disk"), 1 << 20);
+  if (!disk.available()) GTEST_SKIP() << "no small filesystem to fill: " << disk.why();
+  const std::string db = dir_.File("disk/refs.vprdb");
+  StartMatcher({"--database", db});
+  std::mt19937 rng(43);
+  std::map<ReferenceId, VladDescriptor> acknowledged;
+  auto c = Connect();
+  for (int i = 0; i < 5; ++i) {
+    const VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+    acknowledged[c->Enrol(d, "cam", i, 0, "", kTimeout)] = d;
+  }
+  disk.Fill();
+  int refused = 0;
+  for (int i = 5; refused < 3 && i < 1000; ++i) {
+    const VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+    const vpr::msg::Answer a = c->WaitAnswer(c->SendEnrol(d, {"cam", i, 0, ""}, kTimeout), kTimeout);
+    if (a.kind() == vpr::msg::ANSWER_ENROLLED) {
+      acknowledged[a.reference_id()] = d;  // the journal's last page still had room
+      continue;
+    }
+    ASSERT_EQ(a.kind(), vpr::msg::ANSWER_ERROR);
+    EXPECT_NE(a.error().find("No space left on device"), std::string::npos) << a.error();
+    EXPECT_NE(a.error().find("not stored"), std::string::npos) << a.error();
+    ++refused;
+  }
+  ASSERT_EQ(refused, 3) << "the disk never filled";
+  disk.Free();
+  const VladDescriptor d = RandomDescriptor(vocabulary_.V, vocabulary_.K, 6, rng);
+  const ReferenceId next = c->Enrol(d, "cam", 2000, 0, "", kTimeout);
+  EXPECT_EQ(next, acknowledged.rbegin()->first + 1) << "a refused enrolment spent an id";
+  acknowledged[next] = d;
+  c.reset();
+  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Log();
+  const std::unique_ptr<ReferenceDatabase> saved = ReadDatabase(db, vocabulary_.id, 1);
+  EXPECT_EQ(saved->size(), acknowledged.size());
+  for (const auto& [id, descriptor] : acknowledged) {
+    VladDescriptor got;
+    ASSERT_TRUE(saved->GetDescriptor(id, &got)) << "acknowledged reference " << id << " missing";
+    EXPECT_EQ(got.values, descriptor.values);
+  }
+  CleanSharedMemoryOfTheDead();
 }
 
 TEST_F(MatcherJournalTest, AFifoOrADeviceIsRefusedAtOnce) {
