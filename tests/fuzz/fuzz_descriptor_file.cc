@@ -2,11 +2,19 @@
 #include "fuzz_support.h"
 #include "io/descriptor_file.h"
 
-VPR_FUZZ_TARGET {
+namespace {
+void Read(const std::vector<uint8_t>& bytes) {
   vpr::fuzz::Refusable([&] {
-    const vpr::DescriptorSet set = vpr::ParseDescriptorSet(std::vector<uint8_t>(data, data + size), "fuzz");
+    const vpr::DescriptorSet set = vpr::ParseDescriptorSet(bytes, "fuzz");
     if (set.names.size() != set.descriptors.size()) __builtin_trap();
     for (const vpr::VladDescriptor& d : set.descriptors) d.Validate();  // throws (and so fails) if not
   });
+}
+}  // namespace
+
+VPR_FUZZ_TARGET {
+  const std::vector<uint8_t> bytes(data, data + size);
+  Read(bytes);
+  Read(vpr::fuzz::ResealTrailingCrc(bytes));
   return 0;
 }

@@ -3,10 +3,10 @@
 #include "db/database_file.h"
 #include "fuzz_support.h"
 
-VPR_FUZZ_TARGET {
+namespace {
+void Read(const std::vector<uint8_t>& bytes) {
   vpr::fuzz::Refusable([&] {
-    const std::unique_ptr<vpr::ReferenceDatabase> db =
-        vpr::ParseDatabase(std::vector<uint8_t>(data, data + size), "fuzz", "", 1);
+    const std::unique_ptr<vpr::ReferenceDatabase> db = vpr::ParseDatabase(bytes, "fuzz", "", 1);
     size_t visited = 0;
     db->VisitAll([&](const vpr::ReferenceInfo& info, const vpr::VladDescriptor& d) {
       if (info.id == 0 || info.id >= db->next_id()) __builtin_trap();
@@ -15,5 +15,16 @@ VPR_FUZZ_TARGET {
     });
     if (visited != db->size()) __builtin_trap();
   });
+}
+}  // namespace
+
+VPR_FUZZ_TARGET {
+  std::vector<uint8_t> bytes(data, data + size);
+  Read(bytes);
+  // Resealed: the header's file size (bytes 12..19) made true and the checksum recomputed.
+  const uint64_t n = bytes.size();
+  vpr::fuzz::PutU32(bytes, 12, static_cast<uint32_t>(n));
+  vpr::fuzz::PutU32(bytes, 16, static_cast<uint32_t>(n >> 32));
+  Read(vpr::fuzz::ResealTrailingCrc(bytes));
   return 0;
 }

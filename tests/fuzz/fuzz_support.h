@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/byte_io.h"
 #include "util/check.h"
 
 #define VPR_FUZZ_TARGET extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
@@ -24,6 +25,20 @@ void Refusable(F&& f) {
     f();
   } catch (const vpr::Error&) {
   }
+}
+
+// Puts a little-endian u32 at `at` (when it fits).
+inline void PutU32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
+  if (at + 4 > b.size()) return;
+  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<uint8_t>(v >> (8 * i));
+}
+
+// The same bytes with the trailing CRC-32 recomputed: most mutations break the checksum, and a file
+// whose checksum fails is refused before anything behind it is parsed. Each target runs its input as
+// is and resealed, so the fuzzer reaches the parsing behind the checksum too.
+inline std::vector<uint8_t> ResealTrailingCrc(std::vector<uint8_t> b) {
+  if (b.size() >= 4) PutU32(b, b.size() - 4, Crc32(b.data(), b.size() - 4));
+  return b;
 }
 
 // An anonymous in-memory file holding `size` bytes, for the readers that take a path: open it as
