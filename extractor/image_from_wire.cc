@@ -102,8 +102,10 @@ Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image, uint64_t m
 }
 
 Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::CompressedImage& image, uint64_t max_pixels) {
-  if (image.format() == client::kUndecodableEncoding)
-    return Expected<cv::Mat>::Failure("the sample could not be decoded (truncated, or not a sensor_msgs/CompressedImage)");
+  if (image.format() == client::kUndecodableEncoding) {
+    return Expected<cv::Mat>::Failure(
+        "the sample could not be decoded (truncated, or not a sensor_msgs/CompressedImage)");
+  }
   const std::string format = image.format().empty() ? "unspecified format" : "format '" + image.format() + "'";
   if (image.data().empty()) return Expected<cv::Mat>::Failure("empty compressed image (" + format + ")");
   DecodedImage d = DecodeImage(image.data().data(), image.data().size(), max_pixels,

@@ -84,7 +84,8 @@ std::string DurableDatabase::journal_path() const {
 }
 std::string DurableDatabase::lock_path() const {
   if (!options_.lock_file.empty()) return options_.lock_file;
-  return options_.directory.empty() ? options_.snapshot_file + ".lock" : (fs::path(options_.directory) / kLockName).string();
+  return options_.directory.empty() ? options_.snapshot_file + ".lock"
+                                    : (fs::path(options_.directory) / kLockName).string();
 }
 
 void DurableDatabase::Log(const std::string& line) { options_.log("vpr durable database: " + line); }

@@ -166,7 +166,9 @@ JournalDamage JournalReader::Resynchronise(uint64_t offset, const Probe& probe) 
     const auto present = static_cast<uint32_t>(size - offset - kJournalFrameBytes);
     const uint8_t* payload = Bytes(offset + kJournalFrameBytes, present);
     torn = JournalRecordCrc(static_cast<JournalRecordType>(type), payload, present) != stored_crc;
-    if (!torn) d.reason += ", but its checksum matches the bytes present as a whole record: its length field is damaged";
+    if (!torn) {
+      d.reason += ", but its checksum matches the bytes present as a whole record: its length field is damaged";
+    }
   }
   if (!torn) {
     bool zeros = true;

@@ -137,7 +137,8 @@ JournalReplay ReplayJournal(const std::string& path, ReferenceDatabase& database
   if (replay.skipped_adds > 0) {
     replay.messages.push_back(what + ": " + std::to_string(replay.skipped_adds) + " ADD record" +
                               (replay.skipped_adds == 1 ? "" : "s") + " skipped, their ids already in the database (" +
-                              Join(replay.skipped_ids) + (replay.skipped_adds > replay.skipped_ids.size() ? ", ..." : "") +
+                              Join(replay.skipped_ids) +
+                              (replay.skipped_adds > replay.skipped_ids.size() ? ", ..." : "") +
                               "): the snapshot already holds them");
   }
   return replay;

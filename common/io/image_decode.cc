@@ -95,7 +95,9 @@ DecodedImage DecodeImage(const uint8_t* data, size_t size, uint64_t max_pixels, 
     const std::string damage = JpegDamage(data, size);
     if (!damage.empty()) return Failure(what + ": damaged JPEG (" + damage + "); not used");
   }
-  if (size > static_cast<size_t>(INT32_MAX)) return Failure(what + ": " + std::to_string(size) + " bytes, too many to decode");
+  if (size > static_cast<size_t>(INT32_MAX)) {
+    return Failure(what + ": " + std::to_string(size) + " bytes, too many to decode");
+  }
   DecodedImage d;
   try {
     const cv::Mat bytes(1, static_cast<int>(size), CV_8UC1, const_cast<uint8_t*>(data));

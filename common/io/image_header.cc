@@ -16,7 +16,8 @@ namespace vpr {
 namespace {
 
 uint32_t Be32(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0]) << 24 | static_cast<uint32_t>(p[1]) << 16 | static_cast<uint32_t>(p[2]) << 8 | p[3];
+  return static_cast<uint32_t>(p[0]) << 24 | static_cast<uint32_t>(p[1]) << 16 | static_cast<uint32_t>(p[2]) << 8 |
+         p[3];
 }
 uint32_t Le32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 | static_cast<uint32_t>(p[2]) << 16 |
@@ -37,7 +38,9 @@ bool Fail(std::string* error, const std::string& why) {
 // width and height (big-endian, 1..2^31-1).
 bool PngHeader(const uint8_t* data, size_t size, ImageHeader* h, std::string* error) {
   if (size < 24) return Fail(error, "PNG header cut short (" + std::to_string(size) + " bytes)");
-  if (Be32(data + 8) != 13 || std::memcmp(data + 12, "IHDR", 4) != 0) return Fail(error, "PNG without an IHDR chunk first");
+  if (Be32(data + 8) != 13 || std::memcmp(data + 12, "IHDR", 4) != 0) {
+    return Fail(error, "PNG without an IHDR chunk first");
+  }
   h->width = Be32(data + 16);
   h->height = Be32(data + 20);
   if (h->width == 0 || h->height == 0 || h->width > 0x7FFFFFFFu || h->height > 0x7FFFFFFFu)
@@ -175,7 +178,8 @@ bool TiffHeader(const uint8_t* data, size_t size, ImageHeader* h, std::string* e
                               TiffNoUnmap);
   if (tiff == nullptr) return Fail(error, "TIFF header unreadable");
   uint32_t width = 0, height = 0;
-  const bool ok = TIFFGetField(tiff, TIFFTAG_IMAGEWIDTH, &width) == 1 && TIFFGetField(tiff, TIFFTAG_IMAGELENGTH, &height) == 1;
+  const bool ok = TIFFGetField(tiff, TIFFTAG_IMAGEWIDTH, &width) == 1 &&
+                  TIFFGetField(tiff, TIFFTAG_IMAGELENGTH, &height) == 1;
   TIFFClose(tiff);
   if (!ok || width == 0 || height == 0) return Fail(error, "TIFF without a valid width and height");
   h->width = width;
@@ -193,7 +197,9 @@ bool ReadImageHeader(const uint8_t* data, size_t size, ImageHeader* header, std:
   if (StartsWith(data, size, "\x89PNG\r\n\x1A\n", 8)) return PngHeader(data, size, header, error);
   if (StartsWith(data, size, "BM", 2)) return BmpHeader(data, size, header, error);
   if (size >= 2 && data[0] == 'P' && data[1] >= '1' && data[1] <= '6') return PnmHeader(data, size, header, error);
-  if (StartsWith(data, size, "II*\0", 4) || StartsWith(data, size, "MM\0*", 4)) return TiffHeader(data, size, header, error);
+  if (StartsWith(data, size, "II*\0", 4) || StartsWith(data, size, "MM\0*", 4)) {
+    return TiffHeader(data, size, header, error);
+  }
   return Fail(error, "not an image of a known format (JPEG, PNG, BMP, PNM, TIFF)");
 }
 

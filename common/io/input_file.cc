@@ -32,7 +32,9 @@ InputFile::InputFile(const std::string& path, std::string what) : path_(path), w
     const int e = errno;
     struct stat st;
     // A socket cannot be opened at all (ENXIO): name what it is rather than the errno.
-    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) Fail(what_, ": is ", KindOf(st.st_mode), ", not a regular file");
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+      Fail(what_, ": is ", KindOf(st.st_mode), ", not a regular file");
+    }
     Fail(what_, ": cannot open for reading: ", e == ENOENT ? std::string("the file does not exist") : std::strerror(e));
   }
   struct stat st;
