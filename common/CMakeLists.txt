@@ -20,10 +20,22 @@ add_library(vpr_common
   db/top_k.cc
   db/word_block.cc
   db/half_float.cc
+  decision/candidate.cc
+  decision/decision_variable.cc
+  decision/margin.cc
+  decision/query_decider.cc
+  decision/sequence_matcher.cc
+  decision/sequence_streams.cc
+  decision/single_image.cc
+  eval/decision_metrics.cc
+  eval/decision_montage.cc
+  eval/decision_report.cc
   eval/evaluation.cc
   eval/ground_truth.cc
+  eval/open_set.cc
   eval/pr_curve.cc
   eval/report.cc
+  eval/traverse_decisions.cc
   io/answers_csv.cc
   io/atomic_file.cc
   io/byte_io.cc
@@ -35,10 +47,16 @@ add_library(vpr_common
   io/vocabulary_file.cc
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
+  regions/level_image.cc
   regions/region_detector.cc
+  regions/region_labelling.cc
+  regions/regional_features.cc
+  rerank/region_code.cc
   rerank/region_signature.cc
+  rerank/spatial_match.cc
   util/flags.cc
   util/progress.cc
+  vlad/distinct_rows.cc
   vlad/kmeans.cc
   vlad/nearest_word.cc
   vlad/vlad_descriptor.cc
@@ -55,7 +73,12 @@ target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
 # are inlined here; the warning is in the compiler's headers, not in this code.
 set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# std::sqrt may set errno only for a negative argument, which EncodeVlad never passes; without
+# -fno-math-errno GCC keeps a scalar call per value for it instead of vectorising (vsqrtpd).
+set_source_files_properties(vlad/vlad_encoder.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The same false warning inside _mm512_cvtph_ps (db/half_float.h's Widen32, used by the fp16 kernel).
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# The same inside Eigen's AVX-512 kernels of the region-code projection.
+set_source_files_properties(rerank/region_code.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 add_subdirectory(cli)

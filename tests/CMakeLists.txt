@@ -32,6 +32,7 @@ add_subdirectory(common)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
 add_subdirectory(deploy)
+add_subdirectory(security)
 add_subdirectory(integration)
 
 # libFuzzer targets (tests/fuzz, docs/fuzzing.md): a small project of its own, built with clang and

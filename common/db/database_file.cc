@@ -13,13 +13,16 @@ namespace vpr {
 namespace {
 
 constexpr char kMagic[8] = {'V', 'P', 'R', 'R', 'E', 'F', 'D', 'B'};
-constexpr uint32_t kVersion = 1;
+// Version 2: records in reference record layout 2 (frame_id, key, regions); version 1 is still read.
+constexpr uint32_t kVersion = 2;
 constexpr size_t kMaxVocabularyId = 4096;
 // magic, version, file size: readable before the checksum is, so a wrong file or version is named
 // as such instead of as corruption.
 constexpr size_t kPreambleBytes = sizeof kMagic + 4 + 8;
-// Smallest record: id, source length, frame, stamp, metadata length, word count.
-constexpr size_t kMinRecordBytes = 8 + 4 + 8 + 8 + 4 + 4;
+// Smallest record: id, source length, frame, stamp, metadata length, word count (layout 1); layout
+// 2 adds the frame_id and key lengths and the region count and code size.
+constexpr size_t kMinRecordBytesV1 = 8 + 4 + 8 + 8 + 4 + 4;
+constexpr size_t kMinRecordBytesV2 = kMinRecordBytesV1 + 4 + 4 + 4 + 4;
 
 }  // namespace
 
@@ -76,8 +79,8 @@ namespace {
 
 // Magic, version and declared size, from the first bytes of a file of `file_size` bytes: another
 // kind of file, another version, a truncated or overlong file are named as such, before the
-// checksum is computed (and before a large file is read whole).
-void CheckPreamble(const uint8_t* bytes, size_t size, uint64_t file_size, const std::string& what) {
+// checksum is computed (and before a large file is read whole). Returns the format version.
+uint32_t CheckPreamble(const uint8_t* bytes, size_t size, uint64_t file_size, const std::string& what) {
   VPR_CHECK(file_size > 0, what, ": empty file");
   VPR_CHECK(std::memcmp(bytes, kMagic, std::min(size, sizeof kMagic)) == 0, what,
             ": not a vpr reference database snapshot (bad magic)");
@@ -85,13 +88,14 @@ void CheckPreamble(const uint8_t* bytes, size_t size, uint64_t file_size, const 
             " bytes, the header alone is ", kPreambleBytes, ")");
   ByteReader preamble(bytes + sizeof kMagic, kPreambleBytes - sizeof kMagic, what);
   const uint32_t version = preamble.U32();
-  VPR_CHECK(version == kVersion, what, ": format version ", version, " is not supported (this build reads version ",
-            kVersion, ")");
+  VPR_CHECK(version >= 1 && version <= kVersion, what, ": format version ", version,
+            " is not supported (this build reads versions 1 to ", kVersion, ")");
   const uint64_t declared = preamble.U64();
   VPR_CHECK(file_size >= declared, what, ": truncated: ", file_size, " bytes of the ", declared,
             " its header declares (interrupted copy?)");
   VPR_CHECK(file_size == declared, what, ": ", file_size, " bytes but its header declares ", declared,
             " (trailing data or a corrupt header)");
+  return version;
 }
 
 }  // namespace
@@ -121,7 +125,7 @@ std::unique_ptr<ReferenceDatabase> ReadDatabase(const std::string& path, const s
 std::unique_ptr<ReferenceDatabase> ParseDatabase(const std::vector<uint8_t>& bytes, const std::string& what,
                                                  const std::string& expected_vocabulary_id, int threads,
                                                  bool half_precision) {
-  CheckPreamble(bytes.data(), bytes.size(), bytes.size(), what);
+  const uint32_t version = CheckPreamble(bytes.data(), bytes.size(), bytes.size(), what);
   const uint64_t declared = bytes.size();
   VPR_CHECK(declared >= kPreambleBytes + 4, what, ": corrupt header (declares ", declared, " bytes)");
   const uint32_t stored_crc = ByteReader(bytes.data() + bytes.size() - 4, 4, what).U32();
@@ -141,14 +145,14 @@ std::unique_ptr<ReferenceDatabase> ParseDatabase(const std::vector<uint8_t>& byt
             ": implausible shape V=", options.V, " K=", options.K, " (corrupt file?)");
   const uint64_t next_id = r.U64();
   const uint64_t count = r.U64();
-  VPR_CHECK(count <= r.remaining() / kMinRecordBytes, what, ": count ", count, " exceeds what ", r.remaining(),
+  VPR_CHECK(count <= r.remaining() / (version >= 2 ? kMinRecordBytesV2 : kMinRecordBytesV1), what, ": count ", count, " exceeds what ", r.remaining(),
             " bytes can hold (corrupt file?)");
 
   std::unique_ptr<ReferenceDatabase> database = CreateDatabase(options);
   for (uint64_t i = 0; i < count; ++i) {
     ReferenceInfo info;
     VladDescriptor d;
-    ReadReferenceRecord(r, options.V, options.K, what + ": ", &info, &d);
+    ReadReferenceRecord(r, version, options.V, options.K, what + ": ", &info, &d);
     try {
       database->Restore(info, d);
     } catch (const Error& e) {

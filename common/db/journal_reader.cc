@@ -11,9 +11,13 @@ namespace {
 
 // Bytes fetched at once (more when one record is larger).
 constexpr size_t kWindowBytes = size_t{1} << 20;
-// Smallest payload of each type: ADD (id, empty source, frame, stamp, empty metadata, no words),
-// REMOVE (an id), REMOVE_SOURCE (an empty source).
-constexpr uint32_t kMinAddPayload = 8 + 4 + 8 + 8 + 4 + 4;
+// Smallest payload of each type: ADD (id, empty source, frame, stamp, empty metadata, no words;
+// from version 2 also an empty frame_id and key and no regions), REMOVE (an id), REMOVE_SOURCE
+// (an empty source).
+constexpr uint32_t kMinAddPayloadV1 = 8 + 4 + 8 + 8 + 4 + 4;
+constexpr uint32_t kMinAddPayloadV2 = kMinAddPayloadV1 + 4 + 4 + 4 + 4;
+
+uint32_t MinAddPayload(uint32_t version) { return version >= 2 ? kMinAddPayloadV2 : kMinAddPayloadV1; }
 
 std::string Hex(uint32_t v) {
   char s[16];
@@ -27,10 +31,10 @@ uint32_t U32At(const uint8_t* p) {
 }
 
 // Whether a frame could start a record a writer produced (length within the type's bounds).
-bool PlausibleFrame(uint8_t type, uint32_t length, uint64_t max_payload) {
+bool PlausibleFrame(uint8_t type, uint32_t length, uint32_t version, uint64_t max_payload) {
   switch (static_cast<JournalRecordType>(type)) {
     case JournalRecordType::kAdd:
-      return length >= kMinAddPayload && length <= max_payload;
+      return length >= MinAddPayload(version) && length <= max_payload;
     case JournalRecordType::kRemove:
       return length == 8;
     case JournalRecordType::kRemoveSource:
@@ -111,7 +115,7 @@ JournalReader::Probe JournalReader::ProbeAt(uint64_t offset, JournalRecord* reco
     return p;
   }
   try {
-    *record = DecodeJournalPayload(type, payload, p.length, header_.V, header_.K);
+    *record = DecodeJournalPayload(type, payload, p.length, header_.V, header_.K, header_.version);
   } catch (const Error& e) {
     p.status = Status::kUndecodable;
     p.reason = std::string("undecodable record with a valid checksum: ") + e.what();
@@ -123,8 +127,8 @@ bool JournalReader::ValidAt(uint64_t offset, JournalRecord* record) {
   if (file_->size() - offset < kJournalFrameBytes) return false;
   const uint8_t* frame = Bytes(offset, kJournalFrameBytes);
   const uint32_t length = U32At(frame + 4);
-  if (!PlausibleFrame(frame[8], length, max_payload_) || file_->size() - offset - kJournalFrameBytes < length)
-    return false;
+  if (!PlausibleFrame(frame[8], length, header_.version, max_payload_)) return false;
+  if (file_->size() - offset - kJournalFrameBytes < length) return false;
   return ProbeAt(offset, record).status == Status::kOk;
 }
 

@@ -10,7 +10,8 @@ namespace vpr {
 
 namespace {
 
-// Smallest framed ADD: frame, id, empty source, frame, stamp, empty metadata, no words.
+// Smallest framed ADD of any version: frame, id, empty source, frame, stamp, empty metadata, no words
+// (version 1; version 2 adds 16 bytes): fewer ids per byte would undercount what lost bytes held.
 constexpr uint64_t kMinAddRecordBytes = kJournalFrameBytes + 8 + 4 + 8 + 8 + 4 + 4;
 // Concurrent appenders take their ids before their records are queued, so ids in a journal ascend in
 // file order only up to the changes in flight at once: lost bytes may hide ids this far out of order.

@@ -51,6 +51,7 @@ set(readers
   ${src}/common/io/input_file.cc
   ${src}/common/io/vocabulary_file.cc
   ${src}/common/rerank/region_signature.cc
+  ${src}/common/vlad/distinct_rows.cc
   ${src}/common/vlad/nearest_word.cc
   ${src}/common/vlad/vlad_descriptor.cc
   ${src}/common/vlad/vocabulary.cc

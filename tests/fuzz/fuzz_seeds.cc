@@ -18,6 +18,7 @@
 #include "io/byte_io.h"
 #include "io/descriptor_file.h"
 #include "io/vocabulary_file.h"
+#include "rerank/region_code.h"
 #include "testing/png_bomb.h"
 
 namespace fs = std::filesystem;
@@ -59,15 +60,55 @@ vpr::VladDescriptor Descriptor(std::mt19937& rng, int V, int K, int words) {
   return d;
 }
 
+// A valid region signature of `count` regions (boxes within a 13 x 13 map) with `code_bytes`-byte codes.
+vpr::RegionSignature Regions(std::mt19937& rng, int count, int code_bytes) {
+  vpr::RegionSignature g;
+  g.count = count;
+  g.code_bytes = code_bytes;
+  std::uniform_int_distribution<int> cell(0, 12), byte(0, 255);
+  for (int i = 0; i < count; ++i) {
+    const int r0 = cell(rng), c0 = cell(rng);
+    const int r1 = r0 + 1 + cell(rng) % (13 - r0), c1 = c0 + 1 + cell(rng) % (13 - c0);
+    for (int v : {r0, r1, c0, c1}) g.boxes.push_back(static_cast<uint8_t>(v));
+  }
+  for (int i = 0; i < count * code_bytes; ++i) g.codes.push_back(static_cast<uint8_t>(byte(rng)));
+  return g;
+}
+
+// Every field of a version 2 record in use somewhere: frame_id, an own key or the default one, and
+// region signatures (none, a few short codes, the shipped code's size).
 vpr::ReferenceInfo Info(ReferenceId id) {
+  std::mt19937 rng(static_cast<unsigned>(100 + id));
   vpr::ReferenceInfo info;
   info.id = id;
   info.source = "robot-" + std::to_string(id % 3);
   info.frame = static_cast<int64_t>(id) * 3;
   info.stamp_ns = 1700000000000000000 + static_cast<int64_t>(id);
+  info.frame_id = id % 2 ? "camera_" + std::to_string(id % 4) : "";
+  info.key = id % 3 == 1 ? "trip-" + std::to_string(id) : vpr::DefaultReferenceKey(info.source, info.frame);
   info.metadata = id % 2 ? "{\"file\":\"Image" + std::to_string(id) + ".jpg\"}" : "";
+  if (id % 3 == 1) info.regions = Regions(rng, 3, vpr::kRegionCodeBytes);
+  if (id % 3 == 2) info.regions = Regions(rng, 2, 5);
   return info;
 }
+
+// A version 1 (layout 1) reference record: no frame_id, key or regions (docs/formats.md).
+void WriteRecordV1(vpr::ByteWriter& w, const vpr::ReferenceInfo& info, const vpr::VladDescriptor& d) {
+  w.U64(info.id);
+  w.String(info.source);
+  w.U64(static_cast<uint64_t>(info.frame));
+  w.U64(static_cast<uint64_t>(info.stamp_ns));
+  w.String(info.metadata);
+  w.U32(static_cast<uint32_t>(d.words.size()));
+  for (vpr::WordId u : d.words) w.I32(u);
+  w.Floats(d.values.data(), d.values.size());
+}
+
+// The u32 at `at` replaced.
+void PutU32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<uint8_t>(v >> (8 * i));
+}
+void ResealTrailingCrc(std::vector<uint8_t>& b) { PutU32(b, b.size() - 4, vpr::Crc32(b.data(), b.size() - 4)); }
 
 std::vector<uint8_t> FileBytes(const std::string& path) { return vpr::ReadFileBytes(path); }
 
@@ -100,6 +141,19 @@ void DescriptorFiles(const std::string& scratch) {
   const std::vector<uint8_t> bytes = FileBytes(scratch + "/d.vdesc");
   Seed("descriptor_file", "four", bytes);
   Seed("descriptor_file", "flipped", Flip(bytes, bytes.size() / 2));
+  // Version 1: the same without the (empty) region code string, version field 1.
+  std::vector<uint8_t> v1(bytes.begin(), bytes.end() - 8);
+  v1.resize(v1.size() + 4);
+  PutU32(v1, 8, 1);
+  ResealTrailingCrc(v1);
+  Seed("descriptor_file", "four-v1", v1);
+  // Version 2 with region signatures: the code in use, one signature per descriptor (one empty).
+  set.region_code = vpr::kRegionCodeName;
+  for (int i = 0; i < 4; ++i) set.signatures.push_back(i == 1 ? vpr::RegionSignature{} : Regions(rng, i + 1, vpr::kRegionCodeBytes));
+  vpr::WriteDescriptorSet(scratch + "/s.vdesc", set);
+  const std::vector<uint8_t> signed_bytes = FileBytes(scratch + "/s.vdesc");
+  Seed("descriptor_file", "four-signatures", signed_bytes);
+  Seed("descriptor_file", "signatures-cut", Cut(signed_bytes, signed_bytes.size() - 40));
 }
 
 std::unique_ptr<vpr::ReferenceDatabase> SmallDatabase() {
@@ -126,11 +180,36 @@ void Snapshots(const std::string& scratch) {
   o.K = 2;
   vpr::WriteDatabase(scratch + "/e.vdb", *vpr::CreateDatabase(o));
   Seed("snapshot", "empty", FileBytes(scratch + "/e.vdb"));
+  // Version 1 (still read): the same references in layout 1, header as docs/formats.md lays it out.
+  const std::unique_ptr<vpr::ReferenceDatabase> db = SmallDatabase();
+  vpr::ByteWriter w;
+  w.Bytes("VPRREFDB", 8);
+  w.U32(1);
+  w.U64(0);  // file size, patched below
+  w.String(db->vocabulary_id());
+  w.U32(static_cast<uint32_t>(db->V()));
+  w.U32(static_cast<uint32_t>(db->K()));
+  const size_t next_at = w.bytes().size();
+  w.U64(0);
+  w.U64(db->size());
+  const ReferenceId next = db->VisitAll([&](const vpr::ReferenceInfo& info, const vpr::VladDescriptor& d) {
+    WriteRecordV1(w, info, d);
+  });
+  w.U32(0);
+  std::vector<uint8_t> v1 = std::move(w.bytes());
+  PutU32(v1, 12, static_cast<uint32_t>(v1.size()));
+  PutU32(v1, next_at, static_cast<uint32_t>(next));
+  ResealTrailingCrc(v1);
+  Seed("snapshot", "four-v1", v1);
 }
 
 void Journals(const std::string& scratch) {
   const std::string path = scratch + "/j.log";
-  vpr::CreateJournalFile(path, vpr::JournalHeader{"0a1b2c3d", 16, 8, 1});
+  vpr::JournalHeader header;
+  header.vocabulary_id = "0a1b2c3d";
+  header.V = 16;
+  header.K = 8;
+  vpr::CreateJournalFile(path, header);
   std::mt19937 rng(4);
   std::vector<std::vector<uint8_t>> records;
   for (ReferenceId id = 1; id <= 3; ++id) records.push_back(vpr::EncodeJournalAdd(Info(id), Descriptor(rng, 16, 8, static_cast<int>(id))));
@@ -148,6 +227,34 @@ void Journals(const std::string& scratch) {
     std::vector<uint8_t> payload(records[i].begin() + vpr::kJournalFrameBytes - 1, records[i].end());  // type + payload
     Seed("journal_record", "record" + std::to_string(i), payload);
   }
+  // Version 1 (still read): header version 1 (its CRC recomputed), ADDs in layout 1.
+  std::vector<uint8_t> v1 = vpr::EncodeJournalHeader(header);
+  PutU32(v1, 8, 1);
+  ResealTrailingCrc(v1);
+  std::mt19937 rng1(6);
+  std::vector<std::vector<uint8_t>> records_v1;
+  for (ReferenceId id = 1; id <= 3; ++id) {
+    vpr::ByteWriter w;
+    WriteRecordV1(w, Info(id), Descriptor(rng1, 16, 8, static_cast<int>(id)));
+    const std::vector<uint8_t>& p = w.bytes();
+    vpr::ByteWriter frame;
+    frame.U32(vpr::JournalRecordCrc(vpr::JournalRecordType::kAdd, p.data(), static_cast<uint32_t>(p.size())));
+    frame.U32(static_cast<uint32_t>(p.size()));
+    const uint8_t add = static_cast<uint8_t>(vpr::JournalRecordType::kAdd);
+    frame.Bytes(&add, 1);
+    std::vector<uint8_t> record = std::move(frame.bytes());
+    record.insert(record.end(), p.begin(), p.end());
+    records_v1.push_back(record);
+    // journal_record: a first byte with the high bit set decodes as version 1.
+    std::vector<uint8_t> typed(1, static_cast<uint8_t>(0x80 | static_cast<uint8_t>(vpr::JournalRecordType::kAdd)));
+    typed.insert(typed.end(), p.begin(), p.end());
+    Seed("journal_record", "record-v1-" + std::to_string(id), typed);
+  }
+  records_v1.push_back(vpr::EncodeJournalRemove(2));
+  for (const std::vector<uint8_t>& r : records_v1) v1.insert(v1.end(), r.begin(), r.end());
+  Seed("journal", "four-v1", v1);
+  Seed("journal", "middle-v1", Flip(v1, v1.size() / 2));
+  Seed("journal", "torn-v1", Cut(v1, v1.size() - 3));
 }
 
 void ModelSpecs() {

@@ -1,5 +1,5 @@
-// Reference database snapshots (common/db/database_file.h): refused, or a database whose every
-// reference reads back.
+// Reference database snapshots (common/db/database_file.h, versions 1 and 2): refused, or a database
+// whose every reference reads back with a valid descriptor, region signature and key.
 #include "db/database_file.h"
 #include "fuzz_support.h"
 
@@ -11,6 +11,8 @@ void Read(const std::vector<uint8_t>& bytes) {
     db->VisitAll([&](const vpr::ReferenceInfo& info, const vpr::VladDescriptor& d) {
       if (info.id == 0 || info.id >= db->next_id()) __builtin_trap();
       d.Validate();
+      info.regions.Validate();
+      if (info.key.empty()) __builtin_trap();
       ++visited;
     });
     if (visited != db->size()) __builtin_trap();

@@ -255,6 +255,47 @@ TEST(JournalReplay, SalvageKeepsEveryIntactRecordAndTheDamagedFile) {
   EXPECT_EQ(again->Ids(), (std::vector<ReferenceId>{1, 2, 4, 5}));
 }
 
+// A version 1 journal (still read): the same rules. A torn tail is cut; damage in the middle is
+// refused untouched, and salvaged keeping every intact record and the damaged file; the journal
+// stays version 1 (DurableDatabase converts it with a checkpoint after the replay).
+TEST(JournalReplay, Version1JournalTornTailMiddleDamageAndSalvage) {
+  TempDir dir;
+  std::vector<size_t> ends;
+  const std::vector<uint8_t> full = testing::JournalOfAddsV1(5, &ends);
+  const std::string torn = dir.File("torn.log");
+  WriteBytes(torn, full, ends[5] - 7);
+  auto cut = EmptyDatabase();
+  const JournalReplay t = ReplayJournal(torn, *cut);
+  EXPECT_EQ(t.header.version, 1u);
+  ASSERT_EQ(t.damages.size(), 1u);
+  EXPECT_TRUE(t.damages[0].torn());
+  EXPECT_EQ(t.damages[0].offset, ends[4]);
+  EXPECT_EQ(std::filesystem::file_size(torn), ends[4]);
+  EXPECT_EQ(cut->Ids(), (std::vector<ReferenceId>{1, 2, 3, 4}));
+
+  std::vector<uint8_t> bad = full;
+  bad[ends[2] + 20] ^= 0x01;  // inside record 3's payload
+  const std::string path = dir.File("j.log");
+  WriteBytes(path, bad, bad.size());
+  auto refused = EmptyDatabase();
+  EXPECT_VPR_ERROR(ReplayJournal(path, *refused), "damaged record at byte " + std::to_string(ends[2]),
+                   "the next valid record starts at byte " + std::to_string(ends[3]), "2 valid records follow it");
+  EXPECT_EQ(FileBytes(path), bad);
+  auto db = EmptyDatabase();
+  JournalReplayOptions salvage;
+  salvage.salvage = true;
+  const JournalReplay r = ReplayJournal(path, *db, salvage);
+  EXPECT_EQ(db->Ids(), (std::vector<ReferenceId>{1, 2, 4, 5}));
+  for (ReferenceId id : {1, 2, 4, 5})
+    EXPECT_TRUE(SameReference(*db, id, testing::JournalInfoV1(id), DescriptorOf(id))) << id;
+  EXPECT_EQ(r.lost_records, 1u);
+  EXPECT_EQ(FileBytes(r.damaged_copy), bad);
+  std::vector<uint8_t> kept(bad.begin(), bad.begin() + static_cast<long>(ends[2]));
+  kept.insert(kept.end(), bad.begin() + static_cast<long>(ends[3]), bad.end());
+  EXPECT_EQ(FileBytes(path), kept);
+  EXPECT_EQ(FileBytes(path)[8], 1);  // still version 1
+}
+
 // A damaged length field in the middle hides where the next record starts: the reader finds it by
 // scanning, so nothing after the damage is lost.
 TEST(JournalReplay, DamagedLengthInTheMiddleIsResynchronisedByScanning) {
@@ -336,12 +377,16 @@ TEST(JournalReplay, ValidChecksumButInvalidContentAtTheEndIsCutWithACopy) {
   TempDir dir;
   std::vector<size_t> ends;
   std::vector<uint8_t> j = Journal(2, &ends);
-  HandBytes payload;  // ADD id 3, words {5, 2}: unsorted
+  HandBytes payload;  // ADD id 3 (layout 2: no frame_id, key "k", no metadata, no regions), words {5, 2}: unsorted
   payload.U64(3);
   payload.Str("s");
   payload.U64(0);
   payload.U64(0);
   payload.Str("");
+  payload.Str("k");
+  payload.Str("");
+  payload.U32(0);
+  payload.U32(0);
   payload.U32(2);
   payload.U32(5);
   payload.U32(2);
