@@ -1,5 +1,5 @@
 // Descriptor files (.vdesc, common/io/descriptor_file.h, versions 1 and 2): refused, or every
-// descriptor valid and the region signatures none or one per descriptor, each valid, with a code name.
+// descriptor valid, and with a region code one valid signature per descriptor, without one none.
 #include "fuzz_support.h"
 #include "io/descriptor_file.h"
 
@@ -9,8 +9,9 @@ void Read(const std::vector<uint8_t>& bytes) {
     const vpr::DescriptorSet set = vpr::ParseDescriptorSet(bytes, "fuzz");
     if (set.names.size() != set.descriptors.size()) __builtin_trap();
     for (const vpr::VladDescriptor& d : set.descriptors) d.Validate();  // throws (and so fails) if not
-    if (!set.signatures.empty() && set.signatures.size() != set.descriptors.size()) __builtin_trap();
-    if (set.signatures.empty() != set.region_code.empty()) __builtin_trap();
+    // docs/formats.md: with a region code, one signature per descriptor (none in an empty set); none without.
+    if (!set.region_code.empty() && set.signatures.size() != set.descriptors.size()) __builtin_trap();
+    if (set.region_code.empty() && !set.signatures.empty()) __builtin_trap();
     for (const vpr::RegionSignature& g : set.signatures) g.Validate();
   });
 }
