@@ -133,8 +133,8 @@ int RunEval(int argc, char** argv) {
                 kDecisionFlagsHelp, kMontageFlagsHelp, kEncoderFlagsHelp);
     return 0;
   }
-  std::set<std::string> known = {"help",      "quiet",     "vocab",        "model", "norm",  "power",  "threads",
-                                 "queries",   "references", "tolerance",   "ground-truth", "out", "top-k", "answers"};
+  std::set<std::string> known = {"help", "quiet", "vocab", "model", "norm", "power", "threads", "max-pixels",
+                                 "queries", "references", "tolerance", "ground-truth", "out", "top-k", "answers"};
   for (const char* const* f = kDecisionFlags; *f; ++f) known.insert(*f);
   for (const char* const* f = kMontageFlags; *f; ++f) known.insert(*f);
   flags.AllowOnly(known);

@@ -152,5 +152,42 @@ TEST(ReferenceKey, AVersion1JournalIsReplayedAndConvertedAtOpen) {
   EXPECT_EQ(back.frame_id, "cam");
 }
 
+// A version 1 journal damaged in the middle: refused untouched, salvaged with the option (the damaged
+// file kept), and then converted to version 2 like any other.
+TEST(ReferenceKey, AVersion1JournalDamagedInTheMiddleIsRefusedOrSalvagedThenConverted) {
+  TempDir dir;
+  std::vector<uint8_t> journal = testing::HandHeader("vocab-d1", testing::kDurableV, testing::kDurableK, 1, 1);
+  std::vector<size_t> ends;
+  for (int64_t frame = 1; frame <= 4; ++frame) {
+    ReferenceInfo info = Info("night", frame);
+    info.id = static_cast<ReferenceId>(frame);
+    const std::vector<uint8_t> record =
+        testing::HandRecord(1, testing::HandAddPayload(info, testing::DescriptorOf(info.id), 1));
+    ends.push_back(journal.size());
+    journal.insert(journal.end(), record.begin(), record.end());
+  }
+  journal[ends[1] + 30] ^= 0x08;  // inside record 2's payload
+  testing::WriteBytes(dir.File("journal.log"), journal, journal.size());
+  EXPECT_VPR_ERROR(DurableDatabase(testing::Options(dir.path())), "journal.log",
+                   "damaged record at byte " + std::to_string(ends[1]), "2 valid records follow it");
+  EXPECT_EQ(testing::FileBytes(dir.File("journal.log")), journal);
+  DurableDatabaseOptions options = testing::Options(dir.path());
+  options.salvage = true;
+  {
+    DurableDatabase db(options);
+    EXPECT_EQ(db.database().Ids(), (std::vector<ReferenceId>{1, 3, 4}));
+    EXPECT_EQ(db.database().FindKey("night\n3"), 3u);
+    EXPECT_EQ(db.journal_records(), 0u);  // converted by a checkpoint
+  }
+  EXPECT_EQ(testing::FileBytes(dir.File("journal.log"))[8], 2);
+  bool kept = false;
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    kept = kept || (e.path().filename().string().rfind("journal.log.damaged-", 0) == 0 &&
+                    testing::FileBytes(e.path().string()) == journal);
+  EXPECT_TRUE(kept) << "the damaged journal is kept, byte for byte";
+  DurableDatabase db(testing::Options(dir.path()));
+  EXPECT_EQ(db.database().Ids(), (std::vector<ReferenceId>{1, 3, 4}));
+}
+
 }  // namespace
 }  // namespace vpr
