@@ -3,12 +3,17 @@ add_library(vpr_common
   cnn/feature_network.cc
   cnn/model_spec.cc
   db/database_file.cc
+  db/database_lock.cc
   db/durable_database.cc
+  db/file_vocabulary.cc
   db/inverted_word_store.cc
   db/inverted_word_store_search.cc
   db/journal.cc
+  db/memory_store.cc
   db/journal_format.cc
   db/journal_reader.cc
+  db/journal_replay.cc
+  db/journal_salvage.cc
   db/reference_database.cc
   db/reference_record.cc
   db/source_table.cc
@@ -35,7 +40,10 @@ add_library(vpr_common
   io/atomic_file.cc
   io/byte_io.cc
   io/descriptor_file.cc
+  io/image_decode.cc
   io/image_folder.cc
+  io/image_header.cc
+  io/input_file.cc
   io/vocabulary_file.cc
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
@@ -48,6 +56,9 @@ add_library(vpr_common
   rerank/spatial_match.cc
   util/flags.cc
   util/progress.cc
+  util/build_info.cc
+  util/data_dir.cc
+  util/service_notify.cc
   vlad/distinct_rows.cc
   vlad/kmeans.cc
   vlad/nearest_word.cc
@@ -59,8 +70,7 @@ target_include_directories(vpr_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(vpr_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vpr_common
   PUBLIC ${OpenCV_LIBS} Threads::Threads
-  PRIVATE Eigen3::Eigen ZLIB::ZLIB vpr_warnings)
-target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_SOURCE_DIR}/deploy/models")
+  PRIVATE Eigen3::Eigen ZLIB::ZLIB JPEG::JPEG TIFF::TIFF vpr_warnings)
 
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
 # are inlined here; the warning is in the compiler's headers, not in this code.

@@ -103,7 +103,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   }
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
-      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); });
+      [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); },
+      static_cast<uint64_t>(options_.max_pixels));
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
@@ -159,6 +160,9 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   auto stopping = [&] { return stop_ || (interrupted && *interrupted); };
   pipeline_->Start();
   StartInputs(/*live=*/true);
+  // Ready before waiting for a matcher: systemd would otherwise fail the start of a robot whose
+  // matcher is not up yet.
+  notifier_.Ready();
 
   bool has_finite = false;
   for (const auto& in : options_.inputs) has_finite |= !in.live();
@@ -173,6 +177,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
     };
     // In slices, so that SIGINT is not ignored while waiting.
     while (!matched() && !stopping() && Clock::now() < deadline) {
+      notifier_.WatchdogTick();
       if (publisher_->writes() && publisher_->subscribers() == 0) {
         publisher_->WaitForSubscriber(Millis(100));
       } else {
@@ -193,6 +198,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   bool announced_done = false;
   while (!stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a flag a signal handler sets
+    notifier_.WatchdogTick();
     if (has_finite && !options_.HasLiveInputs() && FiniteInputsDone()) {
       if (options_.exit_when_done) break;
       if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
@@ -206,6 +212,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
 }
 
 int ExtractorService::Finish() {
+  notifier_.Stopping();
   StopInputs();
   queue_.Close();
   pipeline_->Join();  // what was queued is still encoded and published

@@ -27,9 +27,9 @@ std::vector<vpr_msgs::msg::Answer> RequestHandler::HandleEnrolments(std::vector<
     vpr_msgs::msg::Descriptor& r = requests[i].request;
     const RequestStatus status = ValidateDescriptor(r, vocabulary_);
     if (!status.ok()) {
-      answers[i] = RefuseDescriptor(r, status.reason);
+      answers[i] = RefuseDescriptor(r, status.reason, status.kind);
     } else if (!Enrols(r)) {
-      answers[i] = RefuseDescriptor(r, "a query on the enrolments topic (send it on the queries topic)");
+      answers[i] = RefuseDescriptor(r, "a query on the enrolments topic (send it on the queries topic)", "topic");
     } else if (r.kind() == vpr_msgs::msg::KIND_MAP) {
       Apply(batch, requests, answers);  // its search sees every enrolment before it
       answers[i] = Map(r);
@@ -73,7 +73,7 @@ void RequestHandler::Apply(Batch& batch, std::vector<ReceivedDescriptor>& reques
     for (size_t j = 0; j < batch.members.size(); ++j) {
       const size_t i = batch.members[j];
       if (!failure.empty()) {
-        answers[i] = RefuseDescriptor(requests[i].request, failure);
+        answers[i] = RefuseDescriptor(requests[i].request, failure, "database");
         continue;
       }
       answers[i] = Begin(requests[i].request);
@@ -85,7 +85,7 @@ void RequestHandler::Apply(Batch& batch, std::vector<ReceivedDescriptor>& reques
   // A repeat of a key enrolled earlier in the batch gets that enrolment's outcome.
   for (const auto& [i, earlier] : batch.repeats) {
     if (answers[earlier].kind() != vpr_msgs::msg::ANSWER_ENROLLED) {
-      answers[i] = RefuseDescriptor(requests[i].request, answers[earlier].error());
+      answers[i] = RefuseDescriptor(requests[i].request, answers[earlier].error(), "database");
       continue;
     }
     answers[i] = Begin(requests[i].request);
@@ -132,7 +132,7 @@ vpr_msgs::msg::Answer RequestHandler::Map(vpr_msgs::msg::Descriptor& request) {
     }
     answer.database_size(database_.size());
   } catch (const Error& e) {
-    answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what());
+    answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what(), "database");
   }
   return answer;
 }

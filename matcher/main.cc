@@ -24,7 +24,10 @@ const char* kUsage =
     "  with their best matches, runs commands (save, ping) and publishes its status.\n"
     "  --vocab FILE            vocabulary file; every descriptor must come from it (id, V, K)\n"
     "  --database FILE         snapshot: loaded at start if it exists (refused if damaged or of another\n"
-    "                          vocabulary), saved on the 'save' command and at clean shutdown\n"
+    "                          vocabulary), saved on the 'save' command and at clean shutdown; locked\n"
+    "                          (FILE.lock) so that no second matcher serves it\n"
+    "  --salvage               start even when FILE.journal is damaged in the middle: copy it aside,\n"
+    "                          keep every intact record, report what was lost (docs/formats.md)\n"
     "  --domain N              DDS domain id (default 0)\n"
     "  --dds-profiles FILE     Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)\n"
     "  --dds-profile NAME      participant profile in that file (default loopback)\n"
@@ -40,16 +43,19 @@ const char* kUsage =
     "  --latency-window N      requests the status latency percentiles cover (default 1000)\n"
     "  --shards N              the references are split over N matchers (default 1: unsharded)\n"
     "  --shard-index I         this matcher's shard, in [0, N) (default 0); each shard needs its own\n"
-    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n";
+    "                          --database; enrolments of other shards are ignored (docs/dds.md, Sharding)\n"
+    "  --metrics-port P        serve Prometheus metrics on http://BIND:P/metrics (default 0: off)\n"
+    "  --metrics-bind ADDR     address the metrics listen on (default 127.0.0.1; 0.0.0.0 = every interface)\n";
 
 vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   flags.AllowOnly({"help", "vocab", "database", "domain", "dds-profiles", "dds-profile", "security", "id", "top-k",
                    "threshold", "status-period-ms", "threads", "search-threads", "half-precision", "latency-window",
-                   "shards", "shard-index"});
+                   "shards", "shard-index", "metrics-port", "metrics-bind", "salvage"});
   VPR_CHECK(flags.positional().empty(), "unexpected argument '", flags.positional().front(), "' (see --help)");
   vpr::matcher::MatcherOptions o;
   o.vocabulary_path = flags.Required("vocab");
   o.database_path = flags.String("database", o.database_path);
+  o.salvage = flags.Bool("salvage");
   o.dds.domain = flags.Int("domain", o.dds.domain);
   o.dds.profiles_file = flags.String("dds-profiles", o.dds.profiles_file);
   o.dds.profile = flags.String("dds-profile", o.dds.profile);
@@ -62,6 +68,8 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
   o.search_threads = flags.Int("search-threads", o.search_threads);
   o.half_precision = flags.Bool("half-precision");
   o.latency_window = flags.Int("latency-window", o.latency_window);
+  o.metrics.port = flags.Int("metrics-port", o.metrics.port);
+  o.metrics.bind = flags.String("metrics-bind", o.metrics.bind);
   const int shards = flags.Int("shards", static_cast<int>(o.shard.count));
   const int shard_index = flags.Int("shard-index", static_cast<int>(o.shard.index));
   VPR_CHECK(shards >= 1, "--shards must be in [1, ", vpr::matcher::kMaxShards, "], got ", shards);
@@ -76,7 +84,7 @@ vpr::matcher::MatcherOptions ParseOptions(const vpr::Flags& flags) {
 int main(int argc, char** argv) {
   vpr::matcher::MatcherOptions options;
   try {
-    const vpr::Flags flags(argc, argv, 1, {"help", "half-precision"});
+    const vpr::Flags flags(argc, argv, 1, {"help", "half-precision", "salvage"});
     if (flags.Has("help")) {
       std::printf("%s", kUsage);
       return 0;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dds/participant.h"
+#include "matcher_metrics.h"
 #include "shard_identity.h"
 
 namespace vpr::matcher {
@@ -12,6 +13,7 @@ namespace vpr::matcher {
 struct MatcherOptions {
   std::string vocabulary_path;      // --vocab: vocabulary file (required); fixes the vocabulary id, V and K
   std::string database_path;        // --database: snapshot loaded at start if present, saved on "save" and exit; empty = memory only
+  bool salvage = false;             // --salvage: keep the intact records of a journal damaged in the middle (a copy is kept)
   dds::DdsOptions dds;              // --domain, --dds-profiles, --dds-profile (default "loopback"), --security
   std::string matcher_id = "vpr-matcher";  // --id: names this matcher in answers and status
   int top_k = 10;                   // --top-k: matches per query when the query asks for 0
@@ -25,6 +27,7 @@ struct MatcherOptions {
   bool half_precision = false;      // --half-precision: rows stored in binary16 (half the memory; docs/scoring.md)
   int latency_window = 1000;        // --latency-window: requests the status percentiles are taken over
   ShardIdentity shard;              // --shards, --shard-index: which part of the references this matcher holds
+  MetricsOptions metrics;           // --metrics-port, --metrics-bind: the Prometheus endpoint (off by default)
 
   // Throws vpr::Error naming the first bad field as its flag.
   void Check() const;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "db/database_file.h"
+#include "db/file_vocabulary.h"
 #include "io/byte_io.h"
 #include "util/check.h"
 
@@ -16,6 +17,7 @@ namespace {
 
 constexpr const char* kSnapshotName = "snapshot.vdb";
 constexpr const char* kJournalName = "journal.log";
+constexpr const char* kLockName = "lock";
 
 // What InvertedWordStore::Add would refuse, checked before the record is journalled so that the
 // journal only ever holds changes that apply.
@@ -84,6 +86,11 @@ std::string DurableDatabase::snapshot_path() const {
 std::string DurableDatabase::journal_path() const {
   return options_.journal_file.empty() ? (fs::path(options_.directory) / kJournalName).string() : options_.journal_file;
 }
+std::string DurableDatabase::lock_path() const {
+  if (!options_.lock_file.empty()) return options_.lock_file;
+  return options_.directory.empty() ? options_.snapshot_file + ".lock"
+                                    : (fs::path(options_.directory) / kLockName).string();
+}
 
 void DurableDatabase::Log(const std::string& line) { options_.log("vpr durable database: " + line); }
 
@@ -96,17 +103,22 @@ void DurableDatabase::Recover() {
               "': ", ec ? ec.message() : "a file of that name is in the way");
   }
   const std::string snapshot = snapshot_path(), journal = journal_path();
-  for (const std::string& file : {snapshot, journal}) {
+  for (const std::string& file : {snapshot, journal, lock_path()}) {
     VPR_CHECK(fs::is_directory(ParentOf(file)), "durable database: folder '", ParentOf(file), "' of '", file,
               "' does not exist");
   }
+  // Before anything is read or written: a second process on the same files would interleave its
+  // journal records with this one's.
+  lock_ = std::make_unique<DatabaseLock>(lock_path(), "database '" + snapshot + "'");
   RemoveLeftover(snapshot + ".tmp");
   RemoveLeftover(journal + ".tmp");
 
   if (fs::exists(snapshot)) {
-    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads, o.half_precision);  // refuses another vocabulary id
-    VPR_CHECK(database_->V() == o.V && database_->K() == o.K, "snapshot '", snapshot, "' has shape V=",
-              database_->V(), " K=", database_->K(), ", but the vocabulary in use has V=", o.V, " K=", o.K);
+    // The header first: a snapshot of another vocabulary or shape is named as such before it is loaded.
+    const SnapshotHeader header = ReadSnapshotHeader(snapshot);
+    CheckFileVocabulary("snapshot '" + snapshot + "'", header.vocabulary_id, header.V, header.K, o.vocabulary_id,
+                        o.V, o.K);
+    database_ = ReadDatabase(snapshot, o.vocabulary_id, o.threads, o.half_precision);
     recovery_.snapshot_loaded = true;
     recovery_.snapshot_references = database_->size();
   } else {
@@ -118,10 +130,12 @@ void DurableDatabase::Recover() {
   const std::string previous = previous_journal_path();
   recovery_.previous_journal_found = fs::exists(previous);
   bool previous_replayed = false;
+  JournalReplayOptions replay_options;
+  replay_options.salvage = options_.salvage;
   if (recovery_.previous_journal_found) {
-    recovery_.previous = ReplayJournal(previous, *database_);
+    recovery_.previous = ReplayJournal(previous, *database_, replay_options);
     const JournalReplay& p = recovery_.previous;
-    if (p.damage) recovery_.messages.push_back(p.damage->message);
+    recovery_.messages.insert(recovery_.messages.end(), p.messages.begin(), p.messages.end());
     if (p.stale) {
       recovery_.messages.push_back("previous journal '" + previous + "' is already in snapshot '" + snapshot +
                                    "' (a checkpoint was interrupted after writing it); removed");
@@ -139,9 +153,9 @@ void DurableDatabase::Recover() {
     // Started at the rotation, the journal continues every id of the previous one (ids spent by
     // failed appends included).
     if (previous_replayed) database_->RaiseNextId(JournalReader(journal).header().base_next_id);
-    recovery_.replay = ReplayJournal(journal, *database_);
+    recovery_.replay = ReplayJournal(journal, *database_, replay_options);
     const JournalReplay& r = recovery_.replay;
-    if (r.damage) recovery_.messages.push_back(r.damage->message);
+    recovery_.messages.insert(recovery_.messages.end(), r.messages.begin(), r.messages.end());
     if (r.stale) {
       recovery_.messages.push_back(
           "journal '" + journal + "' continues next id " + std::to_string(r.header.base_next_id) + " but snapshot '" +
@@ -157,11 +171,36 @@ void DurableDatabase::Recover() {
   }
   for (const std::string& m : recovery_.messages) Log(m);
   next_id_ = database_->next_id();
-  journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);
+  journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight, options_.journal_calls);
 }
 
 void DurableDatabase::CheckWritable() const {
   VPR_CHECK(journal_ != nullptr, refusal_);
+}
+
+void DurableDatabase::RestartJournalIfMissing() {
+  if (!journal_missing_) return;
+  std::unique_lock<WriterPriorityMutex> hold(gate_);
+  if (journal_) return;
+  // The checkpoint that could not start it (a full disk) left everything else consistent: the journal
+  // it would have started is started now, once there is space.
+  const std::string refusal = restart_refusal_;
+  try {
+    StartJournal(restart_base_);
+    refusal_.clear();
+    ResetCheckpointPolicy();  // the new writer numbers its records from 1
+    Log("started journal '" + journal_path() + "' that a failed checkpoint could not: changes are accepted again");
+  } catch (const Error& e) {
+    restart_refusal_ = refusal;
+    refusal_ = refusal + " (starting it again failed: " + e.what() + ")";
+  }
+}
+
+void DurableDatabase::GiveBackRefusedIds() {
+  // Exclusive: no change in flight, so memory holds every change the journal does. Ids above the
+  // last one stored are free again, unless a failure left records in doubt in the file.
+  std::unique_lock<WriterPriorityMutex> hold(gate_);
+  if (journal_ && !journal_->poisoned()) next_id_ = database_->next_id();
 }
 
 size_t DurableDatabase::Commit(std::vector<uint8_t> record, const std::function<size_t()>& apply) {
@@ -194,8 +233,9 @@ size_t DurableDatabase::Commit(std::vector<std::vector<uint8_t>> records, const 
 
 ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {
   CheckAddable(info, descriptor, *database_);
+  RestartJournalIfMissing();
   ReferenceId id = 0;
-  {
+  try {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
     CheckWritable();
     // Taken under the gate, so every ADD of a journal has an id at or above its base next id.
@@ -207,6 +247,9 @@ ReferenceId DurableDatabase::Add(const ReferenceInfo& info, const VladDescriptor
       database_->Restore(with_id, descriptor);
       return size_t{1};
     });
+  } catch (const JournalRefused&) {
+    GiveBackRefusedIds();  // nothing of it is in the journal: its id is not spent
+    throw;
   }
   WakeCheckpointerIfDue();
   return id;
@@ -225,7 +268,8 @@ std::vector<ReferenceId> DurableDatabase::AddAll(const std::vector<ReferenceInfo
   }
   std::vector<ReferenceId> ids;
   if (infos.empty()) return ids;
-  {
+  RestartJournalIfMissing();
+  try {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
     CheckWritable();
     const ReferenceId first = next_id_.fetch_add(infos.size());
@@ -242,12 +286,16 @@ std::vector<ReferenceId> DurableDatabase::AddAll(const std::vector<ReferenceInfo
       for (size_t i = 0; i < with_ids.size(); ++i) database_->Restore(with_ids[i], descriptors[i]);
       return with_ids.size();
     });
+  } catch (const JournalRefused&) {
+    GiveBackRefusedIds();
+    throw;
   }
   WakeCheckpointerIfDue();
   return ids;
 }
 
 bool DurableDatabase::Remove(ReferenceId id) {
+  RestartJournalIfMissing();
   size_t removed = 0;
   {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
@@ -265,6 +313,7 @@ bool DurableDatabase::Remove(ReferenceId id) {
 size_t DurableDatabase::RemoveSource(const std::string& source) {
   VPR_CHECK(source.size() <= kMaxSourceLength, "durable database: source name of ", source.size(),
             " bytes exceeds the limit of ", kMaxSourceLength);
+  RestartJournalIfMissing();
   size_t removed = 0;
   {
     std::shared_lock<WriterPriorityMutex> hold(gate_);
@@ -275,10 +324,20 @@ size_t DurableDatabase::RemoveSource(const std::string& source) {
   return removed;
 }
 
+void DurableDatabase::MarkJournalMissing(ReferenceId base_next_id) {
+  restart_base_ = base_next_id;
+  restart_refusal_ = refusal_;
+  journal_missing_ = true;
+}
+
 void DurableDatabase::StartJournal(ReferenceId base_next_id) {
   const DatabaseOptions& o = options_.database;
+  // Until it is in place, a change retries it (RestartJournalIfMissing) with the refusal to give.
+  MarkJournalMissing(base_next_id);
+  if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalStarting);
   CreateJournalFile(journal_path(), JournalHeader{o.vocabulary_id, o.V, o.K, base_next_id});
-  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight);
+  journal_ = std::make_unique<JournalWriter>(journal_path(), options_.max_syncs_in_flight, options_.journal_calls);
+  journal_missing_ = false;
 }
 
 void DurableDatabase::ResetCheckpointPolicy() {
@@ -322,13 +381,15 @@ void DurableDatabase::Checkpoint() {
     fs::rename(journal, previous, ec);
     if (ec) {
       // Nothing changed on disk: go on appending to the same journal (a new writer numbers from 1).
-      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight);
+      journal_ = std::make_unique<JournalWriter>(journal, options_.max_syncs_in_flight, options_.journal_calls);
       applied_ = 0;
       Fail("durable database: cannot rename journal '", journal, "' to '", previous, "': ", ec.message());
     }
     previous_pending_ = true;
     refusal_ = "durable database '" + snapshot_path() + "': a checkpoint rotated journal '" + journal +
-               "' but could not start a new one; changes are refused until a checkpoint succeeds";
+               "' but could not start a new one; changes are refused until it can be started (each change tries "
+               "again) or a checkpoint succeeds";
+    MarkJournalMissing(next);
     SyncDirectory(ParentOf(journal));
     StartJournal(next);
     refusal_.clear();
@@ -361,8 +422,9 @@ void DurableDatabase::BlockingCheckpoint(AtomicFileWriter& snapshot, ReferenceId
   // it holds an ADD): appending to it would put acknowledged changes where open discards them.
   journal_.reset();
   refusal_ = "durable database '" + snapshot_path() +
-             "': a checkpoint wrote the snapshot but could not start a new journal; changes are refused until a "
-             "checkpoint succeeds";
+             "': a checkpoint wrote the snapshot but could not start a new journal; changes are refused until it "
+             "can be started (each change tries again) or a checkpoint succeeds";
+  MarkJournalMissing(next);
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kSnapshotWritten);
   std::error_code ec;
   fs::remove(previous_journal_path(), ec);

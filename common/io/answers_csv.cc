@@ -1,10 +1,10 @@
 #include "io/answers_csv.h"
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/input_file.h"
 #include "util/check.h"
 
 namespace vpr {
@@ -82,6 +82,14 @@ void AppendLine(std::string& text, const AnswerRecord& r, const AnswerMatchRecor
   text += "\n";
 }
 
+void CheckHeaderLine(std::string line, const std::string& path) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  VPR_CHECK(line != kOldHeader, path, ":1: this is the older answers format (8 columns, before vpr_msgs wire "
+                                      "version 1); write it again with this vpr-extractor --answers-csv");
+  VPR_CHECK(line == AnswersCsvHeader(), path, ":1: expected the header '", AnswersCsvHeader(),
+            "' (a file written by vpr-extractor --answers-csv)");
+}
+
 }  // namespace
 
 const std::string& AnswersCsvHeader() {
@@ -134,15 +142,22 @@ void WriteAnswersCsv(const std::string& path, const std::vector<AnswerRecord>& r
 }
 
 std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path) {
-  VPR_CHECK(std::filesystem::is_regular_file(path), "answers file '", path, "' does not exist or is not a file");
-  std::ifstream in(path);
+  const InputFile file(path, "answers file '" + path + "'");
+  // The header line is the magic: checked before the file is read whole (and that within a bound).
+  const std::vector<uint8_t> head = file.ReadPrefix(AnswersCsvHeader().size() + 2);
+  const std::string first(head.begin(), head.end());
+  VPR_CHECK(!first.empty(), path, ": empty (expected the header '", AnswersCsvHeader(), "')");
+  CheckHeaderLine(first.substr(0, first.find('\n')), path);
+  constexpr uint64_t kMaxAnswersBytes = uint64_t{4} << 30;  // ~40 million answers
+  const std::vector<uint8_t> bytes = file.ReadAll(kMaxAnswersBytes);
+  return ParseAnswersCsv(std::string(bytes.begin(), bytes.end()), path);
+}
+
+std::vector<AnswerRecord> ParseAnswersCsv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   std::string line;
   VPR_CHECK(std::getline(in, line), path, ": empty (expected the header '", AnswersCsvHeader(), "')");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  VPR_CHECK(line != kOldHeader, path, ":1: this is the older answers format (8 columns, before vpr_msgs wire "
-                                      "version 1); write it again with this vpr-extractor --answers-csv");
-  VPR_CHECK(line == AnswersCsvHeader(), path, ":1: expected the header '", AnswersCsvHeader(),
-            "' (a file written by vpr-extractor --answers-csv)");
+  CheckHeaderLine(line, path);
   std::vector<AnswerRecord> out;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty() || line == "\r") continue;

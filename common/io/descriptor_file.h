@@ -26,7 +26,10 @@ struct DescriptorSet {
 // Writes format version 2 (docs/formats.md).
 void WriteDescriptorSet(const std::string& path, const DescriptorSet& set);
 // Reads versions 1 (no signatures) and 2. Validates every descriptor and signature; throws naming
-// the file for a truncated, corrupt or inconsistent file.
+// the file for a truncated, corrupt or inconsistent file. Magic, version and count are checked
+// against the file size before the file is read whole.
 DescriptorSet ReadDescriptorSet(const std::string& path);
+// The same from bytes in memory; `what` names them in errors.
+DescriptorSet ParseDescriptorSet(const std::vector<uint8_t>& bytes, const std::string& what);
 
 }  // namespace vpr

@@ -52,6 +52,12 @@ template <typename Message>
 bool IsUndecodable(const Message& m) {
   return m.wire_version() == kUndecodableWireVersion;
 }
+// Camera samples carry no wire_version: their mark is the encoding / format prefix.
+constexpr const char* kUndecodableImagePrefix = "undecodable: ";
+inline bool IsUndecodable(const sensor_msgs::msg::Image& m) { return m.encoding().rfind(kUndecodableImagePrefix, 0) == 0; }
+inline bool IsUndecodable(const sensor_msgs::msg::CompressedImage& m) {
+  return m.format().rfind(kUndecodableImagePrefix, 0) == 0;
+}
 // The reason MarkUndecodable kept.
 inline const std::string& UndecodableReason(const vpr_msgs::msg::Descriptor& m) { return m.metadata(); }
 inline const std::string& UndecodableReason(const vpr_msgs::msg::Command& m) { return m.argument(); }

@@ -162,5 +162,26 @@ TEST(DecodeGuard, ReadersHoldAtMostTheirExplicitSamplesAndShareNoSegments) {
   EXPECT_EQ(ReliableWriterQos().data_sharing().kind(), eprosima::fastdds::dds::OFF);
 }
 
+// Found by storage's fuzz_wire_image (docs/fuzzing.md): a payload whose encapsulation header is not
+// CDR makes the generated type support throw out of deserialize, which inside Fast DDS's receive
+// thread ends the process. Behind the guard it is a marked camera sample with no pixels.
+TEST(DecodeGuard, ABadEncapsulationIsAMarkedCameraSampleNotAThrow) {
+  const std::vector<uint8_t> bytes = {0x07, 0x01, 0x00, 0x00, 0x10, 0x00, 0x00, 0x00};
+  SerializedPayload_t p = Payload(bytes);
+  sensor_msgs::msg::ImagePubSubType plain;
+  sensor_msgs::msg::Image image;
+  EXPECT_ANY_THROW(plain.deserialize(&p, &image)) << "the type support no longer throws: the guard is moot";
+  image.width(4);
+  ASSERT_TRUE(Decode(bytes, &image));
+  EXPECT_EQ(image.width(), 0u);
+  EXPECT_TRUE(image.data().empty());
+  EXPECT_EQ(image.encoding().rfind("undecodable: ", 0), 0u) << image.encoding();
+  sensor_msgs::msg::CompressedImage c;
+  c.data({1, 2, 3});
+  ASSERT_TRUE(Decode(bytes, &c));
+  EXPECT_TRUE(c.data().empty());
+  EXPECT_EQ(c.format().rfind("undecodable: ", 0), 0u) << c.format();
+}
+
 }  // namespace
 }  // namespace vpr::dds
