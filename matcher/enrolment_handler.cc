@@ -41,7 +41,7 @@ std::vector<vpr_msgs::msg::Answer> RequestHandler::HandleEnrolments(std::vector<
           batch.repeats.emplace_back(i, earlier->second);
           continue;
         }
-        if (const ReferenceId existing = database_.FindKey(key)) {
+        if (const ReferenceId existing = writer_.database().FindKey(key)) {
           answers[i] = Begin(r);
           SetEnrolled(answers[i], options_.shard.GlobalId(existing), true);
           ++duplicates_;
@@ -101,7 +101,9 @@ vpr_msgs::msg::Answer RequestHandler::Map(vpr_msgs::msg::Descriptor& request) {
     SearchParams params = ParamsOf(request);
     const int k = params.k;
     const bool owner = options_.shard.Owns(request.source(), request.frame());
-    const ReferenceId existing = owner && !request.allow_duplicate() ? database_.FindKey(EffectiveKeyOf(request)) : 0;
+    // Looked up in the store the enrolment goes to (DatabaseWriter's ReferenceStore).
+    const ReferenceId existing =
+        owner && !request.allow_duplicate() ? writer_.database().FindKey(EffectiveKeyOf(request)) : 0;
     // A retry must not find the reference its first try enrolled: search one more and leave it out.
     if (existing) ++params.k;
     ReferenceInfo info = ReferenceInfoOf(request);

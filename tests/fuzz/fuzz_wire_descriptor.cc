@@ -12,10 +12,12 @@ VPR_FUZZ_TARGET {
   const vpr::matcher::RequestStatus status = vpr::matcher::ValidateDescriptor(message, vocabulary);
   (void)vpr::matcher::DescribeRequest(message);
   if (status.ok()) {
-    const vpr::ReferenceInfo info = vpr::matcher::ReferenceInfoOf(message);
+    // As the matcher: only an enrolment (ENROL, MAP) is made a reference, region signature included
+    // (validated for those kinds only); every accepted request is made a descriptor. A throw here
+    // (uncaught) is a finding: validation let an invalid request through.
+    if (vpr::matcher::Enrols(message)) (void)vpr::matcher::ReferenceInfoOf(message);
     vpr::VladDescriptor d = vpr::matcher::TakeDescriptor(message);
-    d.Validate();  // a throw here (uncaught) is a finding: validation let an invalid descriptor through
-    (void)info;
+    d.Validate();
   }
   return 0;
 }
