@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(VPR_NATIVE_ARCH "Optimise for the CPU of the build machine (-march=native); turn off for portable binaries" ON)
+option(VPR_NATIVE_ARCH "Optimise for the CPU of the build machine (-march=native); OFF for portable binaries and packages (cpack refuses a native build)" ON)
 option(VPR_WERROR "Treat warnings in project code as errors" OFF)
 option(VPR_BUILD_TESTS "Build the tests" ON)
 option(VPR_BUILD_BENCH "Build the benchmarks" ON)
@@ -26,12 +26,19 @@ endif()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
+# Image headers and strict JPEG checking before OpenCV decodes (common/io/image_*.cc).
+find_package(JPEG REQUIRED)
+find_package(TIFF REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
+
+# Install, the exported package and the .deb (docs/deployment.md): one place, naming the targets.
+include(cmake/VprInstall.cmake)
+include(cmake/VprPackage.cmake)
 
 if(VPR_BUILD_TESTS)
   enable_testing()

@@ -27,10 +27,10 @@ class ExtractionPipeline {
   using Failed = std::function<void(const Frame& frame, const std::string& reason)>;
 
   // Loads `workers` copies of the network now, on this thread, so a bad model fails before any
-  // frame is read. workers = 0: one per core.
+  // frame is read. workers = 0: one per core. Frames larger than `max_pixels` fail undecoded.
   ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder, int workers,
                      FrameQueue& queue, SourceStats& stats, std::vector<std::string> source_names, Sink sink,
-                     Failed failed = nullptr);
+                     Failed failed = nullptr, uint64_t max_pixels = kDefaultMaxPixels);
   ~ExtractionPipeline();
 
   void Start();
@@ -50,6 +50,7 @@ class ExtractionPipeline {
   std::vector<std::string> names_;
   Sink sink_;
   Failed failed_;
+  const uint64_t max_pixels_;
   std::vector<std::thread> threads_;
 };
 

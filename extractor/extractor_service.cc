@@ -119,7 +119,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
         o.reason = reason;
         report_.Add(o);
         if (o.frame.role == Role::kQuery) answers_.Add(UnansweredRecord(o.frame, reason));
-      });
+      },
+      static_cast<uint64_t>(options_.max_pixels));
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
@@ -180,6 +181,9 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   auto stopping = [&] { return stop_ || (interrupted && *interrupted); };
   pipeline_->Start();
   StartInputs(/*live=*/true);
+  // Ready before waiting for a matcher: systemd would otherwise fail the start of a robot whose
+  // matcher is not up yet.
+  notifier_.Ready();
 
   bool has_finite = false;
   for (const auto& in : options_.inputs) has_finite |= !in.live();
@@ -189,8 +193,10 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
     const auto deadline = Clock::now() + std::chrono::milliseconds(options_.wait_matcher_ms);
     // In slices, so that SIGINT is not ignored while waiting.
     bool matched = false;
-    while (!(matched = client_->WaitForMatcher(Millis(0))) && !stopping() && Clock::now() < deadline)
+    while (!(matched = client_->WaitForMatcher(Millis(0))) && !stopping() && Clock::now() < deadline) {
+      notifier_.WatchdogTick();
       client_->WaitForMatcher(Millis(100));
+    }
     if (stopping()) return Finish();
     if (!matched) {
       Fail("no matcher answered within ", options_.wait_matcher_ms, " ms on DDS domain ", options_.dds.domain,
@@ -204,6 +210,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   bool announced_done = false;
   while (!stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a flag a signal handler sets
+    notifier_.WatchdogTick();
     if (has_finite && !options_.HasLiveInputs() && FiniteInputsDone()) {
       if (options_.exit_when_done) break;
       if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
@@ -217,6 +224,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
 }
 
 int ExtractorService::Finish() {
+  notifier_.Stopping();
   StopInputs();
   queue_.Close();
   // Workers waiting for room in the window give up at the deadline too.

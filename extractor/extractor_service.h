@@ -20,6 +20,7 @@
 #include "extractor/frame_source.h"
 #include "matcher_client.h"
 #include "pipeline/place_encoder.h"
+#include "util/service_notify.h"
 #include "vlad/vocabulary.h"
 
 namespace vpr::extractor {
@@ -77,6 +78,7 @@ class ExtractorService {
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_stats_;
   std::vector<CountersSnapshot> last_snapshot_;
+  ServiceNotifier notifier_;  // systemd Type=notify: READY, WATCHDOG from run()'s loops, STOPPING
 };
 
 }  // namespace vpr::extractor

@@ -27,9 +27,9 @@ std::vector<vpr_msgs::msg::Answer> RequestHandler::HandleEnrolments(std::vector<
     vpr_msgs::msg::Descriptor& r = requests[i].request;
     const RequestStatus status = ValidateDescriptor(r, vocabulary_);
     if (!status.ok()) {
-      answers[i] = RefuseDescriptor(r, status.reason);
+      answers[i] = RefuseDescriptor(r, status.reason, status.kind);
     } else if (!Enrols(r)) {
-      answers[i] = RefuseDescriptor(r, "a query on the enrolments topic (send it on the queries topic)");
+      answers[i] = RefuseDescriptor(r, "a query on the enrolments topic (send it on the queries topic)", "topic");
     } else if (r.kind() == vpr_msgs::msg::KIND_MAP) {
       Apply(batch, requests, answers);  // its search sees every enrolment before it
       answers[i] = Map(r);
@@ -41,7 +41,7 @@ std::vector<vpr_msgs::msg::Answer> RequestHandler::HandleEnrolments(std::vector<
           batch.repeats.emplace_back(i, earlier->second);
           continue;
         }
-        if (const ReferenceId existing = database_.FindKey(key)) {
+        if (const ReferenceId existing = writer_.database().FindKey(key)) {
           answers[i] = Begin(r);
           SetEnrolled(answers[i], options_.shard.GlobalId(existing), true);
           ++duplicates_;
@@ -73,7 +73,7 @@ void RequestHandler::Apply(Batch& batch, std::vector<ReceivedDescriptor>& reques
     for (size_t j = 0; j < batch.members.size(); ++j) {
       const size_t i = batch.members[j];
       if (!failure.empty()) {
-        answers[i] = RefuseDescriptor(requests[i].request, failure);
+        answers[i] = RefuseDescriptor(requests[i].request, failure, "database");
         continue;
       }
       answers[i] = Begin(requests[i].request);
@@ -85,7 +85,7 @@ void RequestHandler::Apply(Batch& batch, std::vector<ReceivedDescriptor>& reques
   // A repeat of a key enrolled earlier in the batch gets that enrolment's outcome.
   for (const auto& [i, earlier] : batch.repeats) {
     if (answers[earlier].kind() != vpr_msgs::msg::ANSWER_ENROLLED) {
-      answers[i] = RefuseDescriptor(requests[i].request, answers[earlier].error());
+      answers[i] = RefuseDescriptor(requests[i].request, answers[earlier].error(), "database");
       continue;
     }
     answers[i] = Begin(requests[i].request);
@@ -101,7 +101,9 @@ vpr_msgs::msg::Answer RequestHandler::Map(vpr_msgs::msg::Descriptor& request) {
     SearchParams params = ParamsOf(request);
     const int k = params.k;
     const bool owner = options_.shard.Owns(request.source(), request.frame());
-    const ReferenceId existing = owner && !request.allow_duplicate() ? database_.FindKey(EffectiveKeyOf(request)) : 0;
+    // Looked up in the store the enrolment goes to (DatabaseWriter's ReferenceStore).
+    const ReferenceId existing =
+        owner && !request.allow_duplicate() ? writer_.database().FindKey(EffectiveKeyOf(request)) : 0;
     ReferenceInfo info = ReferenceInfoOf(request);
     DeciderQuery query = DeciderQueryOf(request, std::move(params));
     // A retry must not find the reference its first try enrolled: it is left out of the decision.
@@ -129,7 +131,7 @@ vpr_msgs::msg::Answer RequestHandler::Map(vpr_msgs::msg::Descriptor& request) {
     }
     answer.database_size(database_.size());
   } catch (const Error& e) {
-    answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what());
+    answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what(), "database");
   }
   return answer;
 }

@@ -72,20 +72,22 @@ bool RequestHandler::IsMine(const vpr_msgs::msg::Descriptor& request) {
 }
 
 vpr_msgs::msg::Answer RequestHandler::Refuse(vpr_msgs::msg::Answer answer, const std::string& who,
-                                             const std::string& reason) {
+                                             const std::string& reason, const std::string& kind) {
   ++rejected_;
+  if (options_.on_rejected) options_.on_rejected(kind);
   options_.log("vpr-matcher " + options_.matcher_id + ": rejected " + who + ": " + reason);
   SetError(answer, reason);
   return answer;
 }
 
 vpr_msgs::msg::Answer RequestHandler::RefuseDescriptor(const vpr_msgs::msg::Descriptor& request,
-                                                       const std::string& reason) {
+                                                       const std::string& reason, const std::string& kind) {
   vpr_msgs::msg::Answer answer = Begin(request);
-  if (!dds::IsUndecodable(request)) return Refuse(std::move(answer), DescribeRequest(request), reason);
+  if (!dds::IsUndecodable(request)) return Refuse(std::move(answer), DescribeRequest(request), reason, kind);
   // A sample that broke a bound or did not decode: counted apart, and its log lines limited (a flood
   // of them is an attack or a broken peer, not a stream of requests to report one by one).
   ++refused_samples_;
+  if (options_.on_rejected) options_.on_rejected("undecodable");
   uint64_t left_out = 0;
   if (refused_sample_log_.Allow(&left_out))
     options_.log("vpr-matcher " + options_.matcher_id + ": refused a sample from client '" + request.client_id() +
@@ -119,11 +121,13 @@ vpr_msgs::msg::Answer RequestHandler::HandleQuery(vpr_msgs::msg::Descriptor& req
   vpr_msgs::msg::Answer answer;
   const RequestStatus status = ValidateDescriptor(request, vocabulary_);
   if (!status.ok()) {
-    answer = RefuseDescriptor(request, status.reason);
+    answer = RefuseDescriptor(request, status.reason, status.kind);
   } else if (request.kind() != vpr_msgs::msg::KIND_QUERY) {
     // The topics are the rights (docs/dds.md): a sample on the queries topic must not change the map.
-    answer = RefuseDescriptor(request, "an enrolment or map request on the queries topic (send it on the enrolments "
-                                       "topic; this one only asks)");
+    answer = RefuseDescriptor(request,
+                              "an enrolment or map request on the queries topic (send it on the enrolments topic; "
+                              "this one only asks)",
+                              "topic");
   } else {
     answer = Begin(request);
     try {
@@ -137,7 +141,7 @@ vpr_msgs::msg::Answer RequestHandler::HandleQuery(vpr_msgs::msg::Descriptor& req
       ++queries_;
     } catch (const Error& e) {
       // The database's own checks: validation above should have caught everything, so say so.
-      answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what());
+      answer = RefuseDescriptor(request, std::string("database refused it: ") + e.what(), "database");
     }
   }
   answer.match_ms(MillisecondsSince(received));
@@ -150,6 +154,7 @@ vpr_msgs::msg::Answer RequestHandler::HandleCommand(const vpr_msgs::msg::Command
                           "' (sequence " + std::to_string(request.sequence_number()) + ")";
   if (dds::IsUndecodable(request)) {
     ++refused_samples_;
+    if (options_.on_rejected) options_.on_rejected("undecodable");
     uint64_t left_out = 0;
     if (refused_sample_log_.Allow(&left_out))
       options_.log("vpr-matcher " + options_.matcher_id + ": refused a command sample from client '" +
@@ -172,7 +177,8 @@ vpr_msgs::msg::Answer RequestHandler::HandleCommand(const vpr_msgs::msg::Command
   } else if (request.command() == "remove" || request.command() == "remove_source") {
     answer = Remove(request, std::move(answer), who);
   } else {
-    answer = Refuse(std::move(answer), who, "unknown command '" + request.command() + "' (known: save, ping, remove, remove_source)");
+    answer = Refuse(std::move(answer), who,
+                    "unknown command '" + request.command() + "' (known: save, ping, remove, remove_source)", "command");
   }
   answer.match_ms(MillisecondsSince(received));
   return answer;
@@ -183,7 +189,10 @@ vpr_msgs::msg::Answer RequestHandler::Remove(const vpr_msgs::msg::Command& reque
   Mutation m;
   if (request.command() == "remove") {
     const std::optional<ReferenceId> id = dds::ParseReferenceId(request.argument());
-    if (!id) return Refuse(std::move(answer), who, "'" + request.argument() + "' is not a reference id (a decimal number above 0)");
+    if (!id) {
+      return Refuse(std::move(answer), who,
+                    "'" + request.argument() + "' is not a reference id (a decimal number above 0)", "command");
+    }
     m.kind = Mutation::Kind::kRemove;
     // Every shard hears the command; only the one whose id it is holds the reference.
     if (!options_.shard.IsGlobalIdMine(*id)) {
@@ -192,11 +201,13 @@ vpr_msgs::msg::Answer RequestHandler::Remove(const vpr_msgs::msg::Command& reque
     }
     m.info.id = options_.shard.LocalId(*id);
   } else {
-    if (request.argument().empty()) return Refuse(std::move(answer), who, "remove_source needs the source name as its argument");
+    if (request.argument().empty())
+      return Refuse(std::move(answer), who, "remove_source needs the source name as its argument", "command");
     if (request.argument().size() > kMaxSourceLength)
       return Refuse(std::move(answer), who,
                     "source name of " + std::to_string(request.argument().size()) + " bytes exceeds the limit of " +
-                        std::to_string(kMaxSourceLength));
+                        std::to_string(kMaxSourceLength),
+                    "limit");
     m.kind = Mutation::Kind::kRemoveSource;
     m.info.source = request.argument();
   }

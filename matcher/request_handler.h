@@ -32,6 +32,9 @@ struct HandlerOptions {
   ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
   // Where refusals and failures are reported, one line each; default: stderr.
   std::function<void(const std::string& line)> log;
+  // Called with each refusal's kind ("vocabulary", "shape", "command", ...: RequestStatus::kind) for
+  // the metrics; empty = nothing. Runs on the handling thread: must not block.
+  std::function<void(const std::string& kind)> on_rejected;
 };
 
 // A request as taken off DDS, with when.
@@ -107,8 +110,11 @@ class RequestHandler {
 
  private:
   struct Batch;
-  vpr_msgs::msg::Answer Refuse(vpr_msgs::msg::Answer answer, const std::string& who, const std::string& reason);
-  vpr_msgs::msg::Answer RefuseDescriptor(const vpr_msgs::msg::Descriptor& request, const std::string& reason);
+  // `kind`: the refusal's metrics label (RequestStatus::kind).
+  vpr_msgs::msg::Answer Refuse(vpr_msgs::msg::Answer answer, const std::string& who, const std::string& reason,
+                               const std::string& kind);
+  vpr_msgs::msg::Answer RefuseDescriptor(const vpr_msgs::msg::Descriptor& request, const std::string& reason,
+                                         const std::string& kind);
   vpr_msgs::msg::Answer Begin(const vpr_msgs::msg::Descriptor& request) const;
   vpr_msgs::msg::Answer Begin(const std::string& client_id, uint64_t sequence_number) const;
   SearchParams ParamsOf(const vpr_msgs::msg::Descriptor& request) const;

@@ -3,6 +3,7 @@
 // (eval/decision_montage.h), written to montage.png beside the other reports.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "eval/ground_truth.h"
 #include "eval/traverse_decisions.h"
 #include "io/descriptor_file.h"
+#include "io/image_decode.h"
 #include "util/flags.h"
 
 namespace vpr::cli {
@@ -24,6 +26,7 @@ struct EvalMontage {
   std::vector<std::string> query_images;     // one path per query
   std::vector<std::string> reference_images; // one per reference
   CellGeometry geometry;                     // feature-map cells -> image pixels
+  uint64_t max_pixels = kDefaultMaxPixels;   // --max-pixels: larger images are refused before decoding
 };
 
 // Reads --montage, --montage-on, --query-images, --reference-images. The images are the folders

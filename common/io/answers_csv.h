@@ -56,8 +56,11 @@ const std::string& AnswersCsvHeader();
 void WriteAnswersCsv(const std::string& path, const std::vector<AnswerRecord>& records);
 
 // Throws vpr::Error naming file and line for a malformed line, a wrong header (naming the older
-// 8-column format when it is that), or a query's lines out of rank order.
+// 8-column format when it is that), or a query's lines out of rank order. The header line is
+// checked before the file is read whole.
 std::vector<AnswerRecord> ReadAnswersCsv(const std::string& path);
+// The same from the file's text in memory; `path` names it in errors.
+std::vector<AnswerRecord> ParseAnswersCsv(const std::string& text, const std::string& path);
 
 // One CSV field: quoted (quotes doubled) when it holds a comma, quote or line break.
 std::string CsvField(const std::string& s);

@@ -36,12 +36,12 @@ void MarkUndecodable(sensor_msgs::msg::Image& m, const std::string& reason) {
   m.width(0);
   m.height(0);
   m.data().clear();
-  m.encoding("undecodable: " + reason);
+  m.encoding(kUndecodableImagePrefix + reason);
 }
 
 void MarkUndecodable(sensor_msgs::msg::CompressedImage& m, const std::string& reason) {
   m.data().clear();
-  m.format("undecodable: " + reason);
+  m.format(kUndecodableImagePrefix + reason);
 }
 
 }  // namespace vpr::dds

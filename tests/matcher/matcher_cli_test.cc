@@ -117,8 +117,7 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
 
 TEST_F(MatcherCliTest, LoopClosureFlagsAreCheckedBeforeConnecting) {
   std::mt19937 rng(33);
-  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q.jpg"}, {RandomDescriptor(32, 8, 4, rng)}, "",
-                        {}};
+  DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q.jpg"}, {RandomDescriptor(32, 8, 4, rng)}, "", {}};
   WriteDescriptorSet(dir_.File("q.vpd"), queries);
   std::string out;
   std::vector<std::string> base{"query", "--descriptors", dir_.File("q.vpd"), "--domain", std::to_string(domain_)};

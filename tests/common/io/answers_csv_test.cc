@@ -167,6 +167,10 @@ TEST(AnswersCsv, RefusesMalformedFilesNamingTheLine) {
   EXPECT_EQ(refused("other.csv", head + good + "q,1,0,,2,6,r,0,0,,0.4,0.5,0,1,cosine" + kRow2),
             dir.File("other.csv") + ":3: match of rank 2 of query 'q' frame 1 does not follow its rank 1");
   EXPECT_EQ(refused("ok.csv", head + good), "(accepted)");
+  // The same rules on text in memory (the fuzz target's entry), naming the given path.
+  EXPECT_EQ(ParseAnswersCsv(head + good, "mem").size(), 1u);
+  EXPECT_VPR_ERROR(ParseAnswersCsv("", "mem"), "mem: empty (expected the header");
+  EXPECT_VPR_ERROR(ParseAnswersCsv(head + "q,0,0\n", "mem"), "mem:2: expected 23 fields, found 3");
 }
 
 }  // namespace
