@@ -82,8 +82,8 @@ RequestStatus ValidateDescriptor(const vpr_msgs::msg::Descriptor& msg, const Voc
     }
     // Stored codes of another size would make every later query's re-ranking fail.
     if (msg.regions().count() > 0 && msg.regions().code_bytes() != kRegionCodeBytes)
-      return Refuse("region signature: codes of ", msg.regions().code_bytes(), " bytes; this matcher compares ",
-                    kRegionCodeName, " codes of ", kRegionCodeBytes, " bytes");
+      return Refuse("malformed", "region signature: codes of ", msg.regions().code_bytes(),
+                    " bytes; this matcher compares ", kRegionCodeName, " codes of ", kRegionCodeBytes, " bytes");
   }
   if (Searches(msg)) {
     if (msg.top_k() > kMaxTopK) return Refuse("limit", "top_k ", msg.top_k(), " exceeds the limit of ", kMaxTopK);

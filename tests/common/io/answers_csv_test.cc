@@ -170,7 +170,7 @@ TEST(AnswersCsv, RefusesMalformedFilesNamingTheLine) {
   // The same rules on text in memory (the fuzz target's entry), naming the given path.
   EXPECT_EQ(ParseAnswersCsv(head + good, "mem").size(), 1u);
   EXPECT_VPR_ERROR(ParseAnswersCsv("", "mem"), "mem: empty (expected the header");
-  EXPECT_VPR_ERROR(ParseAnswersCsv(head + "q,0,0\n", "mem"), "mem:2: expected 23 fields, found 3");
+  EXPECT_VPR_ERROR(ParseAnswersCsv(head + "q,0,0\n", "mem"), "mem:2: expected 27 fields, found 3");
 }
 
 }  // namespace
