@@ -113,12 +113,14 @@ ExtractorService::ExtractorService(ExtractorOptions options)
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
       [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); },
       [this](const Frame& f, const std::string& reason) {
+        // A folder's or video's frame is owed to the matcher; a live camera's malformed sample is
+        // counted (like a dropped one) but does not fail the run.
+        if (options_.inputs[f.source].live()) return;
         FrameOutcome o;
         o.frame = InfoOf(f);
         o.outcome = Outcome::kFailed;
         o.reason = reason;
         report_.Add(o);
-        if (o.frame.role == Role::kQuery) answers_.Add(UnansweredRecord(o.frame, reason));
       });
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
@@ -179,6 +181,9 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   last_snapshot_.assign(stats_.size(), CountersSnapshot{});
   auto stopping = [&] { return stop_ || (interrupted && *interrupted); };
   pipeline_->Start();
+  // The handshake starts now for every input (it creates the request writers, so a matcher discovers
+  // them): a live frame that finds no matcher yet waits in the delivery window, bounded.
+  client_->WaitForMatcher(Millis(0));
   StartInputs(/*live=*/true);
 
   bool has_finite = false;

@@ -62,8 +62,9 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << "extractor did not finish:\n" << extractor.Output();
-  ASSERT_EQ(*code, 0) << extractor.Output();
-  // It exits only once every descriptor was acknowledged, so all 5 are here.
+  // Exit 1: query frame 2 is corrupt, so not every frame was answered.
+  ASSERT_EQ(*code, 1) << extractor.Output();
+  // It exits only once every descriptor was answered, so all 5 are here.
   ASSERT_TRUE(sink.BlockFor(5, Millis(10000))) << extractor.Output();
   const std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   EXPECT_EQ(got.size(), 5u);
@@ -117,6 +118,13 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   EXPECT_NE(out.find("queries (folder, query): received 4, encoded 3, published 3, dropped 0, lost 0, failed 1"),
             std::string::npos)
       << out;
+  // The fake matcher stored both references and answered the 3 readable queries; frame 2 is listed.
+  EXPECT_NE(out.find("refs enrolments: stored 2 (duplicates already stored 0), rejected 0, unconfirmed 0, failed 0"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("queries queries: answered 3, rejected 0, unconfirmed 0, failed 1"), std::string::npos) << out;
+  EXPECT_NE(out.find("not stored or answered: 1 of 6 frames:\n    queries frame 2 (q2.jpg): failed"), std::string::npos)
+      << out;
 }
 
 // A fake matcher: enrolments are acknowledged; query frame f gets reference 1000+f of source "refs",
@@ -163,7 +171,9 @@ TEST_F(ExtractorFolder, AnswersCsvHoldsEveryMatchOfEveryQuery) {
   ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << extractor.Output();
-  ASSERT_EQ(*code, 0) << extractor.Output();
+  // Exit 1: query frame 3 was refused by the matcher (ANSWER_ERROR), so not every query was answered.
+  ASSERT_EQ(*code, 1) << extractor.Output();
+  EXPECT_NE(extractor.Output().find("  rejected 1: database busy, try again"), std::string::npos) << extractor.Output();
   std::ifstream in(csv);
   std::stringstream text;
   text << in.rdbuf();
@@ -200,7 +210,7 @@ TEST_F(ExtractorFolder, FailsClearlyWhenNoMatcherAppears) {
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << extractor.Output();
   EXPECT_EQ(*code, 1);
-  EXPECT_NE(extractor.Output().find("no matcher was discovered within 300 ms"), std::string::npos)
+  EXPECT_NE(extractor.Output().find("no matcher answered within 300 ms"), std::string::npos)
       << extractor.Output();
 }
 

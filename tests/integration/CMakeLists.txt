@@ -7,3 +7,12 @@ set_tests_properties(integration.TwoExtractorsEnrolAtOnce PROPERTIES
   TIMEOUT 240
   # After matcher.shm_clean: cleaning Fast DDS shared memory while this test's processes run breaks them.
   FIXTURES_REQUIRED matcher_dds)
+# The matcher paused, killed, stopped and restarted during enrolment from two extractors; another
+# vocabulary rejected (issue 8): exit codes, --not-stored lists and the stored set agree.
+add_test(NAME integration.MatcherFaultsDuringEnrolment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/matcher_faults_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(integration.MatcherFaultsDuringEnrolment PROPERTIES
+  ENVIRONMENT "VPR_SHARED_DIR=${VPR_SHARED_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 400
+  FIXTURES_REQUIRED matcher_dds)

@@ -30,7 +30,20 @@ class DescriptorSink : public fdds::DataReaderListener {
  public:
   using AnswerFn = std::function<vpr_msgs::msg::Answer(const vpr_msgs::msg::Descriptor&)>;
 
-  explicit DescriptorSink(int domain, AnswerFn answer = nullptr)
+  // A matcher that stores every enrolment (reference id = the request's sequence number) and answers
+  // every query with no match: what an extractor needs to confirm its frames.
+  static vpr_msgs::msg::Answer StoreEverything(const vpr_msgs::msg::Descriptor& d) {
+    vpr_msgs::msg::Answer a;
+    a.client_id(d.client_id());
+    a.sequence_number(d.sequence_number());
+    a.source(d.source());
+    a.frame(d.frame());
+    a.kind(d.kind() == vpr_msgs::msg::KIND_QUERY ? vpr_msgs::msg::ANSWER_MATCHES : vpr_msgs::msg::ANSWER_ENROLLED);
+    if (d.kind() != vpr_msgs::msg::KIND_QUERY) a.reference_id(d.sequence_number());
+    return a;
+  }
+
+  explicit DescriptorSink(int domain, AnswerFn answer = StoreEverything)
       : participant_(dds::DdsOptions{domain, "", "loopback"}, "extractor-test-sink"), answer_(std::move(answer)) {
     const dds::TopicNames topics = dds::Topics();
     if (answer_) {
