@@ -79,6 +79,7 @@ bool DeliveryWindow::Submit(const FrameInfo& info, vpr_msgs::msg::Descriptor mes
   e.info = info;
   e.message = std::move(message);
   const uint64_t id = next_id_++;
+  if (entries_.empty()) last_progress_ = Clock::now();
   entries_.emplace(id, std::move(e));
   unsent_.push_back(id);
   lock.unlock();
@@ -108,6 +109,11 @@ size_t DeliveryWindow::in_flight() const {
   return entries_.size();
 }
 
+DeliveryWindow::Clock::duration DeliveryWindow::Stalled() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return entries_.empty() ? Clock::duration::zero() : Clock::now() - last_progress_;
+}
+
 void DeliveryWindow::Loop() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stopping_) {
@@ -131,6 +137,9 @@ void DeliveryWindow::SendQueued() {
     vpr_msgs::msg::Descriptor message;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      // A write to a matcher that died unnoticed may block (max_blocking_time): past the deadline
+      // the loop resolves what is left instead.
+      if (has_deadline_ && Clock::now() >= deadline_) return;
       while (!unsent_.empty() && !entries_.count(unsent_.front())) unsent_.pop_front();
       if (unsent_.empty()) return;
       id = unsent_.front();
@@ -257,6 +266,7 @@ void DeliveryWindow::Resolve(uint64_t id, const vpr_msgs::msg::Answer* answer, u
                              std::unique_lock<std::mutex>& lock) {
   Entry e = std::move(entries_.at(id));
   entries_.erase(id);
+  if (answer) last_progress_ = Clock::now();
   for (uint64_t s : e.sequence_numbers) by_sequence_.erase(s);
   FrameOutcome o;
   if (answer) {

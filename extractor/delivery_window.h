@@ -64,6 +64,8 @@ class DeliveryWindow {
   size_t Drain();
 
   size_t in_flight() const;
+  // How long requests have been held with no answer arriving (0 while none is held).
+  Clock::duration Stalled() const;
   uint64_t sent() const { return sent_; }      // samples written, re-sends included
   uint64_t resent() const { return resent_; }  // re-sends alone
 
@@ -95,6 +97,7 @@ class DeliveryWindow {
   std::map<uint64_t, uint64_t> by_sequence_;  // sequence number -> submission id
   std::deque<uint64_t> unsent_;               // submission ids to send
   uint64_t next_id_ = 1;
+  Clock::time_point last_progress_{};  // the last answer, or the window becoming non-empty
   bool has_deadline_ = false;
   Clock::time_point deadline_{};
   bool stopping_ = false;

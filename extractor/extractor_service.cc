@@ -214,6 +214,13 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
       if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
       announced_done = true;
     }
+    // Folder/video input whose matcher went silent: waited for within --finish-timeout-ms, then the
+    // run ends (a live input keeps running: its frames wait in the window or are dropped, counted).
+    if (!options_.HasLiveInputs() && window_->Stalled() >= std::chrono::milliseconds(options_.finish_timeout_ms)) {
+      Log("error: the matcher answered none of ", window_->in_flight(), " requests for ", options_.finish_timeout_ms,
+          " ms (--finish-timeout-ms): giving up; the frames not stored are listed below");
+      return Finish(/*gave_up=*/true);
+    }
     if (options_.stats_interval_ms > 0 &&
         Clock::now() - last_stats_ >= std::chrono::milliseconds(options_.stats_interval_ms))
       LogStats();
@@ -221,11 +228,15 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   return Finish();
 }
 
-int ExtractorService::Finish() {
+int ExtractorService::Finish(bool gave_up) {
+  // First the deadline: workers waiting for room in the window give up at it, so that the inputs
+  // they hold up can stop.
+  window_->FinishBy(Clock::now() + std::chrono::milliseconds(gave_up ? 0 : options_.finish_timeout_ms));
+  // Having given up, every remaining folder/video frame still goes through (each fails at once as
+  // not sent), so that the not-stored list names all of them.
+  while (gave_up && !FiniteInputsDone()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   StopInputs();
   queue_.Close();
-  // Workers waiting for room in the window give up at the deadline too.
-  window_->FinishBy(Clock::now() + std::chrono::milliseconds(options_.finish_timeout_ms));
   pipeline_->Join();  // what was queued is still encoded and handed to the window
   if (window_->in_flight() > 0)
     Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting up to ",

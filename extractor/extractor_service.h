@@ -53,7 +53,8 @@ class ExtractorService {
   bool Publish(const Frame& frame, const VladDescriptor& descriptor, std::string* error);
   FrameInfo InfoOf(const Frame& frame) const;
   void OnResolved(const FrameOutcome& outcome, const vpr_msgs::msg::Answer* answer);
-  int Finish();
+  // `gave_up`: the matcher answered nothing for finish_timeout_ms during the run; no more waiting.
+  int Finish(bool gave_up = false);
   void LogStats();
 
   ExtractorOptions options_;
