@@ -113,12 +113,14 @@ ExtractorService::ExtractorService(ExtractorOptions options)
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
       [this](const Frame& f, const PlaceEncoding& e, std::string* error) { return Publish(f, e, error); },
       [this](const Frame& f, const std::string& reason) {
+        // A folder's or video's frame is owed to the matcher; a live camera's malformed sample is
+        // counted (like a dropped one) but does not fail the run.
+        if (options_.inputs[f.source].live()) return;
         FrameOutcome o;
         o.frame = InfoOf(f);
         o.outcome = Outcome::kFailed;
         o.reason = reason;
         report_.Add(o);
-        if (o.frame.role == Role::kQuery) answers_.Add(UnansweredRecord(o.frame, reason));
       },
       static_cast<uint64_t>(options_.max_pixels));
   Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
@@ -180,6 +182,9 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   last_snapshot_.assign(stats_.size(), CountersSnapshot{});
   auto stopping = [&] { return stop_ || (interrupted && *interrupted); };
   pipeline_->Start();
+  // The handshake starts now for every input (it creates the request writers, so a matcher discovers
+  // them): a live frame that finds no matcher yet waits in the delivery window, bounded.
+  client_->WaitForMatcher(Millis(0));
   StartInputs(/*live=*/true);
   // Ready before waiting for a matcher: systemd would otherwise fail the start of a robot whose
   // matcher is not up yet.
@@ -216,6 +221,13 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
       if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
       announced_done = true;
     }
+    // Folder/video input whose matcher went silent: waited for within --finish-timeout-ms, then the
+    // run ends (a live input keeps running: its frames wait in the window or are dropped, counted).
+    if (!options_.HasLiveInputs() && window_->Stalled() >= std::chrono::milliseconds(options_.finish_timeout_ms)) {
+      Log("error: the matcher answered none of ", window_->in_flight(), " requests for ", options_.finish_timeout_ms,
+          " ms (--finish-timeout-ms): giving up; the frames not stored are listed below");
+      return Finish(/*gave_up=*/true);
+    }
     if (options_.stats_interval_ms > 0 &&
         Clock::now() - last_stats_ >= std::chrono::milliseconds(options_.stats_interval_ms))
       LogStats();
@@ -223,12 +235,16 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   return Finish();
 }
 
-int ExtractorService::Finish() {
+int ExtractorService::Finish(bool gave_up) {
   notifier_.Stopping();
+  // First the deadline: workers waiting for room in the window give up at it, so that the inputs
+  // they hold up can stop.
+  window_->FinishBy(Clock::now() + std::chrono::milliseconds(gave_up ? 0 : options_.finish_timeout_ms));
+  // Having given up, every remaining folder/video frame still goes through (each fails at once as
+  // not sent), so that the not-stored list names all of them.
+  while (gave_up && !FiniteInputsDone()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   StopInputs();
   queue_.Close();
-  // Workers waiting for room in the window give up at the deadline too.
-  window_->FinishBy(Clock::now() + std::chrono::milliseconds(options_.finish_timeout_ms));
   pipeline_->Join();  // what was queued is still encoded and handed to the window
   if (window_->in_flight() > 0)
     Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting up to ",

@@ -67,8 +67,9 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << "extractor did not finish:\n" << extractor.Output();
-  ASSERT_EQ(*code, 0) << extractor.Output();
-  // It exits only once every descriptor was acknowledged, so all 5 are here.
+  // Exit 1: query frame 2 is corrupt, so not every frame was answered.
+  ASSERT_EQ(*code, 1) << extractor.Output();
+  // It exits only once every descriptor was answered, so all 5 are here.
   ASSERT_TRUE(sink.BlockFor(5, Millis(10000))) << extractor.Output();
   const std::vector<vpr_msgs::msg::Descriptor> got = sink.Received();
   EXPECT_EQ(got.size(), 5u);
@@ -129,6 +130,13 @@ TEST_F(ExtractorFolder, PublishesTheOfflineEncodingOfEveryReadableImage) {
   EXPECT_NE(out.find("queries (folder, query): received 4, encoded 3, published 3, dropped 0, lost 0, failed 1"),
             std::string::npos)
       << out;
+  // The fake matcher stored both references and answered the 3 readable queries; frame 2 is listed.
+  EXPECT_NE(out.find("refs enrolments: stored 2 (duplicates already stored 0), rejected 0, unconfirmed 0, failed 0"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("queries queries: answered 3, rejected 0, unconfirmed 0, failed 1"), std::string::npos) << out;
+  EXPECT_NE(out.find("not stored or answered: 1 of 6 frames:\n    queries frame 2 (q2.jpg): failed"), std::string::npos)
+      << out;
 }
 
 // Peak resident memory of the largest child this process has reaped, in bytes.
@@ -168,7 +176,8 @@ TEST_F(ExtractorFolder, DamagedJpegsAndAPixelBombAreFailedFramesWithinBoundedMem
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << "extractor did not finish:\n" << extractor.Output();
   const uint64_t peak = PeakRssOfChildren();
-  ASSERT_EQ(*code, 0) << extractor.Output();
+  // Exit 1: three frames were not stored (each listed).
+  ASSERT_EQ(*code, 1) << extractor.Output();
   const std::string out = extractor.Output();
   EXPECT_NE(out.find("hostile (folder, reference): received 5, encoded 2, published 2, dropped 0, lost 0, failed 3"),
             std::string::npos)
@@ -181,6 +190,10 @@ TEST_F(ExtractorFolder, DamagedJpegsAndAPixelBombAreFailedFramesWithinBoundedMem
       << out;
   EXPECT_NE(out.find("frame 3: skipped: image file '" + dir + "/3_bomb.png': PNG of 30000x30000 = 900000000 pixels "
                      "exceeds the limit of 50000000 (--max-pixels); not decoded"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("not stored or answered: 3 of 5 frames:\n    hostile frame 1 (1_truncated.jpg): failed\n"
+                     "    hostile frame 2 (2_corrupt.jpg): failed\n    hostile frame 3 (3_bomb.png): failed"),
             std::string::npos)
       << out;
   ASSERT_TRUE(sink.BlockFor(2, Millis(10000))) << out;
@@ -245,7 +258,9 @@ TEST_F(ExtractorFolder, AnswersCsvHoldsEveryMatchOfEveryQuery) {
   ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << extractor.Output();
-  ASSERT_EQ(*code, 0) << extractor.Output();
+  // Exit 1: query frame 3 was refused by the matcher (ANSWER_ERROR), so not every query was answered.
+  ASSERT_EQ(*code, 1) << extractor.Output();
+  EXPECT_NE(extractor.Output().find("  rejected 1: database busy, try again"), std::string::npos) << extractor.Output();
   std::ifstream in(csv);
   std::stringstream text;
   text << in.rdbuf();
@@ -282,7 +297,7 @@ TEST_F(ExtractorFolder, FailsClearlyWhenNoMatcherAppears) {
   const std::optional<int> code = extractor.WaitExit(kRunTimeout);
   ASSERT_TRUE(code.has_value()) << extractor.Output();
   EXPECT_EQ(*code, 1);
-  EXPECT_NE(extractor.Output().find("no matcher was discovered within 300 ms"), std::string::npos)
+  EXPECT_NE(extractor.Output().find("no matcher answered within 300 ms"), std::string::npos)
       << extractor.Output();
 }
 

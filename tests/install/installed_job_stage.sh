@@ -23,7 +23,7 @@ out=$("$bin/vpr" query --vocab "$work/v.vocab" --domain "$domain" --images "$wor
 echo "$out"
 frame=0
 for f in $(ls "$work/robot"); do
-  echo "$out" | grep -q "^$f: best reference [0-9]* (source 'robot' frame $frame," ||
+  grep -q "^$f: best reference [0-9]* (source 'robot' frame $frame," <<< "$out" ||
     { echo "FAIL: query $f: expected source robot frame $frame"; exit 1; }
   frame=$((frame + 1))
 done

@@ -89,7 +89,7 @@ check_agreement() {
     for f in $(ls "$work/$robot"); do
       local row present=0
       row=$(grep "^$robot,$frame," "$csv" || true)
-      echo "$out" | grep -q "^$f: best reference [0-9]* (source '$robot' frame $frame," && present=1
+      grep -q "^$f: best reference [0-9]* (source '$robot' frame $frame," <<< "$out" && present=1
       found=$((found + present))
       [ -n "$row" ] && listed=$((listed + 1))
       if [ $present -eq 1 ] && [ -n "$row" ]; then

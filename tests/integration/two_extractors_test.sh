@@ -72,7 +72,7 @@ for robot in robot_a robot_b; do
   n=$(ls "$work/$robot" | wc -l)
   frame=0
   for f in $(ls "$work/$robot"); do
-    echo "$out" | grep -q "^$f: best reference [0-9]* (source '$robot' frame $frame," ||
+    grep -q "^$f: best reference [0-9]* (source '$robot' frame $frame," <<< "$out" ||
       { echo "query $f: expected source $robot frame $frame"; exit 1; }
     frame=$((frame + 1))
   done

@@ -14,7 +14,6 @@
 
 #include "io/image_folder.h"
 #include "testing/child_process.h"
-#include "dds/topics.h"
 #include "testing/dds_endpoints.h"
 #include "testing/extractor_fixture.h"
 #include "testing/test_support.h"
@@ -53,12 +52,9 @@ class ExtractorCycloneCamera : public ::testing::Test {
   // processes cleanly and checks the descriptors against the library's encoding of the files.
   void PublishAndCheck(ChildProcess& camera, ChildProcess& extractor, DescriptorSink& sink, const std::string& cam,
                        const std::string& role_label, uint8_t role) {
-    // The sink's reader matching the extractor's writer (DescriptorSink::WaitDiscovery) does not
-    // mean the writer has matched the reader: discovery is asymmetric, and a volatile writer drops
-    // what it writes before (seen: 2 of 8 descriptors lost when the writer matched late).
-    const std::string topic = role == vpr_msgs::msg::KIND_QUERY ? dds::Topics().queries : dds::Topics().enrolments;
-    ASSERT_TRUE(extractor.WaitForOutput("a subscriber (matcher) matched on " + topic, kTimeout))
-        << extractor.Output();
+    // A frame sent before the extractor's writer matched the sink is not lost: it stays in the
+    // delivery window until the fake matcher answers it (re-sent after --resend-after-ms).
+    ASSERT_TRUE(sink.WaitDiscovery(kTimeout)) << extractor.Output();
     ASSERT_TRUE(std::ofstream(start_file_).good());  // the camera's go signal
     const bool all = sink.BlockFor(kImages, kTimeout);
     EXPECT_EQ(camera.Interrupt(), 0) << camera.Output();
