@@ -27,11 +27,14 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+# Every executable's command line (common/util/command_line.h); Debian libcli11-dev, header-only.
+find_package(CLI11 2.1 CONFIG REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
+add_subdirectory(cli)
 
 if(VPR_BUILD_TESTS)
   enable_testing()

@@ -19,26 +19,14 @@
 #include "db_synthetic.h"
 #include "io/descriptor_file.h"
 #include "util/check.h"
-#include "util/flags.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 
 namespace vpr::bench {
 namespace {
 
 constexpr int kV = 128, kK = 384, kTop = 10;
 constexpr double kNearTie = 1e-6;
-
-const char* kHelp =
-    "usage: vpr_bench_db [flags]\n"
-    "  --sizes LIST        reference counts (default 1000,10000,100000)\n"
-    "  --queries Q         queries timed per row (default 21)\n"
-    "  --dense-max R       largest R for dense Eigen and FAISS (default 10000)\n"
-    "  --graphblas-max R   largest R for GraphBLAS (default 10000)\n"
-    "  --descriptors FILE  take the word statistics from this descriptor file (V=128)\n"
-    "  --no-gardens-point  do not encode Gardens Point for the statistics (uniform 22 words)\n"
-    "  --auc               also the float vs half AUC-PR on Gardens Point (encodes 3 traverses)\n"
-    "  --iterations I      k-means iterations for the vocabularies (default 30)\n"
-    "  --journal N         enrolments per row of the durable-enrolment table (default 3000; 0: skip)\n"
-    "  --journal-dir DIR   folder on the disk to measure (default: the system temp folder)\n";
 
 // Exact (double) dot product; `abs` (optional) receives sum |a_i b_i|, the scale of any rounding.
 double ExactScore(const VladDescriptor& a, const VladDescriptor& b, double* abs = nullptr) {
@@ -210,32 +198,50 @@ class Bench {
   double probe_[2];
 };
 
-std::vector<size_t> ParseSizes(const std::string& list) {
-  std::vector<size_t> sizes;
-  std::stringstream in(list);
-  for (std::string item; std::getline(in, item, ',');) sizes.push_back(std::stoul(item));
-  return sizes;
+// What the benchmark is told.
+struct DbBenchSettings {
+  std::vector<size_t> sizes = {1000, 10000, 100000};  // --sizes LIST: reference counts
+  int queries = 21;                 // --queries Q: queries timed per row
+  size_t dense_max = 10000;         // --dense-max R: largest R for dense Eigen and FAISS
+  size_t graphblas_max = 10000;     // --graphblas-max R: largest R for GraphBLAS
+  std::string descriptors;          // --descriptors FILE: the word statistics of this descriptor file (V=128)
+  bool no_gardens_point = false;    // --no-gardens-point: uniform 22 words instead of Gardens Point's statistics
+  bool auc = false;                 // --auc: also the float vs half AUC-PR on Gardens Point (encodes 3 traverses)
+  int iterations = 30;              // --iterations I: k-means iterations for the vocabularies
+  int journal = 3000;               // --journal N: enrolments per row of the durable-enrolment table; 0 = skip
+  std::string journal_dir = std::filesystem::temp_directory_path().string();  // --journal-dir DIR: the disk measured
+};
+
+void Bind(CLI::App& app, DbBenchSettings* s) {
+  app.add_option("--sizes", s->sizes, "reference counts")->type_name("LIST")->delimiter(',')->check(InRange(1, 100000000));
+  app.add_option("--queries", s->queries, "queries timed per row")->type_name("Q")->check(InRange(1, 100000));
+  app.add_option("--dense-max", s->dense_max, "largest R for dense Eigen and FAISS")->type_name("R");
+  app.add_option("--graphblas-max", s->graphblas_max, "largest R for GraphBLAS")->type_name("R");
+  app.add_option("--descriptors", s->descriptors, "take the word statistics from this descriptor file (V=128)")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app.add_flag("--no-gardens-point", s->no_gardens_point,
+               "do not encode Gardens Point for the statistics (uniform 22 words)");
+  app.add_flag("--auc", s->auc, "also the float vs half AUC-PR on Gardens Point (encodes 3 traverses)");
+  app.add_option("--iterations", s->iterations, "k-means iterations for the vocabularies")->type_name("I");
+  app.add_option("--journal", s->journal, "enrolments per row of the durable-enrolment table; 0 = skip")
+      ->type_name("N")
+      ->check(InRange(0, 100000000));
+  app.add_option("--journal-dir", s->journal_dir, "folder on the disk to measure")->type_name("DIR")->check(InputFolder());
 }
 
-int Main(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help", "auc", "no-gardens-point"});
-  if (flags.Has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  flags.AllowOnly({"help", "auc", "no-gardens-point", "sizes", "queries", "dense-max", "graphblas-max",
-                   "descriptors", "iterations", "journal", "journal-dir"});
-  const std::vector<size_t> sizes = ParseSizes(flags.String("sizes", "1000,10000,100000"));
-  const int iterations = flags.Int("iterations", 30);
-  const bool auc = flags.Has("auc");
+int Main(const DbBenchSettings& settings) {
+  const std::vector<size_t>& sizes = settings.sizes;
+  const int iterations = settings.iterations;
+  const bool auc = settings.auc;
 
   WordStatistics stats = UniformWordStatistics(kV, 22);
   GardensPointDescriptors gp;
-  if (flags.Has("descriptors")) {
-    const DescriptorSet set = ReadDescriptorSet(flags.String("descriptors", ""));
+  if (!settings.descriptors.empty()) {
+    const DescriptorSet set = ReadDescriptorSet(settings.descriptors);
     VPR_CHECK(set.V == kV, "vpr_bench_db: descriptors of V=", set.V, ", the benchmark models V=", kV);
-    stats = MeasureWordStatistics(set.descriptors, flags.String("descriptors", ""));
-  } else if (!flags.Has("no-gardens-point") || auc) {
+    stats = MeasureWordStatistics(set.descriptors, settings.descriptors);
+  } else if (!settings.no_gardens_point || auc) {
     std::string why_not;
     const Stopwatch clock;
     gp = EncodeGardensPoint(iterations, auc, &why_not);
@@ -261,14 +267,10 @@ int Main(int argc, char** argv) {
   std::printf("%-19s %7s %2s %10s %10s %10s %8s %7s  %s\n", "engine", "R", "th", "ms/query", "B/ref", "MB read",
               "GB/s", "%probe", "top-10 identical to store fp32");
   const SyntheticDescriptors references(stats, kV, kK, 20261215);
-  Bench bench(references, flags.Int("queries", 21), probe1, probe2);
-  for (size_t R : sizes) bench.RunSize(R, flags.Int("dense-max", 10000), flags.Int("graphblas-max", 10000));
-  const int journal = flags.Int("journal", 3000);
-  VPR_CHECK(journal >= 0, "--journal must be >= 0, got ", journal);
-  if (journal > 0) {
-    RunJournalBench(references, kV, kK, static_cast<size_t>(journal),
-                    flags.String("journal-dir", std::filesystem::temp_directory_path().string()));
-  }
+  Bench bench(references, settings.queries, probe1, probe2);
+  for (size_t R : sizes) bench.RunSize(R, settings.dense_max, settings.graphblas_max);
+  if (settings.journal > 0)
+    RunJournalBench(references, kV, kK, static_cast<size_t>(settings.journal), settings.journal_dir);
   if (auc && !gp.night_right.empty()) PrintHalfPrecisionAuc(gp);
   return 0;
 }
@@ -277,10 +279,17 @@ int Main(int argc, char** argv) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
+  CLI::App app{"Exact scoring at fleet scale: the store (fp32 / fp16) against dense Eigen, FAISS and GraphBLAS on "
+               "the same synthetic references, and durable enrolment (docs/scoring.md).",
+               "vpr_bench_db"};
+  vpr::SetUpCommandLine(app);
+  vpr::bench::DbBenchSettings settings;
+  vpr::bench::Bind(app, &settings);
+  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
   try {
-    return vpr::bench::Main(argc, argv);
+    return vpr::bench::Main(settings);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_db: %s\n", e.what());
+    std::fprintf(stderr, "vpr_bench_db: error: %s\n", e.what());
     return 1;
   }
 }

@@ -13,37 +13,57 @@
 #include "DescriptorPubSubTypes.h"
 #include "bench_setup.h"
 #include "bench_stats.h"
+#include "dds/dds_flags.h"
 #include "dds/participant.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
 #include "extractor/extractor_service.h"
 #include "io/image_folder.h"
 #include "io/vocabulary_file.h"
+#include "pipeline/encoder_flags.h"
 #include "pipeline/traverse_encoder.h"
-#include "util/flags.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 
 namespace vpr::bench {
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 
-const char* kHelp =
-    "usage: vpr_bench_extractor [flags]\n"
-    "  images/s of the extractor service against vpr::EncodeImages, same images, threads, vocabulary.\n"
-    "  --images DIR        traverse (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)\n"
-    "  --frames N          first N images only (default 200)\n"
-    "  --workers T         threads of both (default 2)\n"
-    "  --repeats R         runs of each, alternating; the best is reported (default 2)\n"
-    "  --vocab FILE        vocabulary (default: train one on --train-images)\n"
-    "  --train-images DIR  vocabulary training images (default .../day_right)\n"
-    "  --words V           vocabulary size when training (default 128)\n"
-    "  --domain D          DDS domain (default: from the process id)\n";
+// What the benchmark is told.
+struct ExtractorBenchSettings {
+  std::string images;           // --images DIR; empty = Gardens Point day_left
+  int frames = 200;             // --frames N: first N images only
+  int workers = 2;              // --workers N: encoding workers of both
+  int repeats = 2;              // --repeats R: runs of each, alternating; the best is reported
+  VocabularySource vocabulary;  // --vocab FILE (else trained from --train-images), --words
+  dds::DdsOptions dds{static_cast<int>(getpid() % 200) + 20, "", "loopback"};  // --domain (default: from the pid), profiles
+};
+
+void Bind(CLI::App& app, ExtractorBenchSettings* s) {
+  app.add_option("--images", s->images, "traverse (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)")
+      ->type_name("DIR")
+      ->check(InputFolder());
+  app.add_option("--frames", s->frames, "first N images only")->type_name("N")->check(InRange(1, 1000000));
+  AddEncoderFlags(app, {nullptr, nullptr, nullptr, &s->workers}, false);
+  app.add_option("--repeats", s->repeats, "runs of each, alternating; the best is reported")
+      ->type_name("R")
+      ->check(InRange(1, 1000));
+  app.add_option("--vocab", s->vocabulary.file, "vocabulary (default: train one on --train-images)")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app.add_option("--train-images", s->vocabulary.train_images, "vocabulary training images (default .../day_right)")
+      ->type_name("DIR")
+      ->check(InputFolder());
+  app.add_option("--words", s->vocabulary.words, "vocabulary size when training")->type_name("V");
+  dds::AddDdsFlags(app, &s->dds);
+}
 
 // Counts the descriptors arriving on rt/vpr/descriptors, noting when the first and last came.
 class ArrivalCounter : public fdds::DataReaderListener {
  public:
   using Clock = std::chrono::steady_clock;
-  explicit ArrivalCounter(int domain) : participant_(dds::DdsOptions{domain, "", "loopback"}, "bench-sink") {
+  explicit ArrivalCounter(const dds::DdsOptions& dds) : participant_(dds, "bench-sink") {
     fdds::Topic* t =
         participant_.GetTopic(dds::kDescriptorTopic, fdds::TypeSupport(new vpr::msg::DescriptorPubSubType()));
     reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(), this);
@@ -85,14 +105,15 @@ struct ServiceTiming {
   size_t received = 0;
 };
 
-ServiceTiming RunService(const std::string& vocab_file, const std::string& images, int workers, int domain,
+ServiceTiming RunService(const std::string& vocab_file, const std::string& images, int workers,
+                         const dds::DdsOptions& dds,
                          ArrivalCounter& sink) {
   extractor::ExtractorOptions o;
   o.vocab = vocab_file;
   extractor::InputOptions in;
   in.location = images;
   o.inputs = {in};
-  o.dds.domain = domain;
+  o.dds = dds;
   o.workers = workers;
   o.stats_interval_ms = 0;
   o.exit_when_done = true;
@@ -109,19 +130,11 @@ ServiceTiming RunService(const std::string& vocab_file, const std::string& image
   return t;
 }
 
-int Run(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help"});
-  if (flags.Has("help")) {
-    std::printf("%s", kHelp);
-    return 0;
-  }
-  flags.AllowOnly({"help", "images", "frames", "workers", "repeats", "vocab", "train-images", "words", "domain"});
+int Run(const ExtractorBenchSettings& settings) {
   const ModelSpec spec = FindModelSpec("squeezenet1.1_places365");
-  const std::string dir = flags.String("images", GardensPointDir("day_left"));
-  VocabularySource source;
-  source.file = flags.String("vocab", "");
-  source.train_images = flags.String("train-images", GardensPointDir("day_right"));
-  source.words = flags.Int("words", source.words);
+  const std::string dir = settings.images.empty() ? GardensPointDir("day_left") : settings.images;
+  VocabularySource source = settings.vocabulary;
+  if (source.train_images.empty()) source.train_images = GardensPointDir("day_right");
   std::vector<std::string> dirs{dir};
   if (source.file.empty()) dirs.push_back(source.train_images);
   const std::string missing = MissingSharedData(spec, dirs);
@@ -129,8 +142,7 @@ int Run(int argc, char** argv) {
     std::printf("vpr_bench_extractor: skipped: %s (shared data absent; set VPR_SHARED_DIR)\n", missing.c_str());
     return 0;
   }
-  const int frames = flags.Int("frames", 200), workers = flags.Int("workers", 2), repeats = flags.Int("repeats", 2);
-  const int domain = flags.Int("domain", static_cast<int>(getpid() % 200) + 20);
+  const int frames = settings.frames, workers = settings.workers, repeats = settings.repeats;
 
   const RegionOptions regions{200, 1.f};
   std::string how;
@@ -150,7 +162,7 @@ int Run(int argc, char** argv) {
   TraverseOptions traverse;
   traverse.threads = workers;
   traverse.show_progress = false;
-  ArrivalCounter sink(domain);
+  ArrivalCounter sink(settings.dds);
   double best_bare = 1e300;
   ServiceTiming best;
   best.construct_ms = best.run_ms = 1e300;
@@ -158,7 +170,7 @@ int Run(int argc, char** argv) {
     Stopwatch clock;
     EncodeImages(spec, spec.default_blob, images, encoder, traverse);
     best_bare = std::min(best_bare, clock.ElapsedMs());
-    const ServiceTiming t = RunService(vocab_file, tmp + "/images", workers, domain, sink);
+    const ServiceTiming t = RunService(vocab_file, tmp + "/images", workers, settings.dds, sink);
     VPR_CHECK(t.received == images.size(), "the subscriber received ", t.received, " of ", images.size(),
               " descriptors");
     if (t.construct_ms + t.run_ms < best.construct_ms + best.run_ms) best = t;
@@ -184,8 +196,14 @@ int Run(int argc, char** argv) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
+  CLI::App app{"images/s of the extractor service against vpr::EncodeImages, same images, workers, vocabulary.",
+               "vpr_bench_extractor"};
+  vpr::SetUpCommandLine(app);
+  vpr::bench::ExtractorBenchSettings settings;
+  vpr::bench::Bind(app, &settings);
+  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
   try {
-    return vpr::bench::Run(argc, argv);
+    return vpr::bench::Run(settings);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vpr_bench_extractor: error: %s\n", e.what());
     return 1;

@@ -13,7 +13,8 @@
 #include "pipeline_stages.h"
 #include "score_prototype.h"
 #include "util/check.h"
-#include "util/flags.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 #include "vlad/kmeans.h"
 
 namespace vpr::bench {
@@ -25,24 +26,50 @@ constexpr const char* kDefaultModel = "squeezenet1.1_places365";
 constexpr const char* kDefaultModelBlob = "fire6/concat";
 constexpr int kDefaultRegions = 200;
 
-const char* kHelp =
-    "usage: vpr_bench_pipeline [flags]\n"
-    "  Per-stage timings (median, p90, mean, min in ms per image) of the Region-VLAD pipeline.\n"
-    "  --images DIR        traverse to time (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)\n"
-    "  --frames N          first N images only (default 200)\n"
-    "  --repeats R         passes over the images for the stage timings (default 1)\n"
-    "  --vocab FILE        vocabulary to use (default: train one, see --train-images)\n"
-    "  --train-images DIR  vocabulary training images (default .../day_right)\n"
-    "  --words V           vocabulary size when training (default 128, the setting of the targets)\n"
-    "  --iterations I      k-means iterations at most when training (default 100)\n"
-    "  --model NAME        model spec (default squeezenet1.1_places365)\n"
-    "  --blob NAME         feature blob (default fire6/concat with the default model, else the spec's)\n"
-    "  --regions N         regions per image (default 200)\n"
-    "  --pairs P           descriptor pairs timed for Score (default 20000)\n"
-    "  --clock wall|cpu    clock of the stage timings 1-7 (default wall; cpu = this thread's CPU time, which\n"
-    "                      leaves out time spent waiting for a core held by another process, not cache\n"
-    "                      sharing; forward' and Score stay on the wall clock)\n"
-    "  --no-throughput     skip the EncodeImages throughput runs\n";
+// What the benchmark is told (defaults: the setting the speed targets were set for).
+struct PipelineBenchSettings {
+  std::string images;           // --images DIR: traverse to time; empty = Gardens Point day_left
+  int frames = 200;             // --frames N: first N images only
+  int repeats = 1;              // --repeats R: passes over the images for the stage timings
+  VocabularySource vocabulary;  // --vocab FILE (else trained from --train-images), --words, --iterations
+  std::string model = kDefaultModel;  // --model NAME
+  std::string blob;             // --blob NAME; empty = fire6/concat with the default model, else the spec's
+  int regions = kDefaultRegions;  // --regions N
+  int pairs = 20000;            // --pairs P: descriptor pairs timed for Score
+  std::string clock = "wall";   // --clock wall|cpu
+  bool no_throughput = false;   // --no-throughput: skip the EncodeImages throughput runs
+};
+
+void Bind(CLI::App& app, PipelineBenchSettings* s) {
+  app.add_option("--images", s->images, "traverse to time (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)")
+      ->type_name("DIR")
+      ->check(InputFolder());
+  app.add_option("--frames", s->frames, "first N images only")->type_name("N")->check(InRange(1, 1000000));
+  app.add_option("--repeats", s->repeats, "passes over the images for the stage timings")
+      ->type_name("R")
+      ->check(InRange(1, 1000));
+  app.add_option("--vocab", s->vocabulary.file, "vocabulary to use (default: train one, see --train-images)")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app.add_option("--train-images", s->vocabulary.train_images, "vocabulary training images (default .../day_right)")
+      ->type_name("DIR")
+      ->check(InputFolder());
+  app.add_option("--words", s->vocabulary.words, "vocabulary size when training (the setting of the targets)")
+      ->type_name("V");
+  app.add_option("--iterations", s->vocabulary.iterations, "k-means iterations at most when training")->type_name("I");
+  app.add_option("--model", s->model, "model spec")->type_name("NAME");
+  app.add_option("--blob", s->blob, "feature blob (default fire6/concat with the default model, else the spec's)")
+      ->type_name("NAME");
+  app.add_option("--regions", s->regions, "regions per image")->type_name("N");
+  app.add_option("--pairs", s->pairs, "descriptor pairs timed for Score")->type_name("P")->check(InRange(1, 100000000));
+  app.add_option("--clock", s->clock,
+                 "clock of the stage timings 1-7: wall, or cpu (this thread's CPU time, which leaves out time spent "
+                 "waiting for a core held by another process, not cache sharing; forward' and Score stay on the "
+                 "wall clock)")
+      ->type_name("wall|cpu")
+      ->check(OneOf({"wall", "cpu"}));
+  app.add_flag("--no-throughput", s->no_throughput, "skip the EncodeImages throughput runs");
+}
 
 // The "Parallel framework:" entry of OpenCV's build information (pthreads, TBB, OpenMP...).
 std::string OpenCvParallelFramework() {
@@ -137,36 +164,26 @@ void PrintThroughput(const ModelSpec& spec, const std::string& blob, const std::
   std::printf("  speed-up, all cores (library default) / fully single-threaded = %.2fx\n", all_default / one_single);
 }
 
-int Run(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help", "no-throughput"});
-  if (flags.Has("help")) {
-    std::printf("%s", kHelp);
-    return 0;
-  }
-  flags.AllowOnly({"help", "images", "frames", "repeats", "vocab", "train-images", "words", "iterations", "model",
-                   "blob", "regions", "pairs", "clock", "no-throughput"});
-  const std::string images_dir = flags.String("images", GardensPointDir("day_left"));
-  const int frames = flags.Int("frames", 200);
-  const int repeats = flags.Int("repeats", 1);
-  const int pairs = flags.Int("pairs", 20000);
-  const ClockKind clock = ParseClockKind(flags.String("clock", "wall"));
-  VPR_CHECK(frames >= 1 && repeats >= 1 && pairs >= 1, "--frames, --repeats and --pairs must be positive");
-  VocabularySource source;
-  source.file = flags.String("vocab", "");
-  source.train_images = flags.String("train-images", GardensPointDir("day_right"));
-  source.words = flags.Int("words", source.words);
-  source.iterations = flags.Int("iterations", source.iterations);
+int Run(const PipelineBenchSettings& settings) {
+  const bool images_given = !settings.images.empty();
+  const std::string images_dir = images_given ? settings.images : GardensPointDir("day_left");
+  const int frames = settings.frames, repeats = settings.repeats, pairs = settings.pairs;
+  const ClockKind clock = ParseClockKind(settings.clock);
+  VocabularySource source = settings.vocabulary;
+  const bool train_images_given = !source.train_images.empty();
+  if (!train_images_given) source.train_images = GardensPointDir("day_right");
   RegionOptions regions;
   const int library_top_n = regions.top_n;
-  regions.top_n = flags.Int("regions", kDefaultRegions);
+  regions.top_n = settings.regions;
   regions.Check();
-  const ModelSpec spec = FindModelSpec(flags.String("model", kDefaultModel));
-  const std::string blob = flags.String("blob", flags.Has("model") ? spec.default_blob : kDefaultModelBlob);
+  const ModelSpec spec = FindModelSpec(settings.model);
+  const std::string blob =
+      !settings.blob.empty() ? settings.blob : settings.model != kDefaultModel ? spec.default_blob : kDefaultModelBlob;
 
   // Only the shared defaults may be absent (skip); a folder named on the command line must exist.
   std::vector<std::string> dirs;
-  if (!flags.Has("images")) dirs.push_back(images_dir);
-  if (source.file.empty() && !flags.Has("train-images")) dirs.push_back(source.train_images);
+  if (!images_given) dirs.push_back(images_dir);
+  if (source.file.empty() && !train_images_given) dirs.push_back(source.train_images);
   const std::string missing = MissingSharedData(spec, dirs);
   if (!missing.empty()) {
     std::printf("vpr_bench_pipeline: skipped: %s (shared data absent; set VPR_SHARED_DIR, now '%s')\n",
@@ -207,7 +224,7 @@ int Run(int argc, char** argv) {
   const Stats forward_mt = Summarize(MeasureForward(net, images));
   cv::setNumThreads(1);
   PrintStages(s, clock, forward_mt, opencv_threads, s.descriptors, score_pairs, vocabulary.V(), regions.top_n);
-  if (!flags.Has("no-throughput")) PrintThroughput(spec, blob, images, encoder, opencv_threads);
+  if (!settings.no_throughput) PrintThroughput(spec, blob, images, encoder, opencv_threads);
   return 0;
 }
 
@@ -215,10 +232,16 @@ int Run(int argc, char** argv) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
+  CLI::App app{"Per-stage timings (median, p90, mean, min in ms per image) of the Region-VLAD pipeline.",
+               "vpr_bench_pipeline"};
+  vpr::SetUpCommandLine(app);
+  vpr::bench::PipelineBenchSettings settings;
+  vpr::bench::Bind(app, &settings);
+  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
   try {
-    return vpr::bench::Run(argc, argv);
+    return vpr::bench::Run(settings);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_pipeline: %s\n", e.what());
+    std::fprintf(stderr, "vpr_bench_pipeline: error: %s\n", e.what());
     return 1;
   }
 }

@@ -35,35 +35,20 @@
 #include <random>
 #include <thread>
 
+#include "bench_stats.h"
+#include "dds/dds_flags.h"
 #include "io/descriptor_file.h"
 #include "io/vocabulary_file.h"
-#include "bench_stats.h"
 #include "matcher_client.h"
 #include "util/check.h"
-#include "util/flags.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 
 namespace vpr::bench {
 namespace {
 
 using client::Millis;
 namespace fs = std::filesystem;
-
-const char* kHelp =
-    "usage: vpr_bench_service [flags]\n"
-    "  vpr-matcher over loopback DDS: query round trip, queries/s, enrolment throughput.\n"
-    "  --references N      references enrolled before the queries (default 1000)\n"
-    "  --queries N         sequential queries timed (default 500)\n"
-    "  --warmup N          queries before them, not counted (default 50)\n"
-    "  --query-window W    queries in flight for the queries/s row (default 8)\n"
-    "  --enrolments N      enrolments streamed per window (default 5000)\n"
-    "  --windows A,B       in-flight windows of the enrolment rows (default 64,256)\n"
-    "  --descriptors FILE  real descriptors (from `vpr encode`) instead of synthetic ones\n"
-    "  --matcher-threads T vpr-matcher --threads (default 2)\n"
-    "  --durable           the matcher runs with --database (every change journalled and fdatasynced\n"
-    "                      before its answer; target >= 2000 enrolments/s); the file goes in --db-dir\n"
-    "  --db-dir DIR        folder of the durable database (default: the system temp folder)\n"
-    "  --matcher PATH      vpr-matcher executable (default: the build tree's)\n"
-    "  --domain D          DDS domain (default: the first free one, by lock file)\n";
 
 constexpr Millis kTimeout{15000};
 
@@ -220,47 +205,71 @@ std::string Fmt(double v, int decimals = 3) {
   return buf;
 }
 
-std::vector<size_t> ParseWindows(const std::string& text) {
-  std::vector<size_t> w;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    const size_t comma = std::min(text.find(',', pos), text.size());
-    const int v = std::stoi(text.substr(pos, comma - pos));
-    VPR_CHECK(v >= 1, "--windows: every window must be >= 1, got ", v);
-    w.push_back(static_cast<size_t>(v));
-    pos = comma + 1;
-  }
-  return w;
+// What the benchmark is told.
+struct ServiceBenchSettings {
+  size_t references = 1000;                // --references N: enrolled before the queries
+  size_t queries = 500;                    // --queries N: sequential queries timed
+  size_t warmup = 50;                      // --warmup N: queries before them, not counted
+  size_t query_window = 8;                 // --query-window W: queries in flight for the queries/s row
+  size_t enrolments = 5000;                // --enrolments N: streamed per window
+  std::vector<size_t> windows = {64, 256};  // --windows A,B: in-flight windows of the enrolment rows
+  std::string descriptors;                 // --descriptors FILE: real descriptors instead of synthetic ones
+  int matcher_threads = 2;                 // --matcher-threads T: vpr-matcher --threads
+  bool durable = false;                    // --durable: the matcher runs with --database
+  std::string db_dir;                      // --db-dir DIR: folder of the durable database; empty = temp folder
+  std::string matcher = DefaultMatcherPath();  // --matcher PATH: vpr-matcher executable
+  dds::DdsOptions dds;                     // --domain (default: the first free one, by lock file), profiles
+};
+
+void Bind(CLI::App& app, ServiceBenchSettings* s) {
+  app.add_option("--references", s->references, "references enrolled before the queries")
+      ->type_name("N")
+      ->check(InRange(1, 100000000));
+  app.add_option("--queries", s->queries, "sequential queries timed")->type_name("N")->check(InRange(1, 100000000));
+  app.add_option("--warmup", s->warmup, "queries before them, not counted")->type_name("N");
+  app.add_option("--query-window", s->query_window, "queries in flight for the queries/s row")
+      ->type_name("W")
+      ->check(InRange(1, 100000));
+  app.add_option("--enrolments", s->enrolments, "enrolments streamed per window")->type_name("N");
+  app.add_option("--windows", s->windows, "in-flight windows of the enrolment rows")
+      ->type_name("A,B")
+      ->delimiter(',')
+      ->check(InRange(1, 100000));
+  app.add_option("--descriptors", s->descriptors, "real descriptors (from `vpr encode`) instead of synthetic ones")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app.add_option("--matcher-threads", s->matcher_threads, "vpr-matcher --threads")->type_name("T");
+  app.add_flag("--durable", s->durable,
+               "the matcher runs with --database (every change journalled and fdatasynced before its answer; "
+               "target >= 2000 enrolments/s); the file goes in --db-dir");
+  app.add_option("--db-dir", s->db_dir, "folder of the durable database (default: the system temp folder)")
+      ->type_name("DIR")
+      ->check(InputFolder());
+  app.add_option("--matcher", s->matcher, "vpr-matcher executable")->type_name("PATH")->check(InputFile());
+  s->dds.domain = ClaimDomain();
+  dds::AddDdsFlags(app, &s->dds);
 }
 
-int Run(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help", "durable"});
-  if (flags.Has("help")) {
-    std::printf("%s", kHelp);
-    return 0;
-  }
-  flags.AllowOnly({"help", "references", "queries", "warmup", "query-window", "enrolments", "windows", "descriptors",
-                   "matcher-threads", "matcher", "domain", "durable", "db-dir"});
-  const size_t references = flags.Int("references", 1000), queries = flags.Int("queries", 500);
-  const size_t warmup = flags.Int("warmup", 50), query_window = std::max(1, flags.Int("query-window", 8));
-  const size_t enrolments = flags.Int("enrolments", 5000);
-  const std::vector<size_t> windows = ParseWindows(flags.String("windows", "64,256"));
-  const std::string matcher_exe = flags.String("matcher", DefaultMatcherPath());
-  const int domain = flags.Has("domain") ? flags.Int("domain", 0) : ClaimDomain();
-  VPR_CHECK(references >= 1 && queries >= 1, "--references and --queries must be >= 1");
+int Run(const ServiceBenchSettings& settings) {
+  const size_t references = settings.references, queries = settings.queries;
+  const size_t warmup = settings.warmup, query_window = settings.query_window;
+  const size_t enrolments = settings.enrolments;
+  const std::vector<size_t>& windows = settings.windows;
+  const std::string& matcher_exe = settings.matcher;
+  const int domain = settings.dds.domain;
 
   // Descriptors: a pool of references and one of queries (disjoint when synthetic).
   int V = 128, K = 384;
   std::vector<VladDescriptor> ref_pool, query_pool;
   std::string what;
-  if (flags.Has("descriptors")) {
-    DescriptorSet set = ReadDescriptorSet(flags.Required("descriptors"));
-    VPR_CHECK(!set.descriptors.empty(), "--descriptors ", flags.Required("descriptors"), " holds no descriptor");
+  if (!settings.descriptors.empty()) {
+    DescriptorSet set = ReadDescriptorSet(settings.descriptors);
+    VPR_CHECK(!set.descriptors.empty(), "--descriptors ", settings.descriptors, " holds no descriptor");
     V = set.V;
     K = set.K;
     ref_pool = set.descriptors;
     query_pool = std::move(set.descriptors);
-    what = detail::Concat(ref_pool.size(), " real descriptors of ", flags.Required("descriptors"), ", cycled");
+    what = detail::Concat(ref_pool.size(), " real descriptors of ", settings.descriptors, ", cycled");
   } else {
     std::mt19937 rng(20190401);
     for (size_t i = 0; i < 1000; ++i) ref_pool.push_back(RandomDescriptor(V, K, rng));
@@ -280,18 +289,21 @@ int Run(int argc, char** argv) {
   Vocabulary vocabulary(VocabularyInfo{"bench", "bench", 200, 1.f}, V, K, std::move(centroids));
   WriteVocabulary((tmp / "bench.vocab").string(), vocabulary);
 
-  const std::string threads = std::to_string(flags.Int("matcher-threads", 2));
+  const std::string threads = std::to_string(settings.matcher_threads);
   std::printf("vpr_bench_service: vpr-matcher (--threads %s) over loopback DDS, domain %d, V=%d K=%d\n",
               threads.c_str(), domain, V, K);
   std::printf("descriptors: %s, mean %.1f words per query; %u cores; load average %s (start)\n", what.c_str(),
               static_cast<double>(words) / static_cast<double>(query_pool.size()),
               std::thread::hardware_concurrency(), LoadAverage().c_str());
 
-  const bool durable = flags.Has("durable");
-  const fs::path db_dir = flags.Has("db-dir") ? fs::path(flags.String("db-dir", "")) : tmp;
+  const bool durable = settings.durable;
+  const fs::path db_dir = settings.db_dir.empty() ? tmp : fs::path(settings.db_dir);
   const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();
   std::vector<std::string> matcher_args{"--vocab", (tmp / "bench.vocab").string(), "--domain", std::to_string(domain),
-                                        "--id", "bench-matcher", "--threads", threads};
+                                        "--dds-profile", settings.dds.profile, "--id", "bench-matcher",
+                                        "--threads", threads};
+  if (!settings.dds.profiles_file.empty())
+    matcher_args.insert(matcher_args.end(), {"--dds-profiles", settings.dds.profiles_file});
   if (durable) {
     matcher_args.insert(matcher_args.end(), {"--database", db});
     std::printf("durable: --database %s (journal %s.journal, fdatasync before every answer)\n", db.c_str(),
@@ -301,7 +313,7 @@ int Run(int argc, char** argv) {
   {
     MatcherProcess matcher(matcher_exe, matcher_args, (tmp / "matcher.log").string());
     client::ClientOptions options;
-    options.dds.domain = domain;
+    options.dds = settings.dds;
     options.vocabulary_id = vocabulary.id();
     options.name = "vpr-bench-service";
     client::MatcherClient c(options);
@@ -400,10 +412,20 @@ int Run(int argc, char** argv) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
+  CLI::App app{"vpr-matcher over loopback DDS: query round trip, queries/s, enrolment throughput.", "vpr_bench_service"};
+  vpr::SetUpCommandLine(app);
+  vpr::bench::ServiceBenchSettings settings;
   try {
-    return vpr::bench::Run(argc, argv);
+    vpr::bench::Bind(app, &settings);  // claims a DDS domain
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_service: %s\n", e.what());
+    std::fprintf(stderr, "vpr_bench_service: error: %s\n", e.what());
+    return 1;
+  }
+  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
+  try {
+    return vpr::bench::Run(settings);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vpr_bench_service: error: %s\n", e.what());
     return 1;
   }
 }

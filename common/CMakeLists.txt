@@ -25,12 +25,18 @@ add_library(vpr_common
   io/descriptor_file.cc
   io/image_folder.cc
   io/vocabulary_file.cc
+  pipeline/encoder_flags.cc
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
   regions/region_detector.cc
   rerank/region_signature.cc
-  util/flags.cc
+  util/closest_name.cc
+  util/command_line.cc
+  util/config_file.cc
+  util/flag_checks.cc
+  util/log.cc
   util/progress.cc
+  util/version.cc
   vlad/kmeans.cc
   vlad/nearest_word.cc
   vlad/vlad_descriptor.cc
@@ -40,7 +46,7 @@ add_library(vpr_common
 target_include_directories(vpr_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(vpr_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vpr_common
-  PUBLIC ${OpenCV_LIBS} Threads::Threads
+  PUBLIC ${OpenCV_LIBS} Threads::Threads CLI11::CLI11
   PRIVATE Eigen3::Eigen ZLIB::ZLIB vpr_warnings)
 target_compile_definitions(vpr_common PRIVATE VPR_SOURCE_MODEL_SPECS="${PROJECT_SOURCE_DIR}/deploy/models")
 
@@ -50,4 +56,11 @@ set_source_files_properties(vlad/nearest_word.cc PROPERTIES COMPILE_OPTIONS "-Wn
 # The same false warning inside _mm512_cvtph_ps (db/half_float.h's Widen32, used by the fp16 kernel).
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
-add_subdirectory(cli)
+# What --version reports (util/version.h).
+if(VPR_NATIVE_ARCH)
+  set(vpr_native 1)
+else()
+  set(vpr_native 0)
+endif()
+set_source_files_properties(util/version.cc PROPERTIES COMPILE_DEFINITIONS
+  "VPR_VERSION=\"${PROJECT_VERSION}\";VPR_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";VPR_NATIVE_ARCH=${vpr_native}")

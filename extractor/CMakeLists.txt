@@ -5,12 +5,12 @@ add_library(vpr_extractor STATIC
   dds_image_source.cc
   descriptor_publisher.cc
   extraction_pipeline.cc
+  extractor_flags.cc
   extractor_options.cc
   extractor_service.cc
   frame.cc
   image_folder_source.cc
   image_from_wire.cc
-  log.cc
   source_stats.cc
   video_source.cc
 )

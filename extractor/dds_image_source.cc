@@ -7,7 +7,7 @@
 #include "ImagePubSubTypes.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "extractor/log.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -29,14 +29,14 @@ class ListenerBase : public fdds::DataReaderListener {
 
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
     matched_ = status.current_count;
-    Log("dds camera '", camera_, "': ", status.current_count_change > 0 ? "matched a publisher" : "publisher left",
+    LogInfo("dds camera '", camera_, "': ", status.current_count_change > 0 ? "matched a publisher" : "publisher left",
         " on ", topic_, " (", status.current_count, " matched)");
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
     counters_.lost += static_cast<uint64_t>(std::max(0, status.total_count_change));
   }
   void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
-    Log("dds camera '", camera_, "': a publisher on ", topic_, " has incompatible QoS (policy id ",
+    LogWarn("dds camera '", camera_, "': a publisher on ", topic_, " has incompatible QoS (policy id ",
         s.last_policy_id, "); its images are not received");
   }
 
@@ -66,7 +66,8 @@ class DdsImageSource::Listener : public ListenerBase {
         owner_.Deliver(std::move(f), stamp);
       }
     } catch (const std::exception& e) {
-      Log("dds camera '", camera_, "': error reading ", topic_, ": ", e.what());
+      ProcessLog().WriteRepeated(LogLevel::kWarn, "read error|" + topic_,
+                                 "dds camera '" + camera_ + "': error reading " + topic_ + ": " + e.what());
     }
   }
 
@@ -91,7 +92,7 @@ void DdsImageSource::Start() {
       compressed_topic, fdds::TypeSupport(new sensor_msgs::msg::CompressedImagePubSubType()));
   raw_reader_ = participant_.CreateReader(raw, dds::ImageReaderQos(), raw_listener_.get());
   compressed_reader_ = participant_.CreateReader(compressed, dds::ImageReaderQos(), compressed_listener_.get());
-  Log("dds camera '", camera_, "': subscribed to ", raw_topic, " and ", compressed_topic);
+  LogInfo("dds camera '", camera_, "': subscribed to ", raw_topic, " and ", compressed_topic);
 }
 
 void DdsImageSource::Stop() {

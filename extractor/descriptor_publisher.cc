@@ -6,7 +6,7 @@
 #include "dds/descriptor_wire.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
-#include "extractor/log.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -75,7 +75,7 @@ void DescriptorPublisher::OnMatched(int current_count, int change) {
     subscribers_ = current_count;
   }
   matched_cv_.notify_all();
-  Log(change > 0 ? "a subscriber (matcher) matched on " : "a subscriber left ", dds::kDescriptorTopic, " (",
+  LogInfo(change > 0 ? "a subscriber (matcher) matched on " : "a subscriber left ", dds::kDescriptorTopic, " (",
       current_count, " matched)");
 }
 

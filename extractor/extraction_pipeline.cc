@@ -2,7 +2,7 @@
 
 #include <exception>
 
-#include "extractor/log.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -39,12 +39,20 @@ void ExtractionPipeline::Work(FeatureNetwork& network) {
   while (std::optional<Frame> frame = queue_.Pop()) Process(network, *frame);
 }
 
+namespace {
+void LogSkipped(const std::string& source, int64_t frame, const std::string& why) {
+  ProcessLog().WriteRepeated(LogLevel::kWarn, source + "|" + why,
+                             "source " + source + " frame " + std::to_string(frame) + ": " + why);
+}
+}  // namespace
+
 void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   SourceCounters& c = stats_.at(frame.source);
   const Expected<cv::Mat> image = DecodeFrame(frame);
   if (!image) {
     c.failed++;
-    Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: ", image.error());
+    // Rate-limited per source and reason: a camera that sends only bad frames is one line per 10 s.
+    LogSkipped(names_[frame.source], frame.frame, "skipped: " + image.error());
     return;
   }
   VladDescriptor descriptor;
@@ -52,7 +60,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
     descriptor = encoder_.Encode(network.Compute(image.value()));
   } catch (const std::exception& e) {  // vpr::Error or cv::Exception from the network
     c.failed++;
-    Log("source ", names_[frame.source], " frame ", frame.frame, ": skipped: encoding failed: ", e.what());
+    LogSkipped(names_[frame.source], frame.frame, std::string("skipped: encoding failed: ") + e.what());
     return;
   }
   c.encoded++;
@@ -67,7 +75,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
     c.published++;
   } else {
     c.failed++;
-    Log("source ", names_[frame.source], " frame ", frame.frame, ": not published: ", error);
+    LogSkipped(names_[frame.source], frame.frame, "not published: " + error);
   }
 }
 

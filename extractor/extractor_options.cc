@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "util/check.h"
 
@@ -13,6 +14,16 @@ std::string ToString(InputKind kind) {
     case InputKind::kVideoFile: return "video";
     case InputKind::kCameraDevice: return "camera device";
     case InputKind::kDdsCamera: return "dds camera";
+  }
+  return "?";
+}
+
+std::string FlagName(InputKind kind) {
+  switch (kind) {
+    case InputKind::kImageFolder: return "images";
+    case InputKind::kVideoFile: return "video";
+    case InputKind::kCameraDevice: return "camera-device";
+    case InputKind::kDdsCamera: return "dds-camera";
   }
   return "?";
 }
@@ -69,7 +80,7 @@ void ExtractorOptions::Check() const {
   VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);
   std::map<std::string, std::string> seen;
   for (const auto& in : inputs) {
-    VPR_CHECK(!in.location.empty(), "--", ToString(in.kind), " input with an empty argument");
+    VPR_CHECK(!in.location.empty(), "--", FlagName(in.kind), " input with an empty argument");
     const std::string id = in.SourceId();
     VPR_CHECK(!id.empty(), "input '", in.location, "' has an empty source id; give --source ID after it");
     VPR_CHECK(!seen.count(id), "inputs '", seen[id], "' and '", in.location, "' both have source id '", id,
@@ -85,26 +96,14 @@ void ExtractorOptions::Check() const {
   VPR_CHECK(answers_csv.empty() || HasQueries(), "--answers-csv needs at least one input with --role query");
 }
 
-std::vector<InputOptions> ParseInputFlags(int argc, char** argv, int first, const std::set<std::string>& boolean) {
+std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string, std::string>>& flags) {
   static const std::map<std::string, InputKind> kInputFlags = {{"images", InputKind::kImageFolder},
                                                                {"video", InputKind::kVideoFile},
                                                                {"camera-device", InputKind::kCameraDevice},
                                                                {"dds-camera", InputKind::kDdsCamera}};
   std::vector<InputOptions> inputs;
   std::map<size_t, std::set<std::string>> given;  // input index -> modifiers already given
-  for (int i = first; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0 || arg == "--") continue;
-    const auto eq = arg.find('=');
-    const std::string name = arg.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
-    if (boolean.count(name) && eq == std::string::npos) continue;
-    std::string value;
-    if (eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-    } else {
-      VPR_CHECK(i + 1 < argc, "flag --", name, " needs a value");
-      value = argv[++i];
-    }
+  for (const auto& [name, value] : flags) {
     const auto kind = kInputFlags.find(name);
     if (kind != kInputFlags.end()) {
       InputOptions in;
@@ -121,6 +120,8 @@ std::vector<InputOptions> ParseInputFlags(int argc, char** argv, int first, cons
       } else {
         inputs.back().role = ParseRole(value);
       }
+    } else {
+      Fail("'--", name, "' is not an input flag");
     }
   }
   return inputs;

@@ -1,7 +1,7 @@
-// Everything vpr-extractor is told on its command line, with the defaults in one place.
+// Everything vpr-extractor is told on its command line (extractor_flags.h binds it), with the
+// defaults in one place.
 #pragma once
 
-#include <set>
 #include <string>
 #include <vector>
 
@@ -35,6 +35,7 @@ struct InputOptions {
 };
 
 std::string ToString(InputKind kind);
+std::string FlagName(InputKind kind);  // "images", "video", "camera-device", "dds-camera"
 std::string ToString(Role role);
 Role ParseRole(const std::string& name);  // "reference" | "query"; throws otherwise
 
@@ -63,9 +64,9 @@ struct ExtractorOptions {
   bool HasLiveInputs() const;
 };
 
-// The input flags, in command-line order: each --images/--video/--camera-device/--dds-camera starts
-// an input; --source ID and --role R apply to the input named just before them. `boolean` names the
-// flags that take no value (so their neighbours are not mistaken for values).
-std::vector<InputOptions> ParseInputFlags(int argc, char** argv, int first, const std::set<std::string>& boolean);
+// The inputs from their flags in the order given, (name without "--", value) pairs: each images /
+// video / camera-device / dds-camera starts an input; source and role apply to the input just
+// before them (given before any input, or twice for one input, they are an error).
+std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string, std::string>>& flags);
 
 }  // namespace vpr::extractor

@@ -5,7 +5,7 @@
 
 #include "extractor/dds_image_source.h"
 #include "extractor/image_folder_source.h"
-#include "extractor/log.h"
+#include "util/log.h"
 #include "extractor/video_source.h"
 #include "io/vocabulary_file.h"
 
@@ -74,7 +74,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
     client.vocabulary_id = vocabulary_.id();
     client.name = "vpr-extractor-queries";
     query_client_ = std::make_unique<vpr::client::MatcherClient>(client);
-    Log("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
+    LogInfo("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
         options_.answers_csv);
   }
 
@@ -98,7 +98,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
       [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); });
-  Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
+  LogInfo("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
       options_.queue, ", DDS domain ", options_.dds.domain, " profile ", options_.dds.profile);
@@ -157,7 +157,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   for (const auto& in : options_.inputs) has_finite |= !in.live();
   if (has_finite) {
     // Folder and video frames are never dropped, so they wait for someone to receive them.
-    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher on rt/vpr/descriptors");
+    LogInfo("waiting up to ", options_.wait_matcher_ms, " ms for a matcher on rt/vpr/descriptors");
     const auto deadline = Clock::now() + std::chrono::milliseconds(options_.wait_matcher_ms);
     auto matched = [&] {
       return publisher_->subscribers() > 0 && (!query_client_ || query_client_->WaitForMatcher(Millis(0)));
@@ -177,16 +177,17 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
            " with profile '", options_.dds.profile,
            "': start vpr-matcher with the same --domain and profile, or raise --wait-matcher-ms");
     }
-    Log("matcher found after ", static_cast<int>(Seconds(Clock::now() - started_) * 1000), " ms; starting input");
+    LogInfo("matcher found after ", static_cast<int>(Seconds(Clock::now() - started_) * 1000), " ms; starting input");
     StartInputs(/*live=*/false);
   }
 
   bool announced_done = false;
   while (!stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a flag a signal handler sets
+    ProcessLog().FlushRepeats();  // counts of repeated log lines whose window has passed
     if (has_finite && !options_.HasLiveInputs() && FiniteInputsDone()) {
       if (options_.exit_when_done) break;
-      if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
+      if (!announced_done) LogInfo("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
       announced_done = true;
     }
     if (options_.stats_interval_ms > 0 &&
@@ -201,24 +202,24 @@ int ExtractorService::Finish() {
   queue_.Close();
   pipeline_->Join();  // what was queued is still encoded and published
   if (publisher_->published() > 0 || answers_.size() > 0)
-    Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting for acknowledgements",
+    LogInfo("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting for acknowledgements",
         query_client_ ? " and answers" : "");
   int code = 0;
   const auto timeout = std::chrono::milliseconds(options_.finish_timeout_ms);
   if (publisher_->published() > 0 && !publisher_->WaitForAcknowledgments(timeout)) {
-    Log("warning: not every descriptor was acknowledged within ", options_.finish_timeout_ms, " ms (",
+    LogWarn("not every descriptor was acknowledged within ", options_.finish_timeout_ms, " ms (",
         publisher_->subscribers(), " subscribers matched)");
     code = 1;
   }
   if (query_client_) {
     const size_t missing = answers_.Collect(*query_client_, Clock::now() + timeout);
     if (missing > 0) {
-      Log("warning: ", missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms,
+      LogWarn(missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms,
           " ms");
       code = 1;
     }
     answers_.WriteCsv(options_.answers_csv, SourceIds(options_));
-    Log("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
+    LogInfo("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
   }
   const std::string summary = Summary();
   std::fwrite(summary.data(), 1, summary.size(), stdout);
@@ -237,7 +238,7 @@ void ExtractorService::LogStats() {
     std::snprintf(rate, sizeof rate, " (%.1f encoded/s, %llu dropped in the last %.1f s)",
                   (now.encoded - before.encoded) / dt, static_cast<unsigned long long>(now.dropped - before.dropped),
                   dt);
-    Log(stats_.Line(s), rate);
+    LogInfo(stats_.Line(s), rate);
     last_snapshot_[s] = now;
   }
 }

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "extractor/log.h"
+#include "util/log.h"
 #include "util/check.h"
 
 namespace vpr::extractor {
@@ -30,10 +30,10 @@ void VideoSource::Run() {
     try {
       got = capture_.read(image);
     } catch (const cv::Exception& e) {
-      Log(device_ ? "camera device " : "video ", location_, ": read failed at frame ", index, ": ", e.what());
+      LogWarn(device_ ? "camera device " : "video ", location_, ": read failed at frame ", index, ": ", e.what());
     }
     if (!got || image.empty()) {
-      if (device_) Log("camera device ", location_, ": no more frames after ", index, " (disconnected?)");
+      if (device_) LogWarn("camera device ", location_, ": no more frames after ", index, " (disconnected?)");
       break;
     }
     Frame f;

@@ -44,6 +44,7 @@ set_target_properties(vpr_idl_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(vpr_idl
   dds/command_wire.cc
+  dds/dds_flags.cc
   dds/descriptor_wire.cc
   dds/participant.cc
   dds/qos.cc

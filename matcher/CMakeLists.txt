@@ -1,11 +1,12 @@
 # vpr-matcher (the reference database served over DDS) and the client library every program that
-# talks to it uses (vpr_matcher_client: the `vpr enrol|query|status|save` commands, the extractor).
+# talks to it uses (vpr_matcher_client: the `vpr` DDS commands in cli/, the extractor).
 
 # The request handling, with no DDS entities in it: unit-tested without a network.
 add_library(vpr_matcher_core STATIC
   answer_wire.cc
   database_writer.cc
   latency_stats.cc
+  matcher_flags.cc
   matcher_options.cc
   request_handler.cc
   request_validation.cc
@@ -21,8 +22,3 @@ target_link_libraries(vpr-matcher PRIVATE vpr_matcher_core vpr_warnings)
 install(TARGETS vpr-matcher RUNTIME DESTINATION bin)
 
 add_subdirectory(client)
-
-# The DDS subcommands of `vpr` (enrol, query, status, save) live with the client, so that common/
-# never includes DDS headers.
-target_sources(vpr PRIVATE client/cli_commands.cc)
-target_link_libraries(vpr PRIVATE vpr_matcher_client)

@@ -1,5 +1,5 @@
-// Settings of one vpr-matcher process; main.cc binds the command line to these fields, so the
-// defaults live here only.
+// Settings of one vpr-matcher process; matcher_flags.cc binds the command line (and --config FILE)
+// to these fields, so the defaults live here only.
 #pragma once
 
 #include <string>

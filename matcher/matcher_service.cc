@@ -15,6 +15,7 @@
 #include "shard_record.h"
 #include "status_wire.h"
 #include "util/check.h"
+#include "util/log.h"
 
 namespace vpr::matcher {
 
@@ -102,7 +103,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
   descriptor_reader_ = participant_->CreateReader(descriptors, dds::ReliableReaderQos(), &signal_);
   command_reader_ = participant_->CreateReader(commands, dds::ReliableReaderQos(), &signal_);
 
-  Log("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
+  LogInfo("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
       std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
       " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
       (options_.half_precision ? ", values stored in half precision" : ""));
@@ -121,10 +122,6 @@ MatcherService::~MatcherService() {
     if (t.joinable()) t.join();
 }
 
-void MatcherService::Log(const std::string& line) const {
-  std::fprintf(stderr, "vpr-matcher %s: %s\n", options_.matcher_id.c_str(), line.c_str());
-}
-
 void MatcherService::stop() {
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
@@ -135,7 +132,7 @@ void MatcherService::stop() {
 
 void MatcherService::run(const std::atomic<bool>* interrupted) {
   // Logged first: whoever sees this matcher's status or answers finds the line already written.
-  Log("ready");
+  LogInfo("ready");
   threads_.emplace_back(&MatcherService::DispatchLoop, this);
   for (int i = 0; i < options_.threads; ++i) threads_.emplace_back(&MatcherService::QueryLoop, this);
   threads_.emplace_back(&MatcherService::StatusLoop, this);
@@ -144,7 +141,7 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
     while (!stop_requested_ && !(interrupted && interrupted->load()))
       run_cv_.wait_for(lock, std::chrono::milliseconds(50));
   }
-  Log("stopping");
+  LogInfo("stopping");
   // Dispatcher first (no new work), then the workers finish what is queued, then the status.
   {
     std::lock_guard<std::mutex> lock(run_mutex_);  // so the status thread cannot miss the wake-up
@@ -158,7 +155,7 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
   threads_.clear();
   if (!options_.database_path.empty()) {
     writer_->Save();
-    Log("saved " + std::to_string(writer_->database().size()) + " references to " + options_.database_path);
+    LogInfo("saved " + std::to_string(writer_->database().size()) + " references to " + options_.database_path);
   }
 }
 
@@ -171,7 +168,7 @@ void MatcherService::DispatchLoop() {
       DrainDescriptors();
     }
   } catch (const std::exception& e) {
-    Log(std::string("dispatcher failed, stopping: ") + e.what());
+    LogError("dispatcher failed, stopping: ", e.what());
     stop();
   }
 }
@@ -223,15 +220,16 @@ void MatcherService::QueryLoop() {
       WriteAnswer(answer, q->received, true);
     }
   } catch (const std::exception& e) {
-    Log(std::string("query worker failed, stopping: ") + e.what());
+    LogError("query worker failed, stopping: ", e.what());
     stop();
   }
 }
 
 void MatcherService::WriteAnswer(vpr::msg::Answer& answer, Clock::time_point received, bool record_latency) {
   if (!answer_writer_->write(&answer)) {
-    Log("could not write the answer to client '" + answer.client_id() + "' (sequence " +
-        std::to_string(answer.sequence_number()) + "): the answer writer refused it");
+    ProcessLog().WriteRepeated(LogLevel::kWarn, "answer not written|" + answer.client_id(),
+                               "could not write the answer to client '" + answer.client_id() + "' (sequence " +
+                                   std::to_string(answer.sequence_number()) + "): the answer writer refused it");
     return;
   }
   if (record_latency) latency_.Record(MillisecondsSince(received));
@@ -243,11 +241,12 @@ void MatcherService::StatusLoop() {
     while (!stopping_) {
       lock.unlock();
       PublishStatus();
+      ProcessLog().FlushRepeats();  // counts of repeated log lines whose window has passed
       lock.lock();
       run_cv_.wait_for(lock, std::chrono::milliseconds(options_.status_period_ms), [&] { return stopping_.load(); });
     }
   } catch (const std::exception& e) {
-    Log(std::string("status publisher failed: ") + e.what());
+    LogError("status publisher failed: ", e.what());
   }
 }
 
@@ -262,7 +261,8 @@ void MatcherService::PublishStatus() {
   s.latency = latency_.Percentiles();
   s.shard = options_.shard;
   vpr::msg::MatcherStatus message = ToWire(s);
-  if (!status_writer_->write(&message)) Log("could not write the status sample");
+  if (!status_writer_->write(&message))
+    ProcessLog().WriteRepeated(LogLevel::kWarn, "status not written", "could not write the status sample");
 }
 
 }  // namespace vpr::matcher

@@ -53,7 +53,6 @@ class MatcherService {
   void DrainDescriptors();
   void WriteAnswer(vpr::msg::Answer& answer, Clock::time_point received, bool record_latency);
   void PublishStatus();
-  void Log(const std::string& line) const;
 
   const MatcherOptions options_;
   const Clock::time_point started_;

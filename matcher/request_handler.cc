@@ -1,7 +1,5 @@
 #include "request_handler.h"
 
-#include <cstdio>
-
 #include "answer_wire.h"
 #include "client/decode_guard.h"
 #include "dds/command_wire.h"
@@ -19,9 +17,7 @@ RequestHandler::RequestHandler(VocabularyIdentity vocabulary, const ReferenceDat
   options_.shard.Check();
   VPR_CHECK(options_.default_top_k >= 1 && static_cast<uint32_t>(options_.default_top_k) <= kMaxTopK,
             "default top-k must be in [1, ", kMaxTopK, "], got ", options_.default_top_k);
-  if (!options_.log) {
-    options_.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-  }
+  if (options_.log == nullptr) options_.log = &ProcessLog();
 }
 
 vpr::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
@@ -38,7 +34,9 @@ bool RequestHandler::IsMine(const vpr::msg::Descriptor& request) {
 
 vpr::msg::Answer RequestHandler::Refuse(vpr::msg::Answer answer, const std::string& who, const std::string& reason) {
   ++rejected_;
-  options_.log("vpr-matcher " + options_.matcher_id + ": rejected " + who + ": " + reason);
+  // A client that keeps sending the same bad request is one line per 10 s, with the count.
+  options_.log->WriteRepeated(LogLevel::kWarn, "rejected|" + answer.client_id() + "|" + reason,
+                              "rejected " + who + ": " + reason);
   SetError(answer, reason);
   return answer;
 }
@@ -142,11 +140,11 @@ vpr::msg::Answer RequestHandler::HandleCommand(const vpr::msg::Command& request,
     try {
       writer_.Save();
       SetDone(answer);
-      options_.log("vpr-matcher " + options_.matcher_id + ": saved " + std::to_string(database_.size()) +
-                   " references to " + writer_.snapshot_path());
+      options_.log->Write(LogLevel::kInfo,
+                          "saved " + std::to_string(database_.size()) + " references to " + writer_.snapshot_path());
     } catch (const Error& e) {
       // Not the request's fault, so not counted as rejected; the operator gets the reason.
-      options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
+      options_.log->Write(LogLevel::kError, who + " failed: " + e.what());
       SetError(answer, e.what());
     }
   } else if (request.command() == "remove" || request.command() == "remove_source") {
@@ -187,13 +185,13 @@ vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::m
     const size_t removed = writer_.Apply(std::move(m)).removed;
     SetRemoved(answer, removed);
     answer.database_size(database_.size());
-    options_.log("vpr-matcher " + options_.matcher_id + ": " + request.command() + " '" + request.argument() +
-                 "': " + std::to_string(removed) + " removed, database size " + std::to_string(database_.size()) +
-                 " (client '" + request.client_id() + "', sequence " + std::to_string(request.sequence_number()) +
-                 ")");
+    options_.log->Write(LogLevel::kInfo, request.command() + " '" + request.argument() + "': " +
+                                             std::to_string(removed) + " removed, database size " +
+                                             std::to_string(database_.size()) + " (client '" + request.client_id() +
+                                             "', sequence " + std::to_string(request.sequence_number()) + ")");
   } catch (const Error& e) {
     // The journal could not be written: not the request's fault; nothing was removed.
-    options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
+    options_.log->Write(LogLevel::kError, who + " failed: " + e.what());
     SetError(answer, e.what());
   }
   return answer;

@@ -17,6 +17,7 @@
 #include "db/reference_database.h"
 #include "request_validation.h"
 #include "shard_identity.h"
+#include "util/log.h"
 
 namespace vpr::matcher {
 
@@ -27,8 +28,9 @@ struct HandlerOptions {
   int default_top_k = 10;              // matches per query when the request's top_k is 0
   float new_place_threshold = 0.1f;    // known_place = best score >= this
   ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
-  // Where refusals and failures are reported, one line each; default: stderr.
-  std::function<void(const std::string& line)> log;
+  // Where refusals (rate-limited per client and reason), changes and failures are logged, one line
+  // each; nullptr = the process's log (ProcessLog()).
+  Logger* log = nullptr;
 };
 
 // A request as taken off DDS, with when.

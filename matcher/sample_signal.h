@@ -4,11 +4,12 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <cstdio>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/topic/TopicDescription.hpp>
 #include <mutex>
+
+#include "util/log.h"
 
 namespace vpr::matcher {
 
@@ -22,9 +23,8 @@ class SampleSignal : public eprosima::fastdds::dds::DataReaderListener {
   void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
                                      const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
     try {
-      std::fprintf(stderr,
-                   "vpr-matcher: a writer on '%s' has incompatible QoS (policy id %u); its samples are ignored\n",
-                   reader->get_topicdescription()->get_name().c_str(), static_cast<unsigned>(status.last_policy_id));
+      LogWarn("a writer on '", reader->get_topicdescription()->get_name(), "' has incompatible QoS (policy id ",
+              static_cast<unsigned>(status.last_policy_id), "); its samples are ignored");
     } catch (...) {
       // Nothing may escape into Fast DDS.
     }

@@ -2,18 +2,19 @@
 # The main job: vpr-matcher and vpr-extractor as separate processes on loopback DDS. Enrols Gardens
 # Point night_right as references, streams day_left as queries, prints each query's best match and
 # score, then AUC-PR and Recall@1 — and checks they equal the offline `vpr eval` of the same settings.
-# Installs dependencies and builds first (scripts/setup.sh).
+# Installs dependencies and builds the three programs first (scripts/setup.sh), in the same build
+# folder as scripts/test.sh and with the same settings (tests on), so either may run first.
 # Environment: VPR_SHARED_DIR (default ../shared), BUILD_DIR (default build), TOLERANCE (2),
 #              BLOB / REGIONS / WORDS / NORM (default: the shipped defaults), VPR_DEMO_DOMAIN.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
-CMAKE_ARGS="${CMAKE_ARGS:-} -DVPR_BUILD_TESTS=OFF" "$root/scripts/setup.sh" "$build"
+"$root/scripts/setup.sh" "$build" vpr vpr-matcher vpr-extractor
 
 export VPR_SHARED_DIR=${VPR_SHARED_DIR:-$root/../shared}
 gp=$VPR_SHARED_DIR/datasets/gardens_point_walking
 [ -d "$gp/day_left" ] || { echo "demo: Gardens Point not found in $gp (set VPR_SHARED_DIR)" >&2; exit 1; }
-vpr=$build/common/cli/vpr
+vpr=$build/cli/vpr
 matcher=$build/matcher/vpr-matcher
 extractor=$build/extractor/vpr-extractor
 model=squeezenet1.1_places365

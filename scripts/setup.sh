@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages vpr needs (only when one is missing) and builds it.
-# Usage: scripts/setup.sh [BUILD_DIR]     (default: build/; BUILD_TYPE, CMAKE_ARGS from the environment)
+# Usage: scripts/setup.sh [BUILD_DIR [TARGET...]]   (default: build/, every target; BUILD_TYPE,
+#        CMAKE_ARGS from the environment). The build folder is configured with the tests on (the
+#        project's default), so that any later scripts/test.sh finds them.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
+targets=("${@:2}")
 
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -11,6 +14,7 @@ packages=(
   libfastrtps-dev fastddsgen fastdds-tools
   libsuitesparse-dev libgraphblas-dev
   libgtest-dev cyclonedds-dev cyclonedds-tools
+  libcli11-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -25,4 +29,8 @@ fi
 
 werror=OFF; [ "${CI:-}" = "true" ] && werror=ON
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" -DVPR_WERROR=$werror ${CMAKE_ARGS:-}
-cmake --build "$build" -j "$(nproc)"
+if [ ${#targets[@]} -gt 0 ]; then
+  cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build" -j "$(nproc)"
+fi

@@ -10,7 +10,7 @@ work=${2:-$(mktemp -d)}
 mkdir -p "$work"
 export VPR_SHARED_DIR=${VPR_SHARED_DIR:-$root/../shared}
 gp=$VPR_SHARED_DIR/datasets/gardens_point_walking
-vpr=$build/common/cli/vpr
+vpr=$build/cli/vpr
 model=${MODEL:-squeezenet1.1_places365}
 blobs=${BLOBS:-"fire5/concat fire6/concat fire7/concat fire8/concat fire9/concat"}
 configs=${CONFIGS:-"200:128 400:256"}

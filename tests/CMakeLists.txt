@@ -29,6 +29,7 @@ function(vpr_add_gtest NAME)
 endfunction()
 
 add_subdirectory(common)
+add_subdirectory(cli)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
 add_subdirectory(deploy)

@@ -17,7 +17,7 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 void DdsOptions::Check() const {
-  VPR_CHECK(domain >= 0 && domain <= 232, "DDS domain id must be in [0, 232], got ", domain);
+  VPR_CHECK(domain >= 0 && domain <= kMaxDomainId, "--domain: ", domain, " is outside 0..", kMaxDomainId);
   VPR_CHECK(!profile.empty(), "DDS participant profile name is empty");
 }
 

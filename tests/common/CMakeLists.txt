@@ -23,7 +23,15 @@ vpr_add_gtest(common_feature_network_test cnn/feature_network_test.cc)
 vpr_add_gtest(common_place_encoder_test pipeline/place_encoder_test.cc)
 vpr_add_gtest(common_traverse_encoder_test pipeline/traverse_encoder_test.cc)
 
-vpr_add_gtest(common_flags_test util/flags_test.cc)
+
+vpr_add_gtest(common_closest_name_test util/closest_name_test.cc)
+vpr_add_gtest(common_log_test util/log_test.cc)
+vpr_add_gtest(common_command_line_test util/command_line_test.cc)
+if(VPR_NATIVE_ARCH)
+  target_compile_definitions(common_command_line_test PRIVATE VPR_TEST_NATIVE_ARCH=1)
+else()
+  target_compile_definitions(common_command_line_test PRIVATE VPR_TEST_NATIVE_ARCH=0)
+endif()
 
 vpr_add_gtest(common_top_k_test db/top_k_test.cc)
 vpr_add_gtest(common_inverted_word_store_test db/inverted_word_store_test.cc)

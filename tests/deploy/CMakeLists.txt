@@ -10,6 +10,11 @@ foreach(name deploy_profiles_test deploy_discovery_server_test)
   vpr_add_gtest(${name} ${name}.cc LIBS vpr_idl)
   target_compile_definitions(${name} PRIVATE VPR_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds"
                                              VPR_FAST_DISCOVERY_SERVER="${VPR_FAST_DISCOVERY_SERVER}")
-  # tests/extractor/testing/child_process.h (the server runs as a child process).
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/extractor)
+  # tests/common/testing/child_process.h (the server runs as a child process).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()
+
+# The shipped config files load through the services' command lines; the units use them.
+vpr_add_gtest(deploy_config_test deploy_config_test.cc LIBS vpr_matcher_core vpr_extractor)
+target_include_directories(deploy_config_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+target_compile_definitions(deploy_config_test PRIVATE VPR_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")

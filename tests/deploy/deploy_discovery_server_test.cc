@@ -72,7 +72,7 @@ TEST(DiscoveryServer, TwoDsClientsExchangeADescriptorThroughFastDiscoveryServer)
   const DiscoveryServerProfiles& ds = DiscoveryServerProfiles::Get();
   // The server runs the project's ds_server profile (-x profile@file: loopback UDP + SHM only);
   // -i/-l/-p are the documented command line and agree with that profile.
-  extractor_testing::ChildProcess server(
+  vpr::testing::ChildProcess server(
       server_exe, {"-i", "0", "-l", "127.0.0.1", "-p", std::to_string(ds.port), "-x", "ds_server@" + ds.path});
   // The banner ends with the address line; the type and prefix lines come before it.
   ASSERT_TRUE(server.WaitForOutput("Server Addresses:", kTimeout)) << server.Output();

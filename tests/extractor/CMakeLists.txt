@@ -2,6 +2,7 @@
 # real executable as a separate process and talk to it over loopback DDS.
 vpr_add_gtest(extractor_image_from_wire_test image_from_wire_test.cc LIBS vpr_extractor)
 vpr_add_gtest(extractor_options_test extractor_options_test.cc LIBS vpr_extractor)
+vpr_add_gtest(extractor_flags_test extractor_flags_test.cc LIBS vpr_extractor)
 
 foreach(name extractor_folder_test extractor_dds_camera_test)
   vpr_add_gtest(${name} ${name}.cc LIBS vpr_extractor)
@@ -10,7 +11,7 @@ foreach(name extractor_folder_test extractor_dds_camera_test)
 endforeach()
 
 # tests/common/testing/test_support.h (TempDir, EXPECT_VPR_ERROR).
-foreach(name extractor_image_from_wire_test extractor_options_test
+foreach(name extractor_image_from_wire_test extractor_options_test extractor_flags_test
              extractor_folder_test extractor_dds_camera_test)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()

@@ -1,5 +1,6 @@
-// The extractor's command line: inputs in order with their --source/--role, and the checks that
-// reject a wrong combination before anything is loaded.
+// The extractor's options: inputs in order with their --source/--role (InputsInOrder), and the
+// checks that reject a wrong combination before anything is loaded. The command line and config
+// file that feed them are in extractor_flags_test.cc.
 #include "extractor/extractor_options.h"
 
 #include <gtest/gtest.h>
@@ -9,17 +10,16 @@
 namespace vpr::extractor {
 namespace {
 
-std::vector<InputOptions> Parse(std::vector<std::string> args) {
-  args.insert(args.begin(), "vpr-extractor");
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  return ParseInputFlags(static_cast<int>(argv.size()), argv.data(), 1, {"help", "exit-when-done"});
+// "--images", "a", "--role", "query" -> InputsInOrder({{"images", "a"}, {"role", "query"}}).
+std::vector<InputOptions> Parse(const std::vector<std::string>& words) {
+  std::vector<std::pair<std::string, std::string>> flags;
+  for (size_t i = 0; i + 1 < words.size(); i += 2) flags.emplace_back(words[i].substr(2), words[i + 1]);
+  return InputsInOrder(flags);
 }
 
 TEST(ExtractorOptions, InputsKeepTheirOrderAndTags) {
-  const auto in = Parse({"--vocab", "v.vocab", "--images", "/data/day_left/", "--role", "query", "--exit-when-done",
-                         "--video=run.mp4", "--source", "drive", "--dds-camera", "front", "--camera-device", "0",
-                         "--role=query", "--source", "cam"});
+  const auto in = Parse({"--images", "/data/day_left/", "--role", "query", "--video", "run.mp4", "--source", "drive",
+                         "--dds-camera", "front", "--camera-device", "0", "--role", "query", "--source", "cam"});
   ASSERT_EQ(in.size(), 4u);
   EXPECT_EQ(in[0].kind, InputKind::kImageFolder);
   EXPECT_EQ(in[0].SourceId(), "day_left");  // folder name, trailing slash ignored
@@ -46,8 +46,7 @@ TEST(ExtractorOptions, DefaultSourceIds) {
 TEST(ExtractorOptions, TagBeforeAnyInputOrTwiceIsRefused) {
   EXPECT_VPR_ERROR(Parse({"--role", "query", "--images", "d"}), "--role query comes before any input");
   EXPECT_VPR_ERROR(Parse({"--images", "d", "--source", "a", "--source", "b"}), "--source given twice");
-  EXPECT_VPR_ERROR(Parse({"--images", "d", "--role", "enrol"}), "'enrol'");
-  EXPECT_VPR_ERROR(Parse({"--images"}), "--images needs a value");
+  EXPECT_VPR_ERROR(Parse({"--images", "d", "--role", "enrol"}), "--role must be 'reference' or 'query', got 'enrol'");
 }
 
 ExtractorOptions Valid() {

@@ -12,7 +12,7 @@ if [ ! -d "$shared/models/squeezenet1.1_places365" ] || [ ! -d "$gp/day_right" ]
   exit 77
 fi
 export VPR_SHARED_DIR=$shared
-vpr=$bin/common/cli/vpr
+vpr=$bin/cli/vpr
 work=$(mktemp -d)
 pids=()
 cleanup() {
@@ -67,7 +67,7 @@ echo "$status" | grep -q "database_size 13," || { echo "expected 13 references";
 
 # Each folder's images, queried, find their own frame of their own source (identical images).
 for robot in robot_a robot_b; do
-  out=$("$vpr" query --vocab "$work/v.vocab" --domain "$domain" --images "$work/$robot" --threads 1)
+  out=$("$vpr" query --vocab "$work/v.vocab" --domain "$domain" --images "$work/$robot" --workers 1)
   echo "$out"
   n=$(ls "$work/$robot" | wc -l)
   frame=0

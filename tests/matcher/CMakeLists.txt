@@ -10,8 +10,9 @@ vpr_add_gtest(matcher_request_wire_test request_wire_test.cc LIBS vpr_matcher_cl
 vpr_add_gtest(matcher_decode_guard_test decode_guard_test.cc LIBS vpr_matcher_core vpr_matcher_client)
 vpr_add_gtest(matcher_shard_identity_test shard_identity_test.cc LIBS vpr_matcher_core)
 vpr_add_gtest(matcher_shard_merge_test shard_merge_test.cc LIBS vpr_matcher_client)
+vpr_add_gtest(matcher_flags_test matcher_flags_test.cc LIBS vpr_matcher_core)
 foreach(t latency_stats request_validation request_handler answer_mailbox request_wire decode_guard shard_identity
-          shard_merge)
+          shard_merge flags)
   target_include_directories(matcher_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()
 

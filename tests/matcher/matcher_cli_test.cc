@@ -21,7 +21,7 @@ class MatcherCliTest : public MatcherFixture {
     const std::string log = dir_.File("vpr_" + std::to_string(runs_++) + ".log");
     ChildProcess p(VPR_CLI_EXE, args, log);
     const std::optional<int> code = p.WaitExit(kTimeout * 2);
-    *output = p.Log();
+    *output = p.Output();
     EXPECT_TRUE(code.has_value()) << "vpr " << args.front() << " did not finish: " << *output;
     return code.value_or(-1);
   }
@@ -40,21 +40,21 @@ TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
     refs.names.push_back("Image00" + std::to_string(i) + ".jpg");
     refs.descriptors.push_back(RandomDescriptor(32, 8, 6, rng));
   }
-  WriteDescriptorSet(dir_.File("night.vpd"), refs);
+  WriteDescriptorSet(dir_.File("night.vdesc"), refs);
   DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q1.jpg", "q4.jpg"}, {}};
   queries.descriptors.push_back(Perturbed(refs.descriptors[1], 0.02f, rng));
   queries.descriptors.push_back(Perturbed(refs.descriptors[4], 0.02f, rng));
-  WriteDescriptorSet(dir_.File("day.vpd"), queries);
+  WriteDescriptorSet(dir_.File("day.vdesc"), queries);
 
   std::string out;
-  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("night.vpd")};
+  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("night.vdesc")};
   for (const auto& a : Dds()) args.push_back(a);
   ASSERT_EQ(Vpr(args, &out), 0) << out;
   // Source defaults to the file name; ids start at 1.
   EXPECT_TRUE(Has(out, "enrolled 6 references as source 'night' into matcher 'test-matcher' (ids 1..6); database size 6"))
       << out;
 
-  args = {"query", "--descriptors", dir_.File("day.vpd"), "--k", "2"};
+  args = {"query", "--descriptors", dir_.File("day.vdesc"), "--top-k", "2"};
   for (const auto& a : Dds()) args.push_back(a);
   ASSERT_EQ(Vpr(args, &out), 0) << out;
   // Reference i + 1 is frame i, named refs.names[i]; the scores are those computed offline.
@@ -97,9 +97,9 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
   const TestVocabulary other = WriteTestVocabulary(dir_.File("other.vocab"), 32, 8, 99);
   std::mt19937 rng(32);
   DescriptorSet refs{other.id, "global", 32, 8, {"a.jpg"}, {RandomDescriptor(32, 8, 4, rng)}};
-  WriteDescriptorSet(dir_.File("other.vpd"), refs);
+  WriteDescriptorSet(dir_.File("other.vdesc"), refs);
   std::string out;
-  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("other.vpd")};
+  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("other.vdesc")};
   for (const auto& a : Dds()) args.push_back(a);
   EXPECT_EQ(Vpr(args, &out), 1) << out;
   EXPECT_TRUE(Has(out, "a.jpg: matcher 'test-matcher' refused request 1: descriptor made with vocabulary '" +
@@ -107,22 +107,22 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
       << out;
 }
 
-TEST_F(MatcherCliTest, LoopClosureFlagsAreCheckedBeforeConnecting) {
+TEST_F(MatcherCliTest, LoopClosureFlagsAreUsageErrorsCheckedBeforeConnecting) {
   std::mt19937 rng(33);
   DescriptorSet queries{vocabulary_.id, "global", 32, 8, {"q.jpg"}, {RandomDescriptor(32, 8, 4, rng)}};
-  WriteDescriptorSet(dir_.File("q.vpd"), queries);
+  WriteDescriptorSet(dir_.File("q.vdesc"), queries);
   std::string out;
-  std::vector<std::string> base{"query", "--descriptors", dir_.File("q.vpd"), "--domain", std::to_string(domain_)};
+  std::vector<std::string> base{"query", "--descriptors", dir_.File("q.vdesc"), "--domain", std::to_string(domain_)};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = base;
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   };
-  EXPECT_EQ(Vpr(with({"--exclude-recent-frames", "5"}), &out), 1) << out;
+  EXPECT_EQ(Vpr(with({"--exclude-recent-frames", "5"}), &out), 2) << out;
   EXPECT_TRUE(Has(out, "need --source")) << out;
-  EXPECT_EQ(Vpr(with({"--source", "r", "--exclude-recent-frames", "-3"}), &out), 1) << out;
+  EXPECT_EQ(Vpr(with({"--source", "r", "--exclude-recent-frames", "-3"}), &out), 2) << out;
   EXPECT_TRUE(Has(out, "--exclude-recent-frames must be >= 0, got -3")) << out;
-  EXPECT_EQ(Vpr(with({"--source", "r", "--exclude-recent-seconds", "-1"}), &out), 1) << out;
+  EXPECT_EQ(Vpr(with({"--source", "r", "--exclude-recent-seconds", "-1"}), &out), 2) << out;
   EXPECT_TRUE(Has(out, "--exclude-recent-seconds must be in [0, 9e9)")) << out;
 }
 

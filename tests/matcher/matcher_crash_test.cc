@@ -100,7 +100,7 @@ TEST_F(MatcherCrashTest, Kill9MidStreamLosesNoAcknowledgedChange) {
   StartMatcher({"--database", db_path()}, "restart.log");
   auto c = Connect();
   const uint64_t restored = c->LatestStatus(kTimeout).database_size();
-  const std::string log = matcher_->Log();
+  const std::string log = matcher_->Output();
   EXPECT_NE(log.find(std::to_string(restored) + " references loaded from " + db_path()), std::string::npos) << log;
   EXPECT_NE(log.find("records replayed from journal"), std::string::npos) << log;
 
@@ -154,7 +154,7 @@ TEST_F(MatcherCrashTest, Kill9MidStreamLosesNoAcknowledgedChange) {
   const ReferenceId next = c->Enrol(queries[0], "map", 999, 0, "", kTimeout);
   EXPECT_GT(next, held.rbegin()->first);
   c.reset();
-  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Log();
+  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Output();
   CleanSharedMemoryOfTheDead();
 }
 

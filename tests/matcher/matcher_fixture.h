@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "child_process.h"
+#include "testing/child_process.h"
 #include "matcher_client.h"
 #include "matcher_test_support.h"
 #include "testing/test_support.h"
@@ -21,6 +21,7 @@
 namespace vpr::matcher_testing {
 
 using client::Millis;
+using vpr::testing::ChildProcess;
 
 // Generous: a loaded CI machine may take seconds to discover; a healthy run answers in milliseconds.
 constexpr Millis kTimeout{15000};
@@ -55,11 +56,11 @@ class MatcherFixture : public ::testing::Test {
     auto c = std::make_unique<client::MatcherClient>(ClientOptions());
     EXPECT_TRUE(c->UsesProfileTransportsOnly()) << "the client participant did not load the loopback profile";
     EXPECT_TRUE(c->WaitForMatcher(kTimeout)) << "no matcher discovered on domain " << domain_ << "; matcher log:\n"
-                                             << (matcher_ ? matcher_->Log() : "(not started)");
+                                             << (matcher_ ? matcher_->Output() : "(not started)");
     return c;
   }
 
-  std::string MatcherLog() const { return matcher_ ? matcher_->Log() : ""; }
+  std::string MatcherLog() const { return matcher_ ? matcher_->Output() : ""; }
 
   // A killed Fast DDS process leaves its shared-memory files behind; `fastdds shm clean` removes
   // those no live process holds. Only once every participant of the test is gone: a live one that
@@ -68,7 +69,7 @@ class MatcherFixture : public ::testing::Test {
   void CleanSharedMemoryOfTheDead() {
 #ifdef VPR_FASTDDS_TOOL
     ChildProcess clean(VPR_FASTDDS_TOOL, {"shm", "clean"}, dir_.File("shm_clean.log"));
-    EXPECT_EQ(clean.WaitExit(kTimeout), std::optional<int>(0)) << clean.Log();
+    EXPECT_EQ(clean.WaitExit(kTimeout), std::optional<int>(0)) << clean.Output();
 #endif
   }
 

@@ -44,7 +44,7 @@ TEST_F(MatcherPersistenceTest, RestartFromTheSavedDatabaseAnswersTheSame) {
   auto c = Connect();
   // A status is published only once the start-up lines are written.
   EXPECT_EQ(c->LatestStatus(kTimeout).database_size(), 25u);
-  EXPECT_NE(matcher_->Log().find("25 references loaded from " + db_path()), std::string::npos) << matcher_->Log();
+  EXPECT_NE(matcher_->Output().find("25 references loaded from " + db_path()), std::string::npos) << matcher_->Output();
   for (size_t i = 0; i < queries.size(); ++i) {
     const client::QueryAnswer after = c->Query(queries[i], k4, kTimeout);
     ASSERT_EQ(after.matches.size(), before[i].matches.size());
@@ -129,7 +129,7 @@ TEST_P(MatcherDamagedDatabaseTest, IsRefusedAtStartAndLeftUntouched) {
   const std::optional<int> code = m.WaitExit(kTimeout);
   ASSERT_TRUE(code.has_value()) << "vpr-matcher kept running on a damaged database";
   EXPECT_EQ(*code, 1);
-  const std::string log = m.Log();
+  const std::string log = m.Output();
   EXPECT_NE(log.find(db_path()), std::string::npos) << log;
   EXPECT_NE(log.find(GetParam().message_part), std::string::npos) << log;
   EXPECT_EQ(log.find("ready"), std::string::npos) << "started serving: " << log;
@@ -151,7 +151,7 @@ TEST_F(MatcherPersistenceTest, RefusesTheDatabaseOfAnotherVocabulary) {
   const std::optional<int> code = m.WaitExit(kTimeout);
   ASSERT_TRUE(code.has_value()) << "vpr-matcher kept running on a foreign database";
   EXPECT_EQ(*code, 1);
-  const std::string log = m.Log();
+  const std::string log = m.Output();
   EXPECT_NE(log.find("0badc0de"), std::string::npos) << log;
   EXPECT_NE(log.find(vocabulary_.id), std::string::npos) << log;
   EXPECT_EQ(ReadFileBytes(db_path()), bytes);
@@ -160,20 +160,20 @@ TEST_F(MatcherPersistenceTest, RefusesTheDatabaseOfAnotherVocabulary) {
 TEST_F(MatcherPersistenceTest, RefusesBadUsage) {
   ChildProcess& m = StartMatcher({"--top-k", "0"});
   ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(2));
-  EXPECT_NE(m.Log().find("--top-k must be in [1, 1000], got 0"), std::string::npos) << m.Log();
+  EXPECT_NE(m.Output().find("--top-k: 0 is outside 1..1000"), std::string::npos) << m.Output();
   ChildProcess shard(VPR_MATCHER_EXE, {"--vocab", vocabulary_.path, "--shards", "3", "--shard-index", "3"},
                      dir_.File("shard.log"));
   ASSERT_EQ(shard.WaitExit(kTimeout), std::optional<int>(2));
-  EXPECT_NE(shard.Log().find("--shard-index must be in [0, --shards) = [0, 3), got 3"), std::string::npos) << shard.Log();
+  EXPECT_NE(shard.Output().find("--shard-index must be in [0, --shards) = [0, 3), got 3"), std::string::npos) << shard.Output();
   ChildProcess missing(VPR_MATCHER_EXE, {"--domain", "3"}, dir_.File("missing.log"));
   ASSERT_EQ(missing.WaitExit(kTimeout), std::optional<int>(2));
-  EXPECT_NE(missing.Log().find("--vocab"), std::string::npos) << missing.Log();
+  EXPECT_NE(missing.Output().find("--vocab"), std::string::npos) << missing.Output();
 }
 
 TEST_F(MatcherPersistenceTest, NamesTheDdsProfileItCannotUse) {
   ChildProcess& m = StartMatcher({"--dds-profile", "no_such_profile"});
   ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1));
-  EXPECT_NE(m.Log().find("DDS participant profile 'no_such_profile' not found"), std::string::npos) << m.Log();
+  EXPECT_NE(m.Output().find("DDS participant profile 'no_such_profile' not found"), std::string::npos) << m.Output();
 }
 
 }  // namespace

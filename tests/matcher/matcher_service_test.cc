@@ -142,21 +142,21 @@ TEST_F(MatcherServiceTest, RemovesReferencesByIdAndBySourceOverDds) {
   // `vpr remove`: by id and by source, exit code 1 when an id names nothing.
   ChildProcess cli(VPR_CLI_EXE, {"remove", "--domain", std::to_string(domain_), "--id", "9", "--id", "12", "--source",
                                  "new-run"}, dir_.File("vpr_remove.log"));
-  EXPECT_EQ(cli.WaitExit(kTimeout * 2), std::optional<int>(1)) << cli.Log();
-  const std::string log = cli.Log();
+  EXPECT_EQ(cli.WaitExit(kTimeout * 2), std::optional<int>(1)) << cli.Output();
+  const std::string log = cli.Output();
   EXPECT_NE(log.find("reference 9: removed; database size 7\n"), std::string::npos) << log;
   EXPECT_NE(log.find("reference 12: no such reference; database size 7\n"), std::string::npos) << log;
   EXPECT_NE(log.find("source 'new-run': 7 references removed; database size 0\n"), std::string::npos) << log;
   EXPECT_EQ(c->Query(q, {}, kTimeout).database_size, 0u);
 
-  // Bad usage is refused before anything is sent.
+  // Bad usage is refused before anything is sent (exit 2).
   ChildProcess bad_id(VPR_CLI_EXE, {"remove", "--domain", std::to_string(domain_), "--id", "12x"},
                       dir_.File("vpr_remove_bad.log"));
-  EXPECT_EQ(bad_id.WaitExit(kTimeout), std::optional<int>(1)) << bad_id.Log();
-  EXPECT_NE(bad_id.Log().find("--id '12x' is not a reference id"), std::string::npos) << bad_id.Log();
+  EXPECT_EQ(bad_id.WaitExit(kTimeout), std::optional<int>(2)) << bad_id.Output();
+  EXPECT_NE(bad_id.Output().find("--id '12x' is not a reference id"), std::string::npos) << bad_id.Output();
   ChildProcess nothing(VPR_CLI_EXE, {"remove", "--domain", std::to_string(domain_)}, dir_.File("vpr_remove_none.log"));
-  EXPECT_EQ(nothing.WaitExit(kTimeout), std::optional<int>(1)) << nothing.Log();
-  EXPECT_NE(nothing.Log().find("nothing to remove"), std::string::npos) << nothing.Log();
+  EXPECT_EQ(nothing.WaitExit(kTimeout), std::optional<int>(2)) << nothing.Output();
+  EXPECT_NE(nothing.Output().find("nothing to remove"), std::string::npos) << nothing.Output();
 }
 
 TEST_F(MatcherServiceTest, HalfPrecisionMatcherScoresTheRoundedValues) {

@@ -60,7 +60,7 @@ class MatcherShardingTest : public MatcherFixture {
 
   std::string Logs() const {
     std::string all;
-    for (const auto& p : processes_) all += p->Log() + "\n";
+    for (const auto& p : processes_) all += p->Output() + "\n";
     return all + MatcherLog();
   }
 
@@ -183,8 +183,8 @@ TEST_F(MatcherShardingTest, ThreeShardsAnswerExactlyAsOneMatcher) {
   // `vpr status`: one line per shard, and the total.
   ChildProcess vpr_status(VPR_CLI_EXE, {"status", "--domain", std::to_string(domain_), "--timeout-ms", "15000"},
                           dir_.File("vpr_status.log"));
-  ASSERT_EQ(vpr_status.WaitExit(kTimeout * 2), std::optional<int>(0)) << vpr_status.Log();
-  const std::string status = vpr_status.Log();
+  ASSERT_EQ(vpr_status.WaitExit(kTimeout * 2), std::optional<int>(0)) << vpr_status.Output();
+  const std::string status = vpr_status.Output();
   for (uint32_t i = 0; i < kShards; ++i) {
     const std::string line = "matcher shard-" + std::to_string(i) + " shard " + std::to_string(i) +
                              " of 3: vocabulary " + vocabulary_.id + " (V=32, K=8), database_size " +
@@ -269,14 +269,14 @@ TEST_F(MatcherShardingTest, AKilledShardGivesAPartialAnswerWithinTheDeadline) {
 
   // The command line says so too: a new client's handshake gets 2 of the 3 shards.
   DescriptorSet set{vocabulary_.id, "global", vocabulary_.V, vocabulary_.K, {"q.jpg"}, {query}};
-  WriteDescriptorSet(dir_.File("q.vpd"), set);
+  WriteDescriptorSet(dir_.File("q.vdesc"), set);
   const std::string d = std::to_string(domain_);
   // Generous: the new process must discover the live shards within it (seconds on a loaded machine).
-  ChildProcess vpr_query(VPR_CLI_EXE, {"query", "--descriptors", dir_.File("q.vpd"), "--k", "2", "--domain", d,
+  ChildProcess vpr_query(VPR_CLI_EXE, {"query", "--descriptors", dir_.File("q.vdesc"), "--top-k", "2", "--domain", d,
                                        "--timeout-ms", "2500"},
                          dir_.File("vpr_query.log"));
-  ASSERT_EQ(vpr_query.WaitExit(kTimeout), std::optional<int>(0)) << vpr_query.Log();
-  const std::string out = vpr_query.Log();
+  ASSERT_EQ(vpr_query.WaitExit(kTimeout), std::optional<int>(0)) << vpr_query.Output();
+  const std::string out = vpr_query.Output();
   EXPECT_NE(out.find("vpr: only shards 0,1 of 3 answered within 2500 ms; answers will be partial"), std::string::npos)
       << out;
   EXPECT_NE(out.find("q.jpg: partial: shards 0,1 of 3 answered (shard 2 of 3 did not answer within 2500 ms)"),
@@ -312,10 +312,10 @@ TEST_F(MatcherShardingTest, RestartKeepsIdsAndRefusesAnotherShardsFile) {
                          Wrong{0, 1, "this matcher is shard 0 of 1"}}) {
     ChildProcess& m = StartShard(w.index, ShardDb(0), w.count, "wrong-" + std::to_string(w.index) + "-" +
                                                                     std::to_string(w.count) + ".log");
-    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Log();
-    EXPECT_NE(m.Log().find("database '" + ShardDb(0) + "' was saved by shard 0 of 3"), std::string::npos) << m.Log();
-    EXPECT_NE(m.Log().find(w.says), std::string::npos) << m.Log();
-    EXPECT_EQ(m.Log().find("ready"), std::string::npos) << m.Log();
+    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Output();
+    EXPECT_NE(m.Output().find("database '" + ShardDb(0) + "' was saved by shard 0 of 3"), std::string::npos) << m.Output();
+    EXPECT_NE(m.Output().find(w.says), std::string::npos) << m.Output();
+    EXPECT_EQ(m.Output().find("ready"), std::string::npos) << m.Output();
   }
   EXPECT_EQ(ReadFileBytes(ShardDb(0)), bytes);
 
@@ -325,8 +325,8 @@ TEST_F(MatcherShardingTest, RestartKeepsIdsAndRefusesAnotherShardsFile) {
     db->Add({0, "cam", 0, 0, ""}, RandomDescriptor(vocabulary_.V, vocabulary_.K, 4, rng));
     WriteDatabase(dir_.File("unsharded.vprdb"), *db);
     ChildProcess& m = StartShard(0, dir_.File("unsharded.vprdb"), kShards, "unsharded.log");
-    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Log();
-    EXPECT_NE(m.Log().find("has no shard record"), std::string::npos) << m.Log();
+    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Output();
+    EXPECT_NE(m.Output().find("has no shard record"), std::string::npos) << m.Output();
   }
 
   // Restarted from their files, the shards answer with the same global ids.

@@ -23,7 +23,13 @@ constexpr int kK = 4;
 
 class RequestHandlerTest : public ::testing::Test {
  protected:
-  explicit RequestHandlerTest(std::string snapshot = "", ShardIdentity shard = {}) {
+  explicit RequestHandlerTest(std::string snapshot = "", ShardIdentity shard = {})
+      : logger_({"vpr-matcher", "unit"},
+                [this](const LogRecord& r) {
+                  std::lock_guard<std::mutex> lock(log_mutex_);
+                  log_.push_back(std::string(ToString(r.level)) + ": " + r.message);
+                },
+                {[] { return std::chrono::system_clock::time_point(); }, [this] { return now_; }}) {
     DatabaseOptions o{"1234abcd", kV, kK, 1};
     database_ = CreateDatabase(o);
     writer_ = std::make_unique<DatabaseWriter>(*database_, snapshot);
@@ -32,10 +38,7 @@ class RequestHandlerTest : public ::testing::Test {
     h.default_top_k = 3;
     h.new_place_threshold = 0.6f;
     h.shard = shard;
-    h.log = [this](const std::string& line) {
-      std::lock_guard<std::mutex> lock(log_mutex_);
-      log_.push_back(line);
-    };
+    h.log = &logger_;
     handler_ = std::make_unique<RequestHandler>(VocabularyIdentity{"1234abcd", kV, kK}, *database_, *writer_, h);
   }
 
@@ -64,11 +67,14 @@ class RequestHandlerTest : public ::testing::Test {
     return handler_->HandleCommand(c, Clock::now());
   }
 
+  // The handler's log: "level: message" lines, at the steady time now_ (for the repeat windows).
+  std::mutex log_mutex_;
+  std::vector<std::string> log_;
+  std::chrono::steady_clock::time_point now_;
+  Logger logger_;
   std::unique_ptr<ReferenceDatabase> database_;
   std::unique_ptr<DatabaseWriter> writer_;
   std::unique_ptr<RequestHandler> handler_;
-  std::mutex log_mutex_;
-  std::vector<std::string> log_;
 };
 
 TEST_F(RequestHandlerTest, EnrolsAndAnswersWithTheOfflineTopK) {
@@ -140,10 +146,36 @@ TEST_F(RequestHandlerTest, RefusesWithoutTouchingTheDatabase) {
   EXPECT_EQ(database_->next_id(), 2u);
   ASSERT_EQ(log_.size(), 1u);
   EXPECT_EQ(log_[0],
-            "vpr-matcher unit: rejected source 'cam9' frame 31 from client 'c1' (sequence 8): non-finite value nan at "
-            "index 1");
+            "warn: rejected source 'cam9' frame 31 from client 'c1' (sequence 8): non-finite value nan at index 1");
   EXPECT_EQ(handler_->counters().rejected, 1u);
   EXPECT_EQ(handler_->counters().enrolments, 1u);
+}
+
+TEST_F(RequestHandlerTest, TheSameRefusalFromOneClientIsLoggedOncePerWindowWithItsCount) {
+  std::mt19937 rng(4);
+  VladDescriptor bad = RandomDescriptor(kV, kK, 4, rng);
+  bad.values[0] = std::nanf("");
+  // 6 identical refusals within 10 s: one line; a different reason is its own line.
+  for (int i = 0; i < 6; ++i) {
+    now_ += std::chrono::seconds(1);
+    EXPECT_EQ(Enrol(bad, "cam1", 100 + i, 10 + i).kind(), vpr::msg::ANSWER_ERROR);
+  }
+  VladDescriptor unsorted = RandomDescriptor(kV, kK, 4, rng);
+  std::swap(unsorted.words[0], unsorted.words[1]);
+  EXPECT_EQ(Enrol(unsorted, "cam1", 200, 20).kind(), vpr::msg::ANSWER_ERROR);
+  EXPECT_EQ(handler_->counters().rejected, 7u);
+  ASSERT_EQ(log_.size(), 2u);
+  EXPECT_EQ(log_[0], "warn: rejected source 'cam1' frame 100 from client 'c1' (sequence 10): non-finite value nan at index 0");
+  EXPECT_EQ(log_[1].rfind("warn: rejected source 'cam1' frame 200 from client 'c1' (sequence 20): word ids not sorted", 0),
+            0u)
+      << log_[1];
+  // The first window (opened at second 1) has passed at second 11: the 5 repeats are counted, the last named.
+  now_ += std::chrono::seconds(5);
+  logger_.FlushRepeats();
+  ASSERT_EQ(log_.size(), 3u);
+  EXPECT_EQ(log_[2],
+            "warn: rejected source 'cam1' frame 105 from client 'c1' (sequence 15): non-finite value nan at index 0 "
+            "(repeated 5 times in the last 10 s)");
 }
 
 TEST_F(RequestHandlerTest, EnrolmentsHandledTogetherAnswerInOrderAndRefuseOnlyTheBadOnes) {
@@ -211,7 +243,7 @@ TEST_F(RequestHandlerTest, RemovesById) {
   EXPECT_EQ(gone.removed(), 1u);
   EXPECT_EQ(gone.database_size(), 5u);
   ASSERT_FALSE(log_.empty());
-  EXPECT_EQ(log_.back(), "vpr-matcher unit: remove '2': 1 removed, database size 5 (client 'op', sequence 77)");
+  EXPECT_EQ(log_.back(), "info: remove '2': 1 removed, database size 5 (client 'op', sequence 77)");
   EXPECT_EQ(Run("remove", "2").removed(), 0u);   // already gone: done, nothing removed
   EXPECT_EQ(Run("remove", "99").removed(), 0u);  // never enrolled
   EXPECT_EQ(handler_->counters().rejected, 0u);

@@ -25,52 +25,36 @@
 
 #include "db/durable_database.h"
 #include "db/seeded_reference.h"
+#include "util/check.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 
 namespace {
 
 struct Args {
-  std::string directory;
-  int threads = 4;
-  long count = 0;
-  int V = 16, K = 8, words = 3;
-  long checkpoint_every = 0;
-  int syncs = 4;
-  bool quiet = false;
-  bool journal_only = false;
+  std::string directory;        // DIR: where the database lives
+  int threads = 4;              // --threads: enrolling threads
+  long count = 0;               // --count: stop after this many (0: until killed)
+  int V = 16, K = 8, words = 3;  // --V, --K, --words: the references' shape
+  long checkpoint_every = 0;    // --checkpoint-every: records between checkpoints (0: never)
+  int syncs = 4;                // --syncs: fdatasyncs in flight at most
+  bool quiet = false;           // --quiet: no ACK lines
+  bool journal_only = false;    // --journal-only: JournalWriter alone (no database; ids are sequence numbers)
 };
 
-[[noreturn]] void Usage(const char* why) {
-  std::fprintf(stderr, "vpr_journal_crash_helper: %s\nusage: vpr_journal_crash_helper DIR [--threads N] "
-               "[--count N] [--V N] [--K N] [--words N] [--checkpoint-every N] [--syncs N] [--quiet] [--journal-only]\n", why);
-  std::exit(2);
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--quiet" || flag == "--journal-only") {
-      (flag == "--quiet" ? a.quiet : a.journal_only) = true;
-      continue;
-    }
-    if (flag.rfind("--", 0) != 0) {
-      a.directory = flag;
-      continue;
-    }
-    if (i + 1 >= argc) Usage(("missing value after " + flag).c_str());
-    const long v = std::strtol(argv[++i], nullptr, 10);
-    if (flag == "--threads") a.threads = static_cast<int>(v);
-    else if (flag == "--count") a.count = v;
-    else if (flag == "--V") a.V = static_cast<int>(v);
-    else if (flag == "--K") a.K = static_cast<int>(v);
-    else if (flag == "--words") a.words = static_cast<int>(v);
-    else if (flag == "--checkpoint-every") a.checkpoint_every = v;
-    else if (flag == "--syncs") a.syncs = static_cast<int>(v);
-    else Usage(("unknown flag " + flag).c_str());
-  }
-  if (a.directory.empty()) Usage("a folder is required");
-  if (a.threads < 1 || a.words < 0 || a.words > a.V) Usage("bad --threads or --words");
-  return a;
+void Bind(CLI::App& app, Args* a) {
+  app.add_option("DIR", a->directory, "folder of the database")->required()->check(vpr::InputFolder());
+  app.add_option("--threads", a->threads, "enrolling threads")->check(vpr::InRange(1, 256));
+  app.add_option("--count", a->count, "stop after this many (0: until killed)")->check(vpr::InRange(0, 1L << 40));
+  app.add_option("--V", a->V, "vocabulary size")->check(vpr::InRange(1, 1 << 20));
+  app.add_option("--K", a->K, "descriptor dimension")->check(vpr::InRange(1, 1 << 20));
+  app.add_option("--words", a->words, "words per reference, <= V")->check(vpr::InRange(0, 1 << 20));
+  app.add_option("--checkpoint-every", a->checkpoint_every, "records between checkpoints (0: never)")
+      ->check(vpr::InRange(0, 1L << 40));
+  app.add_option("--syncs", a->syncs, "fdatasyncs in flight at most")->check(vpr::InRange(1, 64));
+  app.add_flag("--quiet", a->quiet, "no ACK lines");
+  app.add_flag("--journal-only", a->journal_only, "JournalWriter alone: no database, ids are sequence numbers");
+  app.final_callback([a] { VPR_CHECK(a->words <= a->V, "--words must be <= --V"); });
 }
 
 // Median microseconds of one write(2) of `bytes` plus fdatasync, appending to a scratch file.
@@ -95,7 +79,13 @@ double SyncLatencyUs(const std::string& directory, size_t bytes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args a = Parse(argc, argv);
+  CLI::App app{"Enrols references into a DurableDatabase from several threads, printing ACK <id> <seed> once "
+               "each is durable (the kill -9 test's subject, and the journal's throughput probe with --count).",
+               "vpr_journal_crash_helper"};
+  vpr::SetUpCommandLine(app);
+  Args a;
+  Bind(app, &a);
+  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
   vpr::DurableDatabaseOptions o;
   o.directory = a.directory;
   o.database.vocabulary_id = "vocab-crash";

@@ -23,7 +23,8 @@ target_link_libraries(vpr_cyclone_ros2_types PUBLIC CycloneDDS::ddsc)
 
 add_executable(vpr_cyclone_camera vpr_cyclone_camera.cc)
 target_include_directories(vpr_cyclone_camera SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(vpr_cyclone_camera PRIVATE vpr_cyclone_ros2_types ${OpenCV_LIBS} vpr_warnings)
+# vpr_common: the command line (util/command_line.h); no DDS in it.
+target_link_libraries(vpr_cyclone_camera PRIVATE vpr_cyclone_ros2_types vpr_common ${OpenCV_LIBS} vpr_warnings)
 
 vpr_add_gtest(extractor_cyclone_camera_test cyclone_camera_test.cc LIBS vpr_extractor)
 target_include_directories(extractor_cyclone_camera_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/extractor

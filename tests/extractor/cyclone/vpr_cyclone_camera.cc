@@ -20,19 +20,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "ros2_image.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using Millis = std::chrono::milliseconds;
-
-const char* kUsage =
-    "usage: vpr_cyclone_camera --camera NAME [--domain D] [--reliable] [--depth N] [--rate-hz R]\n"
-    "                          [--readers N] [--wait-ms T] [--start-file PATH] [--exit-when-done]\n"
-    "                          [--synthetic N --size WxH] [IMAGE...]\n"
-    "  publishes each IMAGE (or N synthetic images) as bgr8 on rt/NAME/image_raw, image i with\n"
-    "  header.stamp {i + 1, 0}, once N readers (default 1) matched and PATH exists (if given).\n"
-    "  Needs CYCLONEDDS_URI (e.g. file://.../deploy/dds/cyclonedds-loopback.xml).\n";
 
 struct Options {
   std::string camera;
@@ -45,43 +39,35 @@ struct Options {
   std::string start_file;    // publish only once this file exists (the test's go signal)
   bool exit_when_done = false;
   int synthetic = 0;         // number of synthetic images (instead of files)
-  int width = 960, height = 540;
+  std::string size = "960x540";  // WxH of the synthetic images
+  int width = 960, height = 540;  // from size
   std::vector<std::string> files;
 };
 
-[[noreturn]] void Usage(const std::string& why) {
-  std::fprintf(stderr, "vpr_cyclone_camera: %s\n%s", why.c_str(), kUsage);
-  std::exit(2);
-}
-
-Options Parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) Usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--camera") o.camera = value();
-    else if (a == "--domain") o.domain = std::atoi(value().c_str());
-    else if (a == "--reliable") o.reliable = true;
-    else if (a == "--depth") o.depth = std::atoi(value().c_str());
-    else if (a == "--rate-hz") o.rate_hz = std::atof(value().c_str());
-    else if (a == "--readers") o.readers = std::atoi(value().c_str());
-    else if (a == "--wait-ms") o.wait_ms = std::atoi(value().c_str());
-    else if (a == "--start-file") o.start_file = value();
-    else if (a == "--exit-when-done") o.exit_when_done = true;
-    else if (a == "--synthetic") o.synthetic = std::atoi(value().c_str());
-    else if (a == "--size") {
-      if (std::sscanf(value().c_str(), "%dx%d", &o.width, &o.height) != 2) Usage("--size wants WxH");
-    } else if (a.rfind("--", 0) == 0) Usage("unknown flag " + a);
-    else o.files.push_back(a);
-  }
-  if (o.camera.empty()) Usage("--camera is required");
-  if (o.files.empty() == (o.synthetic <= 0)) Usage("give image files or --synthetic N (one of them)");
-  if (o.depth < 1 || o.rate_hz <= 0 || o.readers < 1 || o.wait_ms < 0 || o.width < 1 || o.height < 1)
-    Usage("--depth, --rate-hz, --readers, --size must be positive");
-  return o;
+// Publishes each IMAGE (or N synthetic images) as bgr8 on rt/NAME/image_raw, image i with header.stamp
+// {i + 1, 0}, once N readers matched and the start file exists (if given).
+void Bind(CLI::App& app, Options* o) {
+  app.add_option("--camera", o->camera, "camera name: publishes on rt/NAME/image_raw")->type_name("NAME")->required();
+  app.add_option("--domain", o->domain, "DDS domain id (Cyclone)")->type_name("N")->check(vpr::InRange(0, 232));
+  app.add_flag("--reliable", o->reliable, "reliable instead of ROS 2's sensor-data QoS (best effort)");
+  app.add_option("--depth", o->depth, "keep-last depth")->type_name("N")->check(vpr::InRange(1, 100000));
+  app.add_option("--rate-hz", o->rate_hz, "images per second")->type_name("R");
+  app.add_option("--readers", o->readers, "matched readers to wait for before publishing")->type_name("N");
+  app.add_option("--wait-ms", o->wait_ms, "limit of each wait (readers, start file, acknowledgements)")
+      ->type_name("MS");
+  app.add_option("--start-file", o->start_file, "publish only once this file exists (the test's go signal)")
+      ->type_name("PATH");
+  app.add_flag("--exit-when-done", o->exit_when_done, "exit once every image is published (and acknowledged)");
+  app.add_option("--synthetic", o->synthetic, "number of synthetic images (instead of files)")->type_name("N");
+  app.add_option("--size", o->size, "size of the synthetic images")
+      ->type_name("WxH")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            int w = 0, h = 0;
+            return std::sscanf(v.c_str(), "%dx%d", &w, &h) == 2 && w > 0 && h > 0 ? "" : "'" + v + "' is not WxH";
+          },
+          "", "size"));
+  app.add_option("IMAGE", o->files, "image files to publish")->check(vpr::InputFile());
 }
 
 std::vector<cv::Mat> LoadImages(const Options& o) {
@@ -223,7 +209,14 @@ int Run(const Options& o, const std::vector<cv::Mat>& images) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options options = Parse(argc, argv);
+  CLI::App app{"A ROS 2 camera as rmw_cyclonedds_cpp would publish it (Cyclone DDS C API). Needs CYCLONEDDS_URI "
+               "(e.g. file://.../deploy/dds/cyclonedds-loopback.xml).",
+               "vpr_cyclone_camera"};
+  vpr::SetUpCommandLine(app);
+  Options options;
+  Bind(app, &options);
+  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
+  std::sscanf(options.size.c_str(), "%dx%d", &options.width, &options.height);
   const char* uri = std::getenv("CYCLONEDDS_URI");
   if (uri == nullptr || *uri == '\0') {
     std::fprintf(stderr,

@@ -25,9 +25,12 @@
 #include "io/vocabulary_file.h"
 #include "pipeline/place_encoder.h"
 #include "pipeline/traverse_encoder.h"
+#include "testing/child_process.h"
 #include "vlad/kmeans.h"
 
 namespace vpr::extractor_testing {
+
+using vpr::testing::ChildProcess;
 
 inline const char* kModel = "squeezenet1.1_places365";
 

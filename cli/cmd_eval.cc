@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
@@ -10,31 +11,64 @@
 #include "io/descriptor_file.h"
 #include "io/image_folder.h"
 #include "util/check.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
+#include "util/log.h"
 
 namespace vpr::cli {
 
 namespace {
 
+// What `vpr eval` is told.
+struct EvalSettings {
+  EncoderSettings encoder;    // --vocab (for image folders), --model, --norm, --power, --workers
+  std::string queries;        // --queries DIR|FILE: image folder or descriptor file
+  std::string references;     // --references DIR|FILE
+  int tolerance = -1;         // --tolerance T: reference r is correct for query i when |r - i| <= T; -1 = not given
+  std::string ground_truth;   // --ground-truth FILE: lines 'QUERY REF [REF ...]' (0-based)
+  std::string out;            // --out DIR: matches.csv, pr_curve.csv, pr_curve.png, summary.txt
+  int top_k = 10;             // --top-k: references kept per query
+  std::string answers;        // --answers FILE: score a matcher's answers (vpr-extractor --answers-csv) instead
+  bool quiet = false;         // --quiet: no per-query lines
+
+  void Check() const;
+  GroundTruth Truth(int queries, int references) const {
+    return tolerance >= 0 ? GroundTruth::FromTolerance(queries, references, tolerance)
+                          : GroundTruth::FromFile(ground_truth, queries, references);
+  }
+};
+
+void EvalSettings::Check() const {
+  VPR_CHECK((tolerance >= 0) != !ground_truth.empty(), "give exactly one of --tolerance and --ground-truth");
+  if (answers.empty()) {
+    VPR_CHECK(!queries.empty() && !references.empty(), "give --queries and --references (or --answers FILE)");
+  } else {
+    VPR_CHECK(queries.empty() && references.empty(), "--answers replaces --queries and --references: give one or the other");
+  }
+  VPR_CHECK(top_k >= 1, "--top-k must be at least 1, got ", top_k);
+  encoder.vlad.Check();
+}
+
 // A traverse given as an image folder (encoded now) or as a descriptor file from `vpr encode`.
-DescriptorSet LoadTraverse(const std::string& path, const Flags& flags, const std::string& label) {
+DescriptorSet LoadTraverse(const std::string& path, const EncoderSettings& encoding, const std::string& label) {
   if (std::filesystem::is_regular_file(path)) {
     DescriptorSet set = ReadDescriptorSet(path);
-    if (flags.Has("vocab")) {
-      const LoadedVocabulary lv = LoadVocabularyAndModel(flags);
+    if (!encoding.vocab.empty()) {
+      const LoadedVocabulary lv = LoadVocabularyAndModel(encoding);
       VPR_CHECK(set.vocabulary_id == lv.vocabulary.id(), "descriptor file '", path, "' was made with vocabulary ",
                 set.vocabulary_id, ", not ", lv.vocabulary.id());
     }
     return set;
   }
-  const LoadedVocabulary lv = LoadVocabularyAndModel(flags);
-  const VladOptions vlad = VladOptionsFromFlags(flags);
+  const LoadedVocabulary lv = LoadVocabularyAndModel(encoding);
+  const VladOptions& vlad = encoding.vlad;
   const VocabularyInfo& info = lv.vocabulary.info();
   const PlaceEncoder encoder(lv.vocabulary, {info.top_n, info.step}, vlad);
   const std::vector<std::string> images = ListImages(path);
   DescriptorSet set;
   int zeros = 0;
-  set.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsFromFlags(flags, label), &zeros);
-  if (zeros > 0) std::fprintf(stderr, "warning: %d %s images gave an all-zero descriptor\n", zeros, label.c_str());
+  set.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsOf(encoding, label), &zeros);
+  if (zeros > 0) LogWarn(zeros, " ", label, " images gave an all-zero descriptor");
   for (const auto& p : images) set.names.push_back(BaseName(p));
   set.vocabulary_id = lv.vocabulary.id();
   set.normalization = ToString(vlad.normalization);
@@ -69,8 +103,8 @@ std::string WriteReport(const std::string& out_dir, const EvaluationResult& resu
 
 // --answers: the best match of each query as a running matcher answered it (vpr-extractor
 // --answers-csv). The query index is its frame number, the reference index the matched frame.
-int EvalAnswers(const Flags& flags) {
-  const std::string path = flags.Required("answers");
+int EvalAnswers(const EvalSettings& e) {
+  const std::string& path = e.answers;
   std::vector<AnswerRecord> rows = ReadAnswersCsv(path);
   VPR_CHECK(!rows.empty(), "answers file '", path, "' holds no query");
   std::sort(rows.begin(), rows.end(), [](const AnswerRecord& a, const AnswerRecord& b) { return a.frame < b.frame; });
@@ -87,15 +121,14 @@ int EvalAnswers(const Flags& flags) {
     max_ref = std::max(max_ref, r.reference_frame);
   }
   const int nq = static_cast<int>(rows.size()), nr = static_cast<int>(max_ref + 1);
-  const GroundTruth gt = flags.Has("tolerance") ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))
-                                                : GroundTruth::FromFile(flags.String("ground-truth", ""), nq, nr);
+  const GroundTruth gt = e.Truth(nq, nr);
   const EvaluationResult result = EvaluateRankings(std::move(rankings), gt);
-  if (!flags.Has("quiet")) {
+  if (!e.quiet) {
     for (int q = 0; q < nq; ++q)
       std::printf("query %3d -> reference frame %3d score %.4f %s\n", q, result.queries[q].top[0],
                   result.queries[q].top_scores[0], result.queries[q].best_correct ? "correct" : "wrong");
   }
-  std::printf("%s", WriteReport(flags.Required("out"), result,
+  std::printf("%s", WriteReport(e.out, result,
                                 "queries " + std::to_string(nq) + " answered by the matcher (" + path +
                                     "), ground truth " + gt.description(),
                                 false)
@@ -103,44 +136,20 @@ int EvalAnswers(const Flags& flags) {
   return 0;
 }
 
-}  // namespace
-
-int RunEval(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help", "quiet"});
-  if (flags.Has("help")) {
-    std::printf("usage: vpr eval --queries DIR|FILE --references DIR|FILE (--tolerance T | --ground-truth FILE)\n"
-                "                --out DIR [--vocab FILE] [flags]\n"
-                "  Matches every query against every reference by VLAD dot product.\n"
-                "  --queries, --references  image folders (encoded with --vocab) or descriptor files (vpr encode)\n"
-                "  --tolerance T       reference r is correct for query i when |r - i| <= T\n"
-                "  --ground-truth FILE lines 'QUERY REF [REF ...]' (0-based indices)\n"
-                "  --out DIR           writes matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n"
-                "  --top-k K           references kept per query (default 10)\n"
-                "  --answers FILE      instead of --queries/--references: score the answers a running matcher\n"
-                "                      gave (vpr-extractor --answers-csv); query i = frame i\n"
-                "  --quiet             no per-query lines\n%s",
-                kEncoderFlagsHelp);
-    return 0;
-  }
-  flags.AllowOnly({"help", "quiet", "vocab", "model", "norm", "power", "threads", "queries", "references",
-                   "tolerance", "ground-truth", "out", "top-k", "answers"});
-  VPR_CHECK(flags.Has("tolerance") != flags.Has("ground-truth"), "give exactly one of --tolerance and --ground-truth");
-  if (flags.Has("answers")) return EvalAnswers(flags);
-  const std::string out_dir = flags.Required("out");
-  const DescriptorSet queries = LoadTraverse(flags.Required("queries"), flags, "queries");
-  const DescriptorSet refs = LoadTraverse(flags.Required("references"), flags, "references");
+int Eval(const EvalSettings& e) {
+  if (!e.answers.empty()) return EvalAnswers(e);
+  const DescriptorSet queries = LoadTraverse(e.queries, e.encoder, "queries");
+  const DescriptorSet refs = LoadTraverse(e.references, e.encoder, "references");
   VPR_CHECK(queries.vocabulary_id == refs.vocabulary_id && queries.normalization == refs.normalization,
             "queries (vocabulary ", queries.vocabulary_id, ", ", queries.normalization, ") and references (vocabulary ",
             refs.vocabulary_id, ", ", refs.normalization, ") were not encoded alike");
   const int nq = static_cast<int>(queries.descriptors.size()), nr = static_cast<int>(refs.descriptors.size());
-  const GroundTruth gt = flags.Has("tolerance")
-                             ? GroundTruth::FromTolerance(nq, nr, flags.Int("tolerance", 0))
-                             : GroundTruth::FromFile(flags.String("ground-truth", ""), nq, nr);
-  const EvaluationResult result = Evaluate(queries.descriptors, refs.descriptors, gt, flags.Int("top-k", 10));
+  const GroundTruth gt = e.Truth(nq, nr);
+  const EvaluationResult result = Evaluate(queries.descriptors, refs.descriptors, gt, e.top_k);
 
-  std::filesystem::create_directories(out_dir);
-  WriteMatchesCsv(out_dir + "/matches.csv", result, queries.names, refs.names);
-  if (!flags.Has("quiet")) {
+  std::filesystem::create_directories(e.out);
+  WriteMatchesCsv(e.out + "/matches.csv", result, queries.names, refs.names);
+  if (!e.quiet) {
     for (int q = 0; q < nq; ++q) {
       const QueryResult& r = result.queries[q];
       std::printf("query %3d %-16s -> reference %3d %-16s score %.4f %s\n", q, queries.names[q].c_str(), r.top[0],
@@ -150,9 +159,46 @@ int RunEval(int argc, char** argv) {
   char header[256];
   std::snprintf(header, sizeof header, "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s",
                 nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str());
-  std::printf("%s", WriteReport(out_dir, result, header, true).c_str());
-  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n", out_dir.c_str());
+  std::printf("%s", WriteReport(e.out, result, header, true).c_str());
+  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n", e.out.c_str());
   return 0;
+}
+
+}  // namespace
+
+void AddEvalCommand(CLI::App& vpr, Commands& commands) {
+  CLI::App* app =
+      AddCommand(vpr, "eval", "match a query traverse against a reference traverse; AUC-PR, Recall@k, plots");
+  app->description("Matches every query against every reference by VLAD dot product and writes matches.csv, "
+                   "pr_curve.csv, pr_curve.png and summary.txt into --out; or, with --answers, scores the answers "
+                   "a running matcher gave (vpr-extractor --answers-csv; query i = frame i).");
+  auto e = std::make_shared<EvalSettings>();
+  app->add_option("--queries", e->queries, "image folder (encoded with --vocab) or descriptor file (vpr encode)")
+      ->type_name("DIR|FILE")
+      ->check(CLI::ExistingPath);
+  app->add_option("--references", e->references, "image folder or descriptor file")
+      ->type_name("DIR|FILE")
+      ->check(CLI::ExistingPath);
+  app->add_option("--tolerance", e->tolerance, "reference r is correct for query i when |r - i| <= T")
+      ->type_name("T")
+      ->default_str("")
+      ->check(InRange(0, 1000000));
+  app->add_option("--ground-truth", e->ground_truth, "lines 'QUERY REF [REF ...]' (0-based indices)")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app->add_option("--out", e->out, "folder to write the reports into (made if needed)")
+      ->type_name("DIR")
+      ->required()
+      ->check(OutputFolder());
+  app->add_option("--top-k", e->top_k, "references kept per query")->type_name("K");
+  app->add_option("--answers", e->answers, "a matcher's answers (vpr-extractor --answers-csv) instead of "
+                                          "--queries/--references")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app->add_flag("--quiet", e->quiet, "no per-query lines");
+  e->encoder.Bind(*app, false);
+  app->final_callback([e] { e->Check(); });
+  commands.push_back({app, [e] { return Eval(*e); }});
 }
 
 }  // namespace vpr::cli

@@ -1,10 +1,11 @@
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "cli/commands.h"
 #include "cnn/feature_network.h"
 #include "cnn/model_spec.h"
-#include "util/flags.h"
+#include "util/command_line.h"
 
 namespace vpr::cli {
 
@@ -31,19 +32,7 @@ int PrintLayers(const std::string& model) {
   return 0;
 }
 
-}  // namespace
-
-int RunModels(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help"});
-  if (flags.Has("help")) {
-    std::printf("usage: vpr models [--layers NAME]\n"
-                "  Lists the model specs in %s (VPR_MODEL_SPECS) and whether their files exist.\n"
-                "  --layers NAME  loads the model and prints every layer with its output shape\n",
-                ModelSpecDir().c_str());
-    return 0;
-  }
-  flags.AllowOnly({"help", "layers"});
-  if (flags.Has("layers")) return PrintLayers(flags.Required("layers"));
+int ListModels() {
   for (const ModelSpec& s : ListModelSpecs()) {
     const bool present = std::filesystem::exists(s.WeightsPath()) &&
                          (s.config.empty() || std::filesystem::exists(s.ConfigPath()));
@@ -56,6 +45,19 @@ int RunModels(int argc, char** argv) {
     std::printf("    blobs:%s\n    files: %s\n", blobs.c_str(), s.WeightsPath().c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+void AddModelsCommand(CLI::App& vpr, Commands& commands) {
+  CLI::App* app = AddCommand(vpr, "models", "list the model specs and whether their files are present");
+  app->description("Lists the model specs in " + ModelSpecDir() +
+                   " (VPR_MODEL_SPECS) and whether their files exist; --layers NAME loads a model and prints every "
+                   "layer with its output shape.");
+  auto layers = std::make_shared<std::string>();
+  app->add_option("--layers", *layers, "load this model and print every layer with its output shape")
+      ->type_name("NAME|PATH");
+  commands.push_back({app, [layers] { return layers->empty() ? ListModels() : PrintLayers(*layers); }});
 }
 
 }  // namespace vpr::cli

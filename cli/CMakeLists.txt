@@ -1,0 +1,20 @@
+# The `vpr` command line, the whole target: offline commands (models, vocab, encode, eval) over the
+# library, and the DDS commands (enrol, query, status, save, remove) over the matcher's client library.
+add_executable(vpr
+  vpr_main.cc
+  cli_support.cc
+  cmd_models.cc
+  cmd_vocab.cc
+  cmd_encode.cc
+  cmd_eval.cc
+  dds_support.cc
+  cmd_enrol.cc
+  cmd_query.cc
+  cmd_status.cc
+  cmd_save.cc
+  cmd_remove.cc
+)
+# Included as "cli/<file>.h".
+target_include_directories(vpr PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(vpr PRIVATE vpr_common vpr_idl vpr_matcher_client vpr_warnings)
+install(TARGETS vpr RUNTIME DESTINATION bin)

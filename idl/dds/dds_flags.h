@@ -1,0 +1,16 @@
+// The DDS flags of every executable that creates participants (vpr-matcher, vpr-extractor, vpr's
+// DDS commands, the benchmarks), bound once here: --domain (0..232, checked while parsing),
+// --dds-profiles FILE, --dds-profile NAME, in the help's "DDS" group. A new participant setting
+// (--security DIR, --namespace NS) is a field of DdsOptions plus one line here, so that every
+// executable takes it alike.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "dds/participant.h"
+
+namespace vpr::dds {
+
+void AddDdsFlags(CLI::App& app, DdsOptions* options);
+
+}  // namespace vpr::dds

@@ -1,0 +1,110 @@
+// vpr-extractor's command line (extractor/extractor_flags.h) parsed in process: the inputs keep
+// their order and tags on the command line and in a config file, missing inputs are usage errors,
+// and the switches take values.
+#include "extractor/extractor_flags.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "testing/test_support.h"
+#include "util/command_line.h"
+
+namespace vpr::extractor {
+namespace {
+
+class ExtractorFlags : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    vocab_ = dir_.Write("v.vocab", "not read while parsing");
+    video_ = dir_.Write("run.mp4", "");
+    std::filesystem::create_directories(dir_.File("day_left"));
+    std::filesystem::create_directories(dir_.File("night"));
+  }
+  // Parses `args` into fresh options; throws UsageError like the executable's exit 2.
+  ExtractorOptions Parse(std::vector<std::string> args) {
+    CLI::App app{"test", "vpr-extractor"};
+    SetUpCommandLine(app);
+    ExtractorOptions o;
+    AddExtractorFlags(app, &o);
+    ParseArgs(app, std::move(args));
+    return o;
+  }
+  std::string Error(std::vector<std::string> args) {
+    try {
+      Parse(std::move(args));
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    return "(parsed)";
+  }
+
+  vpr::testing::TempDir dir_;
+  std::string vocab_, video_;
+};
+
+TEST_F(ExtractorFlags, InputsKeepTheirOrderAmongOtherFlags) {
+  const ExtractorOptions o = Parse({"--vocab", vocab_, "--images", dir_.File("day_left") + "/", "--role", "query",
+                                    "--queue", "5", "--video=" + video_, "--source", "drive", "--workers", "3",
+                                    "--dds-camera", "front", "--role=query", "--source", "cam", "--domain", "7"});
+  ASSERT_EQ(o.inputs.size(), 3u);
+  EXPECT_EQ(o.inputs[0].Label(), "day_left (folder, query)");
+  EXPECT_EQ(o.inputs[1].Label(), "drive (video, reference)");
+  EXPECT_EQ(o.inputs[1].location, video_);
+  EXPECT_EQ(o.inputs[2].Label(), "cam (dds camera, query)");
+  EXPECT_EQ(o.queue, 5);
+  EXPECT_EQ(o.workers, 3);
+  EXPECT_EQ(o.dds.domain, 7);
+  EXPECT_EQ(o.vocab, vocab_);
+}
+
+TEST_F(ExtractorFlags, ExitWhenDoneTakesAValue) {
+  EXPECT_TRUE(Parse({"--vocab", vocab_, "--images", dir_.File("night"), "--exit-when-done"}).exit_when_done);
+  EXPECT_FALSE(Parse({"--vocab", vocab_, "--images", dir_.File("night"), "--exit-when-done=false"}).exit_when_done);
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--exit-when-don"}),
+            "unknown option --exit-when-don (did you mean --exit-when-done?)");
+}
+
+TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
+  EXPECT_EQ(Error({"--images", dir_.File("night")}), "missing required flag --vocab");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", "/nonexistent"}), "--images: folder '/nonexistent' not found");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--role", "query", "--images", dir_.File("night")}),
+            "--role query comes before any input; put it after the --images/--video/--camera-device/--dds-camera it "
+            "tags");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--domain", "250"}),
+            "--domain: 250 is outside 0..232");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--worker", "2"}),
+            "unknown option --worker (did you mean --workers?)");
+  EXPECT_EQ(Error({"--vocab", vocab_}),
+            "no input: give --images DIR, --video FILE, --camera-device N or --dds-camera NAME");
+}
+
+TEST_F(ExtractorFlags, AConfigFileCarriesTheInputsInFileOrder) {
+  const std::string file = dir_.Write("extractor.toml", "vocab = \"" + vocab_ + "\"\n"
+                                      "dds-camera = \"front\"\n"
+                                      "source = \"robot1-front\"\n"
+                                      "role = \"query\"\n"
+                                      "images = \"" + dir_.File("night") + "\"\n"
+                                      "dds-camera = \"rear\"\n"
+                                      "role = \"query\"\n"
+                                      "queue = 4\n");
+  const ExtractorOptions o = Parse({"--config", file});
+  ASSERT_EQ(o.inputs.size(), 3u);
+  EXPECT_EQ(o.inputs[0].Label(), "robot1-front (dds camera, query)");
+  EXPECT_EQ(o.inputs[1].Label(), "night (folder, reference)");
+  EXPECT_EQ(o.inputs[2].Label(), "rear (dds camera, query)");
+  EXPECT_EQ(o.queue, 4);
+  // Inputs on the command line replace the file's, all of them.
+  const ExtractorOptions p = Parse({"--config", file, "--images", dir_.File("day_left"), "--role", "query"});
+  ASSERT_EQ(p.inputs.size(), 1u);
+  EXPECT_EQ(p.inputs[0].Label(), "day_left (folder, query)");
+  EXPECT_EQ(p.queue, 4);
+  // A config file's input is checked like one on the command line.
+  const std::string bad = dir_.Write("bad.toml", "vocab = \"" + vocab_ + "\"\nimages = \"/nonexistent\"\n");
+  EXPECT_EQ(Error({"--config", bad}), "--images: folder '/nonexistent' not found");
+  const std::string early = dir_.Write("early.toml", "vocab = \"" + vocab_ + "\"\nrole = \"query\"\nimages = \"x\"\n");
+  EXPECT_NE(Error({"--config", early}).find("--role query comes before any input"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vpr::extractor
