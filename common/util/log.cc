@@ -141,7 +141,8 @@ void Logger::FlushLocked(std::chrono::steady_clock::time_point now, bool all) {
 void Logger::WriteSummary(const Repeats& r, std::chrono::steady_clock::time_point now) {
   // A window flushed early (at exit) covers only the time it was open.
   const auto span = std::min<std::chrono::steady_clock::duration>(now - r.window_start, options_.repeat_window);
-  Emit(r.level, r.last + " (repeated " + std::to_string(r.suppressed) + " times in the last " + Seconds(span) + ")");
+  Emit(r.level, r.last + " (repeated " + std::to_string(r.suppressed) + (r.suppressed == 1 ? " time" : " times") +
+                    " in the last " + Seconds(span) + ")");
 }
 
 Logger& ProcessLog() {

@@ -230,10 +230,11 @@ TEST_F(ExtractorFolder, VideoFileGivesEveryFrameWithItsIndexAndPosition) {
 TEST(ExtractorCommandLine, BadUsageExitsWithTwoNamingTheFlag) {
   ChildProcess missing_vocab(VPR_EXTRACTOR_EXE, {"--images", "/nonexistent"});
   EXPECT_EQ(missing_vocab.WaitExit(Millis(30000)), std::optional<int>(2));
-  EXPECT_NE(missing_vocab.Output().find("--vocab"), std::string::npos) << missing_vocab.Output();
+  EXPECT_EQ(missing_vocab.Output(), "vpr-extractor: error: missing required flag --vocab\nrun with --help for usage\n");
   ChildProcess typo(VPR_EXTRACTOR_EXE, {"--vocab", "v", "--images", "d", "--worker", "2"});
   EXPECT_EQ(typo.WaitExit(Millis(30000)), std::optional<int>(2));
-  EXPECT_NE(typo.Output().find("unknown flag --worker"), std::string::npos) << typo.Output();
+  EXPECT_NE(typo.Output().find("unknown option --worker (did you mean --workers?)"), std::string::npos)
+      << typo.Output();
 }
 
 }  // namespace

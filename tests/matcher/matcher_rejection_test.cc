@@ -86,11 +86,21 @@ TEST_F(MatcherRejectionTest, RefusesMalformedDescriptorsAndKeepsAnswering) {
       [&](const vpr::msg::MatcherStatus& m) { return m.rejected() == static_cast<uint64_t>(refused); }, kTimeout);
   EXPECT_EQ(s.enrolments(), 7u);
   EXPECT_EQ(s.database_size(), 7u);
-  // One log line per refusal naming the source, frame and client.
-  const std::string log = MatcherLog();
-  EXPECT_NE(log.find("rejected source 'bad-cam' frame 1000 from client '" + c->client_id() + "'"), std::string::npos)
+  // A log line per refusal naming the source, frame and client; each malformation was sent twice
+  // (enrolment, query) with the same reason, and the repeat within 10 s is only counted: written at
+  // the clean stop as one line with the count.
+  std::string log = MatcherLog();
+  const std::string client = " from client '" + c->client_id() + "'";
+  EXPECT_NE(log.find("rejected source 'bad-cam' frame 1000" + client), std::string::npos) << log;
+  EXPECT_EQ(log.find("rejected source 'bad-cam' frame 1001" + client), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected source 'bad-cam' frame " + std::to_string(1000 + refused - 2) + client),
+            std::string::npos)
       << log;
-  EXPECT_NE(log.find("frame " + std::to_string(1000 + refused - 1)), std::string::npos) << log;
+  EXPECT_EQ(matcher_->Terminate(), 0);
+  log = MatcherLog();
+  EXPECT_NE(log.find("rejected source 'bad-cam' frame 1001" + client), std::string::npos) << log;
+  EXPECT_NE(log.find("frame " + std::to_string(1000 + refused - 1) + client), std::string::npos) << log;
+  EXPECT_NE(log.find("(repeated 1 time in the last "), std::string::npos) << log;
 }
 
 TEST_F(MatcherRejectionTest, RefusesUnknownCommandsAndSaveWithoutDatabase) {

@@ -277,7 +277,7 @@ TEST_F(MatcherShardingTest, AKilledShardGivesAPartialAnswerWithinTheDeadline) {
                          dir_.File("vpr_query.log"));
   ASSERT_EQ(vpr_query.WaitExit(kTimeout), std::optional<int>(0)) << vpr_query.Output();
   const std::string out = vpr_query.Output();
-  EXPECT_NE(out.find("vpr: only shards 0,1 of 3 answered within 2500 ms; answers will be partial"), std::string::npos)
+  EXPECT_NE(out.find(" vpr warn: only shards 0,1 of 3 answered within 2500 ms; answers will be partial"), std::string::npos)
       << out;
   EXPECT_NE(out.find("q.jpg: partial: shards 0,1 of 3 answered (shard 2 of 3 did not answer within 2500 ms)"),
             std::string::npos)
