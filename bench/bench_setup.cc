@@ -7,6 +7,7 @@
 #include "io/image_folder.h"
 #include "io/vocabulary_file.h"
 #include "pipeline/traverse_encoder.h"
+#include "util/flag_checks.h"
 #include "vlad/kmeans.h"
 
 namespace vpr::bench {
@@ -23,6 +24,18 @@ std::string MissingSharedData(const ModelSpec& spec, const std::vector<std::stri
   for (const auto& dir : image_dirs)
     if (!fs::is_directory(dir)) return "image folder " + dir + " not found";
   return "";
+}
+
+void AddVocabularySourceFlags(CLI::App& app, VocabularySource* source) {
+  app.add_option("--vocab", source->file, "vocabulary to use (default: train one on --train-images)")
+      ->type_name("FILE")
+      ->check(InputFile());
+  app.add_option("--train-images", source->train_images, "vocabulary training images (default .../day_right)")
+      ->type_name("DIR")
+      ->check(InputFolder());
+  app.add_option("--words", source->words, "vocabulary size when training (the setting of the targets)")
+      ->type_name("V");
+  app.add_option("--iterations", source->iterations, "k-means iterations at most when training")->type_name("I");
 }
 
 Vocabulary PrepareVocabulary(const ModelSpec& spec, const std::string& blob, const RegionOptions& regions,

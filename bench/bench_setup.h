@@ -2,6 +2,7 @@
 // vocabulary, trained on the spot or read from a file.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct VocabularySource {
   int words = 128;                // V
   int iterations = 100;           // k-means Lloyd iterations at most
 };
+
+// --vocab FILE, --train-images DIR, --words V, --iterations I bound to `source` (an empty
+// train_images means Gardens Point day_right, filled in by the benchmark).
+void AddVocabularySourceFlags(CLI::App& app, VocabularySource* source);
 
 // A vocabulary for (spec, blob, regions): read from `source.file` (checked compatible) or trained with
 // vpr::KMeans over the regional features of `source.train_images`, on all cores. `how` receives one

@@ -14,8 +14,8 @@
 #include "bench_stats.h"
 #include "db/inverted_word_store.h"
 #include "db_engines.h"
-#include "db_journal.h"
 #include "db_gardens_point.h"
+#include "db_journal.h"
 #include "db_synthetic.h"
 #include "io/descriptor_file.h"
 #include "util/check.h"
@@ -201,19 +201,22 @@ class Bench {
 // What the benchmark is told.
 struct DbBenchSettings {
   std::vector<size_t> sizes = {1000, 10000, 100000};  // --sizes LIST: reference counts
-  int queries = 21;                 // --queries Q: queries timed per row
-  size_t dense_max = 10000;         // --dense-max R: largest R for dense Eigen and FAISS
-  size_t graphblas_max = 10000;     // --graphblas-max R: largest R for GraphBLAS
-  std::string descriptors;          // --descriptors FILE: the word statistics of this descriptor file (V=128)
-  bool no_gardens_point = false;    // --no-gardens-point: uniform 22 words instead of Gardens Point's statistics
-  bool auc = false;                 // --auc: also the float vs half AUC-PR on Gardens Point (encodes 3 traverses)
-  int iterations = 30;              // --iterations I: k-means iterations for the vocabularies
-  int journal = 3000;               // --journal N: enrolments per row of the durable-enrolment table; 0 = skip
+  int queries = 21;                                   // --queries Q: queries timed per row
+  size_t dense_max = 10000;                           // --dense-max R: largest R for dense Eigen and FAISS
+  size_t graphblas_max = 10000;                       // --graphblas-max R: largest R for GraphBLAS
+  std::string descriptors;        // --descriptors FILE: the word statistics of this descriptor file (V=128)
+  bool no_gardens_point = false;  // --no-gardens-point: uniform 22 words instead of Gardens Point's statistics
+  bool auc = false;               // --auc: also the float vs half AUC-PR on Gardens Point (encodes 3 traverses)
+  int iterations = 30;            // --iterations I: k-means iterations for the vocabularies
+  int journal = 3000;             // --journal N: enrolments per row of the durable-enrolment table; 0 = skip
   std::string journal_dir = std::filesystem::temp_directory_path().string();  // --journal-dir DIR: the disk measured
 };
 
 void Bind(CLI::App& app, DbBenchSettings* s) {
-  app.add_option("--sizes", s->sizes, "reference counts")->type_name("LIST")->delimiter(',')->check(InRange(1, 100000000));
+  app.add_option("--sizes", s->sizes, "reference counts")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->check(InRange(1, 100000000));
   app.add_option("--queries", s->queries, "queries timed per row")->type_name("Q")->check(InRange(1, 100000));
   app.add_option("--dense-max", s->dense_max, "largest R for dense Eigen and FAISS")->type_name("R");
   app.add_option("--graphblas-max", s->graphblas_max, "largest R for GraphBLAS")->type_name("R");
@@ -227,7 +230,9 @@ void Bind(CLI::App& app, DbBenchSettings* s) {
   app.add_option("--journal", s->journal, "enrolments per row of the durable-enrolment table; 0 = skip")
       ->type_name("N")
       ->check(InRange(0, 100000000));
-  app.add_option("--journal-dir", s->journal_dir, "folder on the disk to measure")->type_name("DIR")->check(InputFolder());
+  app.add_option("--journal-dir", s->journal_dir, "folder on the disk to measure")
+      ->type_name("DIR")
+      ->check(InputFolder());
 }
 
 int Main(const DbBenchSettings& settings) {
@@ -279,17 +284,12 @@ int Main(const DbBenchSettings& settings) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
-  CLI::App app{"Exact scoring at fleet scale: the store (fp32 / fp16) against dense Eigen, FAISS and GraphBLAS on "
-               "the same synthetic references, and durable enrolment (docs/scoring.md).",
-               "vpr_bench_db"};
+  CLI::App app{
+      "Exact scoring at fleet scale: the store (fp32 / fp16) against dense Eigen, FAISS and GraphBLAS on "
+      "the same synthetic references, and durable enrolment (docs/scoring.md).",
+      "vpr_bench_db"};
   vpr::SetUpCommandLine(app);
   vpr::bench::DbBenchSettings settings;
   vpr::bench::Bind(app, &settings);
-  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
-  try {
-    return vpr::bench::Main(settings);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_db: error: %s\n", e.what());
-    return 1;
-  }
+  return vpr::RunMain(app, argc, argv, [&] { return vpr::bench::Main(settings); });
 }

@@ -36,8 +36,9 @@ struct ExtractorBenchSettings {
   int frames = 200;             // --frames N: first N images only
   int workers = 2;              // --workers N: encoding workers of both
   int repeats = 2;              // --repeats R: runs of each, alternating; the best is reported
-  VocabularySource vocabulary;  // --vocab FILE (else trained from --train-images), --words
-  dds::DdsOptions dds{static_cast<int>(getpid() % 200) + 20, "", "loopback"};  // --domain (default: from the pid), profiles
+  VocabularySource vocabulary;  // --vocab FILE (else trained from --train-images), --words, --iterations
+  dds::DdsOptions dds{static_cast<int>(getpid() % 200) + 20, "",
+                      "loopback"};  // --domain (default: from the pid), profiles
 };
 
 void Bind(CLI::App& app, ExtractorBenchSettings* s) {
@@ -49,13 +50,7 @@ void Bind(CLI::App& app, ExtractorBenchSettings* s) {
   app.add_option("--repeats", s->repeats, "runs of each, alternating; the best is reported")
       ->type_name("R")
       ->check(InRange(1, 1000));
-  app.add_option("--vocab", s->vocabulary.file, "vocabulary (default: train one on --train-images)")
-      ->type_name("FILE")
-      ->check(InputFile());
-  app.add_option("--train-images", s->vocabulary.train_images, "vocabulary training images (default .../day_right)")
-      ->type_name("DIR")
-      ->check(InputFolder());
-  app.add_option("--words", s->vocabulary.words, "vocabulary size when training")->type_name("V");
+  AddVocabularySourceFlags(app, &s->vocabulary);
   dds::AddDdsFlags(app, &s->dds);
 }
 
@@ -106,8 +101,7 @@ struct ServiceTiming {
 };
 
 ServiceTiming RunService(const std::string& vocab_file, const std::string& images, int workers,
-                         const dds::DdsOptions& dds,
-                         ArrivalCounter& sink) {
+                         const dds::DdsOptions& dds, ArrivalCounter& sink) {
   extractor::ExtractorOptions o;
   o.vocab = vocab_file;
   extractor::InputOptions in;
@@ -201,11 +195,5 @@ int main(int argc, char** argv) {
   vpr::SetUpCommandLine(app);
   vpr::bench::ExtractorBenchSettings settings;
   vpr::bench::Bind(app, &settings);
-  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
-  try {
-    return vpr::bench::Run(settings);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_extractor: error: %s\n", e.what());
-    return 1;
-  }
+  return vpr::RunMain(app, argc, argv, [&] { return vpr::bench::Run(settings); });
 }

@@ -28,35 +28,28 @@ constexpr int kDefaultRegions = 200;
 
 // What the benchmark is told (defaults: the setting the speed targets were set for).
 struct PipelineBenchSettings {
-  std::string images;           // --images DIR: traverse to time; empty = Gardens Point day_left
-  int frames = 200;             // --frames N: first N images only
-  int repeats = 1;              // --repeats R: passes over the images for the stage timings
-  VocabularySource vocabulary;  // --vocab FILE (else trained from --train-images), --words, --iterations
+  std::string images;                 // --images DIR: traverse to time; empty = Gardens Point day_left
+  int frames = 200;                   // --frames N: first N images only
+  int repeats = 1;                    // --repeats R: passes over the images for the stage timings
+  VocabularySource vocabulary;        // --vocab FILE (else trained from --train-images), --words, --iterations
   std::string model = kDefaultModel;  // --model NAME
-  std::string blob;             // --blob NAME; empty = fire6/concat with the default model, else the spec's
-  int regions = kDefaultRegions;  // --regions N
-  int pairs = 20000;            // --pairs P: descriptor pairs timed for Score
-  std::string clock = "wall";   // --clock wall|cpu
-  bool no_throughput = false;   // --no-throughput: skip the EncodeImages throughput runs
+  std::string blob;                   // --blob NAME; empty = fire6/concat with the default model, else the spec's
+  int regions = kDefaultRegions;      // --regions N
+  int pairs = 20000;                  // --pairs P: descriptor pairs timed for Score
+  std::string clock = "wall";         // --clock wall|cpu
+  bool no_throughput = false;         // --no-throughput: skip the EncodeImages throughput runs
 };
 
 void Bind(CLI::App& app, PipelineBenchSettings* s) {
-  app.add_option("--images", s->images, "traverse to time (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)")
+  app.add_option("--images", s->images,
+                 "traverse to time (default $VPR_SHARED_DIR/datasets/gardens_point_walking/day_left)")
       ->type_name("DIR")
       ->check(InputFolder());
   app.add_option("--frames", s->frames, "first N images only")->type_name("N")->check(InRange(1, 1000000));
   app.add_option("--repeats", s->repeats, "passes over the images for the stage timings")
       ->type_name("R")
       ->check(InRange(1, 1000));
-  app.add_option("--vocab", s->vocabulary.file, "vocabulary to use (default: train one, see --train-images)")
-      ->type_name("FILE")
-      ->check(InputFile());
-  app.add_option("--train-images", s->vocabulary.train_images, "vocabulary training images (default .../day_right)")
-      ->type_name("DIR")
-      ->check(InputFolder());
-  app.add_option("--words", s->vocabulary.words, "vocabulary size when training (the setting of the targets)")
-      ->type_name("V");
-  app.add_option("--iterations", s->vocabulary.iterations, "k-means iterations at most when training")->type_name("I");
+  AddVocabularySourceFlags(app, &s->vocabulary);
   app.add_option("--model", s->model, "model spec")->type_name("NAME");
   app.add_option("--blob", s->blob, "feature blob (default fire6/concat with the default model, else the spec's)")
       ->type_name("NAME");
@@ -177,8 +170,9 @@ int Run(const PipelineBenchSettings& settings) {
   regions.top_n = settings.regions;
   regions.Check();
   const ModelSpec spec = FindModelSpec(settings.model);
-  const std::string blob =
-      !settings.blob.empty() ? settings.blob : settings.model != kDefaultModel ? spec.default_blob : kDefaultModelBlob;
+  const std::string blob = !settings.blob.empty()            ? settings.blob
+                           : settings.model != kDefaultModel ? spec.default_blob
+                                                             : kDefaultModelBlob;
 
   // Only the shared defaults may be absent (skip); a folder named on the command line must exist.
   std::vector<std::string> dirs;
@@ -237,11 +231,5 @@ int main(int argc, char** argv) {
   vpr::SetUpCommandLine(app);
   vpr::bench::PipelineBenchSettings settings;
   vpr::bench::Bind(app, &settings);
-  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
-  try {
-    return vpr::bench::Run(settings);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_pipeline: error: %s\n", e.what());
-    return 1;
-  }
+  return vpr::RunMain(app, argc, argv, [&] { return vpr::bench::Run(settings); });
 }

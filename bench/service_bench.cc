@@ -207,18 +207,18 @@ std::string Fmt(double v, int decimals = 3) {
 
 // What the benchmark is told.
 struct ServiceBenchSettings {
-  size_t references = 1000;                // --references N: enrolled before the queries
-  size_t queries = 500;                    // --queries N: sequential queries timed
-  size_t warmup = 50;                      // --warmup N: queries before them, not counted
-  size_t query_window = 8;                 // --query-window W: queries in flight for the queries/s row
-  size_t enrolments = 5000;                // --enrolments N: streamed per window
-  std::vector<size_t> windows = {64, 256};  // --windows A,B: in-flight windows of the enrolment rows
-  std::string descriptors;                 // --descriptors FILE: real descriptors instead of synthetic ones
-  int matcher_threads = 2;                 // --matcher-threads T: vpr-matcher --threads
-  bool durable = false;                    // --durable: the matcher runs with --database
-  std::string db_dir;                      // --db-dir DIR: folder of the durable database; empty = temp folder
+  size_t references = 1000;                    // --references N: enrolled before the queries
+  size_t queries = 500;                        // --queries N: sequential queries timed
+  size_t warmup = 50;                          // --warmup N: queries before them, not counted
+  size_t query_window = 8;                     // --query-window W: queries in flight for the queries/s row
+  size_t enrolments = 5000;                    // --enrolments N: streamed per window
+  std::vector<size_t> windows = {64, 256};     // --windows A,B: in-flight windows of the enrolment rows
+  std::string descriptors;                     // --descriptors FILE: real descriptors instead of synthetic ones
+  int matcher_threads = 2;                     // --matcher-threads T: vpr-matcher --threads
+  bool durable = false;                        // --durable: the matcher runs with --database
+  std::string db_dir;                          // --db-dir DIR: folder of the durable database; empty = temp folder
   std::string matcher = DefaultMatcherPath();  // --matcher PATH: vpr-matcher executable
-  dds::DdsOptions dds;                     // --domain (default: the first free one, by lock file), profiles
+  dds::DdsOptions dds;                         // --domain (default: the first free one, by lock file), profiles
 };
 
 void Bind(CLI::App& app, ServiceBenchSettings* s) {
@@ -299,9 +299,11 @@ int Run(const ServiceBenchSettings& settings) {
   const bool durable = settings.durable;
   const fs::path db_dir = settings.db_dir.empty() ? tmp : fs::path(settings.db_dir);
   const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();
-  std::vector<std::string> matcher_args{"--vocab", (tmp / "bench.vocab").string(), "--domain", std::to_string(domain),
-                                        "--dds-profile", settings.dds.profile, "--id", "bench-matcher",
-                                        "--threads", threads};
+  std::vector<std::string> matcher_args{"--vocab",       (tmp / "bench.vocab").string(),
+                                        "--domain",      std::to_string(domain),
+                                        "--dds-profile", settings.dds.profile,
+                                        "--id",          "bench-matcher",
+                                        "--threads",     threads};
   if (!settings.dds.profiles_file.empty())
     matcher_args.insert(matcher_args.end(), {"--dds-profiles", settings.dds.profiles_file});
   if (durable) {
@@ -412,7 +414,8 @@ int Run(const ServiceBenchSettings& settings) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
-  CLI::App app{"vpr-matcher over loopback DDS: query round trip, queries/s, enrolment throughput.", "vpr_bench_service"};
+  CLI::App app{"vpr-matcher over loopback DDS: query round trip, queries/s, enrolment throughput.",
+               "vpr_bench_service"};
   vpr::SetUpCommandLine(app);
   vpr::bench::ServiceBenchSettings settings;
   try {
@@ -421,11 +424,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vpr_bench_service: error: %s\n", e.what());
     return 1;
   }
-  if (const std::optional<int> exit = vpr::ParseCommandLine(app, argc, argv)) return *exit;
-  try {
-    return vpr::bench::Run(settings);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_service: error: %s\n", e.what());
-    return 1;
-  }
+  return vpr::RunMain(app, argc, argv, [&] { return vpr::bench::Run(settings); });
 }

@@ -47,11 +47,15 @@ int Encode(const EncodeSettings& e) {
 
 void AddEncodeCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "encode", "compute the descriptors of an image folder into a descriptor file");
-  app->description("Computes the Region-VLAD descriptor of every image in --images (file-name order) into a "
-                   "descriptor file (.vdesc) that vpr eval, enrol and query read.");
+  app->description(
+      "Computes the Region-VLAD descriptor of every image in --images (file-name order) into a "
+      "descriptor file (.vdesc) that vpr eval, enrol and query read.");
   auto e = std::make_shared<EncodeSettings>();
   app->add_option("--images", e->images, "image folder")->type_name("DIR")->required()->check(InputFolder());
-  app->add_option("--out", e->out, "descriptor file to write (.vdesc)")->type_name("FILE")->required()->check(OutputFile());
+  app->add_option("--out", e->out, "descriptor file to write (.vdesc)")
+      ->type_name("FILE")
+      ->required()
+      ->check(OutputFile());
   e->encoder.Bind(*app, true);
   app->final_callback([e] { e->encoder.vlad.Check(); });
   commands.push_back({app, [e] { return Encode(*e); }});

@@ -69,8 +69,9 @@ int Enrol(const EnrolSettings& e) {
 
 void AddEnrolCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "enrol", "enrol images or descriptors as references of a running vpr-matcher");
-  app->description("Enrols every descriptor as a reference of a running vpr-matcher (frame = position in the file "
-                   "or folder, metadata = image name).");
+  app->description(
+      "Enrols every descriptor as a reference of a running vpr-matcher (frame = position in the file "
+      "or folder, metadata = image name).");
   auto e = std::make_shared<EnrolSettings>();
   e->inputs.Bind(*app, false);
   app->add_option("--source", e->source, "source (robot/camera) of the references; default: the folder or file name")

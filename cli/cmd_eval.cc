@@ -21,15 +21,15 @@ namespace {
 
 // What `vpr eval` is told.
 struct EvalSettings {
-  EncoderSettings encoder;    // --vocab (for image folders), --model, --norm, --power, --workers
-  std::string queries;        // --queries DIR|FILE: image folder or descriptor file
-  std::string references;     // --references DIR|FILE
-  int tolerance = -1;         // --tolerance T: reference r is correct for query i when |r - i| <= T; -1 = not given
-  std::string ground_truth;   // --ground-truth FILE: lines 'QUERY REF [REF ...]' (0-based)
-  std::string out;            // --out DIR: matches.csv, pr_curve.csv, pr_curve.png, summary.txt
-  int top_k = 10;             // --top-k: references kept per query
-  std::string answers;        // --answers FILE: score a matcher's answers (vpr-extractor --answers-csv) instead
-  bool quiet = false;         // --quiet: no per-query lines
+  EncoderSettings encoder;   // --vocab (for image folders), --model, --norm, --power, --workers
+  std::string queries;       // --queries DIR|FILE: image folder or descriptor file
+  std::string references;    // --references DIR|FILE
+  int tolerance = -1;        // --tolerance T: reference r is correct for query i when |r - i| <= T; -1 = not given
+  std::string ground_truth;  // --ground-truth FILE: lines 'QUERY REF [REF ...]' (0-based)
+  std::string out;           // --out DIR: matches.csv, pr_curve.csv, pr_curve.png, summary.txt
+  int top_k = 10;            // --top-k: references kept per query
+  std::string answers;       // --answers FILE: score a matcher's answers (vpr-extractor --answers-csv) instead
+  bool quiet = false;        // --quiet: no per-query lines
 
   void Check() const;
   GroundTruth Truth(int queries, int references) const {
@@ -43,7 +43,8 @@ void EvalSettings::Check() const {
   if (answers.empty()) {
     VPR_CHECK(!queries.empty() && !references.empty(), "give --queries and --references (or --answers FILE)");
   } else {
-    VPR_CHECK(queries.empty() && references.empty(), "--answers replaces --queries and --references: give one or the other");
+    VPR_CHECK(queries.empty() && references.empty(),
+              "--answers replaces --queries and --references: give one or the other");
   }
   VPR_CHECK(top_k >= 1, "--top-k must be at least 1, got ", top_k);
   encoder.vlad.Check();
@@ -112,8 +113,8 @@ int EvalAnswers(const EvalSettings& e) {
   int64_t max_ref = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
     const AnswerRecord& r = rows[i];
-    VPR_CHECK(r.frame == static_cast<int64_t>(i), "answers file '", path, "': query frames must be 0..", rows.size() - 1,
-              " once each (found frame ", r.frame, " at position ", i, ")");
+    VPR_CHECK(r.frame == static_cast<int64_t>(i), "answers file '", path, "': query frames must be 0..",
+              rows.size() - 1, " once each (found frame ", r.frame, " at position ", i, ")");
     VPR_CHECK(r.has_match, "answers file '", path, "': query frame ", r.frame, " has no match (",
               r.error.empty() ? "no answer" : r.error, ")");
     rankings[i].top = {static_cast<int>(r.reference_frame)};
@@ -169,9 +170,10 @@ int Eval(const EvalSettings& e) {
 void AddEvalCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app =
       AddCommand(vpr, "eval", "match a query traverse against a reference traverse; AUC-PR, Recall@k, plots");
-  app->description("Matches every query against every reference by VLAD dot product and writes matches.csv, "
-                   "pr_curve.csv, pr_curve.png and summary.txt into --out; or, with --answers, scores the answers "
-                   "a running matcher gave (vpr-extractor --answers-csv; query i = frame i).");
+  app->description(
+      "Matches every query against every reference by VLAD dot product and writes matches.csv, "
+      "pr_curve.csv, pr_curve.png and summary.txt into --out; or, with --answers, scores the answers "
+      "a running matcher gave (vpr-extractor --answers-csv; query i = frame i).");
   auto e = std::make_shared<EvalSettings>();
   app->add_option("--queries", e->queries, "image folder (encoded with --vocab) or descriptor file (vpr encode)")
       ->type_name("DIR|FILE")
@@ -191,8 +193,9 @@ void AddEvalCommand(CLI::App& vpr, Commands& commands) {
       ->required()
       ->check(OutputFolder());
   app->add_option("--top-k", e->top_k, "references kept per query")->type_name("K");
-  app->add_option("--answers", e->answers, "a matcher's answers (vpr-extractor --answers-csv) instead of "
-                                          "--queries/--references")
+  app->add_option("--answers", e->answers,
+                  "a matcher's answers (vpr-extractor --answers-csv) instead of "
+                  "--queries/--references")
       ->type_name("FILE")
       ->check(InputFile());
   app->add_flag("--quiet", e->quiet, "no per-query lines");

@@ -34,8 +34,8 @@ int PrintLayers(const std::string& model) {
 
 int ListModels() {
   for (const ModelSpec& s : ListModelSpecs()) {
-    const bool present = std::filesystem::exists(s.WeightsPath()) &&
-                         (s.config.empty() || std::filesystem::exists(s.ConfigPath()));
+    const bool present =
+        std::filesystem::exists(s.WeightsPath()) && (s.config.empty() || std::filesystem::exists(s.ConfigPath()));
     std::printf("%-28s %-5s %dx%d %-11s blob %-14s %s\n", s.name.c_str(), s.format.c_str(), s.input_width,
                 s.input_height, s.resize == ResizeMode::kPlain ? "plain" : "center-crop", s.default_blob.c_str(),
                 present ? "[files present]" : "[files missing]");

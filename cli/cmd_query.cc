@@ -19,7 +19,7 @@ client::QueryOptions BestMatchOnly() {
 
 // What `vpr query` is told.
 struct QuerySettings {
-  InputSettings inputs;          // --descriptors FILE | --images DIR | --image FILE (+ encoding flags)
+  InputSettings inputs;  // --descriptors FILE | --images DIR | --image FILE (+ encoding flags)
   // --top-k (here 1 by default: the best match), --include-source, --exclude-source,
   // --exclude-recent-frames; exclude_recent_ns comes from exclude_recent_seconds.
   client::QueryOptions query = BestMatchOnly();
@@ -54,7 +54,8 @@ int Query(const QuerySettings& s) {
     const auto start = std::chrono::steady_clock::now();
     client::QueryAnswer a;
     try {
-      a = c->Query(in.descriptors[i], o, timeout, client::ReferenceFields{s.source, static_cast<int64_t>(i), NowNs(), ""});
+      a = c->Query(in.descriptors[i], o, timeout,
+                   client::ReferenceFields{s.source, static_cast<int64_t>(i), NowNs(), ""});
     } catch (const Error& e) {
       Fail(in.names[i], ": ", e.what());
     }
@@ -85,7 +86,8 @@ int Query(const QuerySettings& s) {
     }
   }
   std::printf("%zu queries: %d known places, %zu new; mean round trip %.2f ms\n", in.descriptors.size(), known,
-              in.descriptors.size() - known, in.descriptors.empty() ? 0.0 : total_round_trip_ms / in.descriptors.size());
+              in.descriptors.size() - known,
+              in.descriptors.empty() ? 0.0 : total_round_trip_ms / in.descriptors.size());
   if (partial > 0) std::printf("%zu partial answers (some shard did not answer)\n", partial);
   return 0;
 }
@@ -95,9 +97,10 @@ int Query(const QuerySettings& s) {
 void AddQueryCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app =
       AddCommand(vpr, "query", "ask a running vpr-matcher for the best references of images or descriptors");
-  app->description("Asks a running vpr-matcher for the best references of each query and prints them. With "
-                   "shards, every shard answers and the answers are merged; a query some shard did not answer "
-                   "within --timeout-ms is printed with a 'partial' line naming them.");
+  app->description(
+      "Asks a running vpr-matcher for the best references of each query and prints them. With "
+      "shards, every shard answers and the answers are merged; a query some shard did not answer "
+      "within --timeout-ms is printed with a 'partial' line naming them.");
   auto s = std::make_shared<QuerySettings>();
   s->inputs.Bind(*app, true);
   CLI::Option* top_k = app->add_option("--top-k", s->query.k, "matches printed per query")->type_name("K");

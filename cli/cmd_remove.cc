@@ -55,10 +55,10 @@ int Remove(const RemoveSettings& r) {
 }  // namespace
 
 void AddRemoveCommand(CLI::App& vpr, Commands& commands) {
-  CLI::App* app =
-      AddCommand(vpr, "remove", "remove references (by id, or all of a source) from a running vpr-matcher");
-  app->description("Removes references from a running vpr-matcher (every shard), journalled before it answers. "
-                   "Exit code 1 when some --id named no reference (the others are still removed).");
+  CLI::App* app = AddCommand(vpr, "remove", "remove references (by id, or all of a source) from a running vpr-matcher");
+  app->description(
+      "Removes references from a running vpr-matcher (every shard), journalled before it answers. "
+      "Exit code 1 when some --id named no reference (the others are still removed).");
   auto r = std::make_shared<RemoveSettings>();
   app->add_option("--id", r->ids, "the reference with this id (as enrolment and queries report it)")
       ->type_name("N")

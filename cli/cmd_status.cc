@@ -39,14 +39,14 @@ int Status(const MatcherConnection& connection) {
   uint64_t total = 0;
   for (const vpr::msg::MatcherStatus& s : all) {
     total += s.database_size();
-    std::printf("matcher %s shard %u of %u: vocabulary %s (V=%u, K=%u), database_size %llu, queries %llu, "
-                "enrolments %llu, not_mine %llu, rejected %llu, latency_ms p50 %.3f p90 %.3f p99 %.3f, uptime_ms %llu\n",
-                s.matcher_id().c_str(), s.shard_index(), std::max<uint32_t>(1, s.shard_count()),
-                s.vocabulary_id().c_str(), s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
-                static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
-                static_cast<unsigned long long>(s.not_mine()), static_cast<unsigned long long>(s.rejected()),
-                s.latency_p50_ms(), s.latency_p90_ms(), s.latency_p99_ms(),
-                static_cast<unsigned long long>(s.uptime_ms()));
+    std::printf(
+        "matcher %s shard %u of %u: vocabulary %s (V=%u, K=%u), database_size %llu, queries %llu, "
+        "enrolments %llu, not_mine %llu, rejected %llu, latency_ms p50 %.3f p90 %.3f p99 %.3f, uptime_ms %llu\n",
+        s.matcher_id().c_str(), s.shard_index(), std::max<uint32_t>(1, s.shard_count()), s.vocabulary_id().c_str(),
+        s.num_words(), s.dim(), static_cast<unsigned long long>(s.database_size()),
+        static_cast<unsigned long long>(s.queries()), static_cast<unsigned long long>(s.enrolments()),
+        static_cast<unsigned long long>(s.not_mine()), static_cast<unsigned long long>(s.rejected()),
+        s.latency_p50_ms(), s.latency_p90_ms(), s.latency_p99_ms(), static_cast<unsigned long long>(s.uptime_ms()));
   }
   const uint32_t n = shard_count(all);
   if (n > 1 || all.size() > 1) {
@@ -66,10 +66,11 @@ int Status(const MatcherConnection& connection) {
 
 void AddStatusCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "status", "print the latest status of every vpr-matcher on the domain");
-  app->description("Prints the latest status of every vpr-matcher (every shard) on the domain, one line each, "
-                   "waiting up to --timeout-ms for all shards to report. A matcher publishes its status every "
-                   "--status-period-ms (default 1000): the counts may be that much behind (uptime_ms says when "
-                   "the status was taken).");
+  app->description(
+      "Prints the latest status of every vpr-matcher (every shard) on the domain, one line each, "
+      "waiting up to --timeout-ms for all shards to report. A matcher publishes its status every "
+      "--status-period-ms (default 1000): the counts may be that much behind (uptime_ms says when "
+      "the status was taken).");
   auto connection = std::make_shared<MatcherConnection>();
   connection->Bind(*app);
   commands.push_back({app, [connection] { return Status(*connection); }});

@@ -19,7 +19,8 @@ void MatcherConnection::Bind(CLI::App& app) {
       ->type_name("MS")
       ->check(InRange(1, 3600 * 1000))
       ->group("DDS");
-  app.add_option("--shards", client.shards, "the matcher is split into N shards: wait for all N; 0 = as the answers say")
+  app.add_option("--shards", client.shards,
+                 "the matcher is split into N shards: wait for all N; 0 = as the answers say")
       ->type_name("N")
       ->check(InRange(0, 1024))
       ->group("DDS");

@@ -30,11 +30,11 @@ std::string ShardList(const std::vector<uint32_t>& shards);
 
 // The descriptors to send: a descriptor file (vpr encode), an image folder or (query) one image.
 struct InputSettings {
-  std::string descriptors;  // --descriptors FILE: made by vpr encode
-  std::string images;       // --images DIR: encoded here with the encoder flags
-  std::string image;        // --image FILE (query only): one image, encoded here
-  EncoderSettings encoder;  // --vocab (for images), --model, --norm, --power, --workers
-  bool takes_image = false; // whether --image is a flag (Bind)
+  std::string descriptors;   // --descriptors FILE: made by vpr encode
+  std::string images;        // --images DIR: encoded here with the encoder flags
+  std::string image;         // --image FILE (query only): one image, encoded here
+  EncoderSettings encoder;   // --vocab (for images), --model, --norm, --power, --workers
+  bool takes_image = false;  // whether --image is a flag (Bind)
 
   void Bind(CLI::App& app, bool single_image);
   void Check() const;  // exactly one of them

@@ -7,10 +7,11 @@
 #include "util/command_line.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Region-VLAD visual place recognition: models, vocabularies, descriptors, evaluation, and the "
-               "commands of a running vpr-matcher.\nEnvironment: VPR_SHARED_DIR (data and models, default "
-               "../shared), VPR_MODEL_SPECS (model spec folder), VPR_DDS_PROFILES (Fast DDS profiles).",
-               "vpr"};
+  CLI::App app{
+      "Region-VLAD visual place recognition: models, vocabularies, descriptors, evaluation, and the "
+      "commands of a running vpr-matcher.\nEnvironment: VPR_SHARED_DIR (data and models, default "
+      "../shared), VPR_MODEL_SPECS (model spec folder), VPR_DDS_PROFILES (Fast DDS profiles).",
+      "vpr"};
   vpr::SetUpCommandLine(app);
   app.require_subcommand(1);
   vpr::cli::Commands commands;

@@ -30,14 +30,14 @@ class ListenerBase : public fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
     matched_ = status.current_count;
     LogInfo("dds camera '", camera_, "': ", status.current_count_change > 0 ? "matched a publisher" : "publisher left",
-        " on ", topic_, " (", status.current_count, " matched)");
+            " on ", topic_, " (", status.current_count, " matched)");
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& status) override {
     counters_.lost += static_cast<uint64_t>(std::max(0, status.total_count_change));
   }
   void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
     LogWarn("dds camera '", camera_, "': a publisher on ", topic_, " has incompatible QoS (policy id ",
-        s.last_policy_id, "); its images are not received");
+            s.last_policy_id, "); its images are not received");
   }
 
  protected:

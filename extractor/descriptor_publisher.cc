@@ -76,7 +76,7 @@ void DescriptorPublisher::OnMatched(int current_count, int change) {
   }
   matched_cv_.notify_all();
   LogInfo(change > 0 ? "a subscriber (matcher) matched on " : "a subscriber left ", dds::kDescriptorTopic, " (",
-      current_count, " matched)");
+          current_count, " matched)");
 }
 
 int DescriptorPublisher::subscribers() const {

@@ -5,9 +5,9 @@
 
 #include "extractor/dds_image_source.h"
 #include "extractor/image_folder_source.h"
-#include "util/log.h"
 #include "extractor/video_source.h"
 #include "io/vocabulary_file.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -75,7 +75,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
     client.name = "vpr-extractor-queries";
     query_client_ = std::make_unique<vpr::client::MatcherClient>(client);
     LogInfo("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
-        options_.answers_csv);
+            options_.answers_csv);
   }
 
   for (size_t i = 0; i < options_.inputs.size(); ++i) {
@@ -98,10 +98,10 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
       [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); });
-  LogInfo("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
-      vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
-      ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
-      options_.queue, ", DDS domain ", options_.dds.domain, " profile ", options_.dds.profile);
+  LogInfo("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(),
+          " (V=", vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
+          ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
+          options_.queue, ", DDS domain ", options_.dds.domain, " profile ", options_.dds.profile);
 }
 
 ExtractorService::~ExtractorService() {
@@ -203,19 +203,18 @@ int ExtractorService::Finish() {
   pipeline_->Join();  // what was queued is still encoded and published
   if (publisher_->published() > 0 || answers_.size() > 0)
     LogInfo("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting for acknowledgements",
-        query_client_ ? " and answers" : "");
+            query_client_ ? " and answers" : "");
   int code = 0;
   const auto timeout = std::chrono::milliseconds(options_.finish_timeout_ms);
   if (publisher_->published() > 0 && !publisher_->WaitForAcknowledgments(timeout)) {
     LogWarn("not every descriptor was acknowledged within ", options_.finish_timeout_ms, " ms (",
-        publisher_->subscribers(), " subscribers matched)");
+            publisher_->subscribers(), " subscribers matched)");
     code = 1;
   }
   if (query_client_) {
     const size_t missing = answers_.Collect(*query_client_, Clock::now() + timeout);
     if (missing > 0) {
-      LogWarn(missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms,
-          " ms");
+      LogWarn(missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms, " ms");
       code = 1;
     }
     answers_.WriteCsv(options_.answers_csv, SourceIds(options_));

@@ -18,9 +18,10 @@ void OnSignal(int) { g_interrupted = true; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Encodes every image of its inputs and publishes the descriptors on rt/vpr/descriptors for "
-               "vpr-matcher, as enrolments (--role reference) or queries (--role query).",
-               "vpr-extractor"};
+  CLI::App app{
+      "Encodes every image of its inputs and publishes the descriptors on rt/vpr/descriptors for "
+      "vpr-matcher, as enrolments (--role reference) or queries (--role query).",
+      "vpr-extractor"};
   vpr::SetUpCommandLine(app);
   vpr::extractor::ExtractorOptions options;
   vpr::extractor::AddExtractorFlags(app, &options);

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "util/log.h"
 #include "util/check.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 

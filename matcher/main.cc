@@ -22,9 +22,10 @@ void OnSignal(int) { g_interrupted = true; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Serves a reference database over DDS: enrols REFERENCE descriptors, answers QUERY descriptors with "
-               "their best matches, runs commands (save, ping, remove) and publishes its status.",
-               "vpr-matcher"};
+  CLI::App app{
+      "Serves a reference database over DDS: enrols REFERENCE descriptors, answers QUERY descriptors with "
+      "their best matches, runs commands (save, ping, remove) and publishes its status.",
+      "vpr-matcher"};
   vpr::SetUpCommandLine(app);
   vpr::matcher::MatcherOptions options;
   vpr::matcher::AddMatcherFlags(app, &options);

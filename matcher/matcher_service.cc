@@ -103,10 +103,11 @@ MatcherService::MatcherService(const MatcherOptions& options)
   descriptor_reader_ = participant_->CreateReader(descriptors, dds::ReliableReaderQos(), &signal_);
   command_reader_ = participant_->CreateReader(commands, dds::ReliableReaderQos(), &signal_);
 
-  LogInfo("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
-      std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
-      " profile '" + options_.dds.profile + "'" + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
-      (options_.half_precision ? ", values stored in half precision" : ""));
+  LogInfo("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) +
+          ", K=" + std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " +
+          std::to_string(options_.dds.domain) + " profile '" + options_.dds.profile + "'" +
+          (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
+          (options_.half_precision ? ", values stored in half precision" : ""));
 }
 
 MatcherService::~MatcherService() {

@@ -185,8 +185,8 @@ vpr::msg::Answer RequestHandler::Remove(const vpr::msg::Command& request, vpr::m
     const size_t removed = writer_.Apply(std::move(m)).removed;
     SetRemoved(answer, removed);
     answer.database_size(database_.size());
-    options_.log->Write(LogLevel::kInfo, request.command() + " '" + request.argument() + "': " +
-                                             std::to_string(removed) + " removed, database size " +
+    options_.log->Write(LogLevel::kInfo, request.command() + " '" + request.argument() +
+                                             "': " + std::to_string(removed) + " removed, database size " +
                                              std::to_string(database_.size()) + " (client '" + request.client_id() +
                                              "', sequence " + std::to_string(request.sequence_number()) + ")");
   } catch (const Error& e) {

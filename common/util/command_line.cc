@@ -209,7 +209,8 @@ void ParseArgs(CLI::App& app, std::vector<std::string> args) {
   }
   // -h anywhere wins over any other problem of the command line.
   if (!error.empty())
-    for (const CLI::App* a = &app; a != nullptr; a = a->get_subcommands().empty() ? nullptr : a->get_subcommands().front())
+    for (const CLI::App* a = &app; a != nullptr;
+         a = a->get_subcommands().empty() ? nullptr : a->get_subcommands().front())
       if (a->get_help_ptr() != nullptr && a->get_help_ptr()->count() > 0) throw CLI::CallForHelp();
   // A misspelt flag first: it is usually why a required one is missing.
   const std::string extras = ExtrasError(app);
@@ -227,6 +228,16 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "%s: error: %s\nrun with --help for usage\n", SelectedCommandName(app).c_str(), e.what());
     return kExitUsage;
+  }
+}
+
+int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& run) {
+  if (const std::optional<int> exit = ParseCommandLine(app, argc, argv)) return *exit;
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
+    return kExitError;
   }
 }
 

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,10 @@ void ParseArgs(CLI::App& app, std::vector<std::string> args);
 // main's form: nullopt to go on; else the exit code once printed: help or version 0 (stdout), a
 // usage error kExitUsage ("PROGRAM: error: MESSAGE" + "run with --help for usage" on stderr).
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
+
+// A whole main for programs without subcommands (benchmarks, test helpers): parses as above, then
+// returns run()'s exit code; an exception from run() is "PROGRAM: error: WHAT" on stderr, exit 1.
+int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& run);
 
 // "vpr query": the program and the subcommands selected on its command line.
 std::string SelectedCommandName(const CLI::App& app);

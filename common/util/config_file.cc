@@ -60,7 +60,8 @@ std::vector<CLI::ConfigItem> ConfigFile::from_config(std::istream& input) const 
       std::string section;
       for (const std::string& p : item.parents) section += (section.empty() ? "" : ".") + p;
       const bool marker = item.name == "++" || item.name == "--";
-      throw UsageError("config file '" + file + "': " + (marker ? "[" + section + "]" : "key '" + item.fullname() + "'") +
+      throw UsageError("config file '" + file +
+                       "': " + (marker ? "[" + section + "]" : "key '" + item.fullname() + "'") +
                        ": sections and dotted keys are not used; give the keys at the top, named like the long flags");
     }
     const std::string& key = item.name;
@@ -74,7 +75,8 @@ std::vector<CLI::ConfigItem> ConfigFile::from_config(std::istream& input) const 
       if (target != root_)
         for (const std::string& n : ConfigurableNames(root_)) names.push_back(n);
       const std::string near = ClosestName(key, names);
-      fail(key, "is not a flag of " + SelectedCommandName(*target) + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      fail(key, "is not a flag of " + SelectedCommandName(*target) +
+                    (near.empty() ? "" : " (did you mean '" + near + "'?)"));
     }
     if (ordered_.count(key) && owner == root_) {
       for (const std::string& v : item.inputs) kept_.push_back({key, v});

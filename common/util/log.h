@@ -41,11 +41,11 @@ struct LogClock {
 };
 
 struct LoggerOptions {
-  std::string program = "vpr";              // names the process in every line
-  std::string id;                           // names the instance (matcher id, client id); empty = none
-  LogLevel level = LogLevel::kInfo;         // events less severe than this are dropped
+  std::string program = "vpr";                     // names the process in every line
+  std::string id;                                  // names the instance (matcher id, client id); empty = none
+  LogLevel level = LogLevel::kInfo;                // events less severe than this are dropped
   std::chrono::milliseconds repeat_window{10000};  // repeats of one key within it are counted, not written
-  size_t max_repeat_keys = 4096;            // keys tracked at most (then all pending counts are written)
+  size_t max_repeat_keys = 4096;                   // keys tracked at most (then all pending counts are written)
 };
 
 // Thread-safe: every line is written whole, from any thread.

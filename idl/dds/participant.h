@@ -23,9 +23,10 @@ constexpr int kMaxDomainId = 232;
 
 // Bound to the command line by AddDdsFlags (dds/dds_flags.h).
 struct DdsOptions {
-  int domain = 0;              // --domain: DDS domain id, 0..kMaxDomainId (tests give each run its own)
-  std::string profiles_file;   // --dds-profiles: Fast DDS XML; empty = $VPR_DDS_PROFILES, else deploy/dds/loopback.xml
-  std::string profile = "loopback";  // --dds-profile: participant profile in that file: loopback | lan | ds_client | ...
+  int domain = 0;             // --domain: DDS domain id, 0..kMaxDomainId (tests give each run its own)
+  std::string profiles_file;  // --dds-profiles: Fast DDS XML; empty = $VPR_DDS_PROFILES, else deploy/dds/loopback.xml
+  std::string profile =
+      "loopback";  // --dds-profile: participant profile in that file: loopback | lan | ds_client | ...
   void Check() const;
 };
 

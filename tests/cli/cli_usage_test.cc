@@ -64,42 +64,66 @@ TEST_F(CommandLineUsage, BadUsageIsOneLineNamingTheProblemAndExitsTwo) {
     std::string program;
   };
   const std::vector<Case> cases = {
-      {VPR_MATCHER_EXE, {"--vocab", vocab_, "--half-precison"},
-       "unknown option --half-precison (did you mean --half-precision?)", "vpr-matcher"},
+      {VPR_MATCHER_EXE,
+       {"--vocab", vocab_, "--half-precison"},
+       "unknown option --half-precison (did you mean --half-precision?)",
+       "vpr-matcher"},
       // The typo does not take the next flag as its value: --vocab is still read (no "missing --vocab").
-      {VPR_MATCHER_EXE, {"--half-precison", "--vocab", vocab_},
-       "unknown option --half-precison (did you mean --half-precision?)", "vpr-matcher"},
+      {VPR_MATCHER_EXE,
+       {"--half-precison", "--vocab", vocab_},
+       "unknown option --half-precison (did you mean --half-precision?)",
+       "vpr-matcher"},
       {VPR_MATCHER_EXE, {"--vocab", vocab_, "--domain", "250"}, "--domain: 250 is outside 0..232", "vpr-matcher"},
       {VPR_MATCHER_EXE, {"--domain", "3"}, "missing required flag --vocab", "vpr-matcher"},
-      {VPR_MATCHER_EXE, {"--config", typo_config},
+      {VPR_MATCHER_EXE,
+       {"--config", typo_config},
        "config file '" + typo_config + "': key 'domian' is not a flag of vpr-matcher (did you mean 'domain'?)",
        "vpr-matcher"},
-      {VPR_EXTRACTOR_EXE, {"--vocab", vocab_, "--images", images_, "--exit-when-don"},
-       "unknown option --exit-when-don (did you mean --exit-when-done?)", "vpr-extractor"},
-      {VPR_EXTRACTOR_EXE, {"--vocab", vocab_, "--images", images_, "--domain", "250"},
-       "--domain: 250 is outside 0..232", "vpr-extractor"},
-      {VPR_EXTRACTOR_EXE, {"--vocab", vocab_, "--source", "s", "--images", images_},
+      {VPR_EXTRACTOR_EXE,
+       {"--vocab", vocab_, "--images", images_, "--exit-when-don"},
+       "unknown option --exit-when-don (did you mean --exit-when-done?)",
+       "vpr-extractor"},
+      {VPR_EXTRACTOR_EXE,
+       {"--vocab", vocab_, "--images", images_, "--domain", "250"},
+       "--domain: 250 is outside 0..232",
+       "vpr-extractor"},
+      {VPR_EXTRACTOR_EXE,
+       {"--vocab", vocab_, "--source", "s", "--images", images_},
        "--source s comes before any input; put it after the --images/--video/--camera-device/--dds-camera it tags",
        "vpr-extractor"},
       {VPR_CLI_EXE, {}, "give a command: models, vocab, encode, eval, enrol, query, status, save, remove", "vpr"},
       {VPR_CLI_EXE, {"staus"}, "unknown command 'staus' (did you mean 'status'?)", "vpr"},
       {VPR_CLI_EXE, {"vocab"}, "give a command: train, info", "vpr vocab"},
       {VPR_CLI_EXE, {"vocab", "info"}, "missing FILE", "vpr vocab info"},
-      {VPR_CLI_EXE, {"vocab", "info", dir_.File("none.vocab")},
-       "FILE: file '" + dir_.File("none.vocab") + "' not found", "vpr vocab info"},
+      {VPR_CLI_EXE,
+       {"vocab", "info", dir_.File("none.vocab")},
+       "FILE: file '" + dir_.File("none.vocab") + "' not found",
+       "vpr vocab info"},
       // Checked before the vocabulary is read or any image encoded.
-      {VPR_CLI_EXE, {"encode", "--vocab", vocab_, "--images", images_, "--out", "/nonexistent/dir/x.vdesc"},
-       "--out: folder '/nonexistent/dir' does not exist", "vpr encode"},
-      {VPR_CLI_EXE, {"encode", "--vocab", vocab_, "--images", images_, "--out", "x.vdesc", "--norm", "l2"},
-       "--norm: 'l2' is not one of global, intra", "vpr encode"},
-      {VPR_CLI_EXE, {"eval", "--queries", descriptors_, "--references", descriptors_, "--out", dir_.File("e")},
-       "give exactly one of --tolerance and --ground-truth", "vpr eval"},
-      {VPR_CLI_EXE, {"query", "--descriptors", descriptors_, "--domain", "250"}, "--domain: 250 is outside 0..232",
+      {VPR_CLI_EXE,
+       {"encode", "--vocab", vocab_, "--images", images_, "--out", "/nonexistent/dir/x.vdesc"},
+       "--out: folder '/nonexistent/dir' does not exist",
+       "vpr encode"},
+      {VPR_CLI_EXE,
+       {"encode", "--vocab", vocab_, "--images", images_, "--out", "x.vdesc", "--norm", "l2"},
+       "--norm: 'l2' is not one of global, intra",
+       "vpr encode"},
+      {VPR_CLI_EXE,
+       {"eval", "--queries", descriptors_, "--references", descriptors_, "--out", dir_.File("e")},
+       "give exactly one of --tolerance and --ground-truth",
+       "vpr eval"},
+      {VPR_CLI_EXE,
+       {"query", "--descriptors", descriptors_, "--domain", "250"},
+       "--domain: 250 is outside 0..232",
        "vpr query"},
-      {VPR_CLI_EXE, {"query", "--descriptors", descriptors_, "--top-kk", "3"},
-       "unknown option --top-kk (did you mean --top-k?)", "vpr query"},
+      {VPR_CLI_EXE,
+       {"query", "--descriptors", descriptors_, "--top-kk", "3"},
+       "unknown option --top-kk (did you mean --top-k?)",
+       "vpr query"},
       {VPR_CLI_EXE, {"status", "--timeout-ms", "0"}, "--timeout-ms: 0 is outside 1..3600000", "vpr status"},
-      {VPR_CLI_EXE, {"remove", "--id", "12x"}, "--id '12x' is not a reference id (a decimal number above 0)",
+      {VPR_CLI_EXE,
+       {"remove", "--id", "12x"},
+       "--id '12x' is not a reference id (a decimal number above 0)",
        "vpr remove"},
   };
   for (const Case& c : cases) {
@@ -117,18 +141,19 @@ TEST_F(CommandLineUsage, DeprecatedNamesWarnAndStillWork) {
   EXPECT_NE(r.output.find(" vpr warn: --k is deprecated and will be removed: use --top-k\n"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("vpr query: error: --top-k must be at least 1, got 0\n"), std::string::npos) << r.output;
-  const RunResult t = Start(VPR_CLI_EXE, {"encode", "--vocab", vocab_, "--images", images_, "--out", "x", "--threads", "x"});
+  const RunResult t =
+      Start(VPR_CLI_EXE, {"encode", "--vocab", vocab_, "--images", images_, "--out", "x", "--threads", "x"});
   EXPECT_EQ(t.code, std::optional<int>(2)) << t.output;
   EXPECT_NE(t.output.find("--threads: 'x' is not an integer"), std::string::npos) << t.output;
 }
 
 TEST_F(CommandLineUsage, HelpWorksEverywhereAndRunsNothing) {
-  const std::vector<std::vector<std::string>> commands = {
-      {"models"}, {"vocab"}, {"vocab", "train"}, {"vocab", "info"}, {"encode"}, {"eval"},
-      {"enrol"},  {"query"}, {"status"},         {"save"},          {"remove"}};
+  const std::vector<std::vector<std::string>> commands = {{"models"}, {"vocab"}, {"vocab", "train"}, {"vocab", "info"},
+                                                          {"encode"}, {"eval"},  {"enrol"},          {"query"},
+                                                          {"status"}, {"save"},  {"remove"}};
   for (size_t i = 0; i < commands.size(); ++i) {
     std::vector<std::string> args = commands[i];
-    args.push_back(i % 2 == 0 ? "-h" : "--help");  // both names, alternately
+    args.push_back(i % 2 == 0 ? "-h" : "--help");        // both names, alternately
     args.insert(args.end(), {"--timeout-ms", "60000"});  // DDS commands: would wait this long for a matcher
     const RunResult r = Start(VPR_CLI_EXE, args);
     std::string name = "vpr";
@@ -150,8 +175,7 @@ TEST_F(CommandLineUsage, HelpWorksEverywhereAndRunsNothing) {
 }
 
 TEST_F(CommandLineUsage, VersionEverywhere) {
-  for (const auto& [exe, args, program] :
-       std::vector<std::tuple<std::string, std::vector<std::string>, std::string>>{
+  for (const auto& [exe, args, program] : std::vector<std::tuple<std::string, std::vector<std::string>, std::string>>{
            {VPR_CLI_EXE, {"--version"}, "vpr"},
            {VPR_CLI_EXE, {"status", "--version"}, "vpr"},
            {VPR_MATCHER_EXE, {"--version"}, "vpr-matcher"},

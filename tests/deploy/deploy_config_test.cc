@@ -3,13 +3,10 @@
 // carry the file instead of the settings.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "extractor/extractor_flags.h"
 #include "matcher_flags.h"
+#include "testing/command_line_testing.h"
 #include "testing/test_support.h"
-#include "util/command_line.h"
 
 #if !defined(VPR_DEPLOY_DIR)
 #error "VPR_DEPLOY_DIR must be defined by the build"
@@ -18,16 +15,9 @@
 namespace vpr {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The ExecStart line of a unit, continuation lines joined.
 std::string ExecStart(const std::string& unit) {
-  const std::string text = ReadText(unit);
+  const std::string text = vpr::testing::ReadTextFile(unit);
   const size_t start = text.find("\nExecStart=");
   if (start == std::string::npos) return "";
   std::string line;
@@ -55,12 +45,10 @@ class DeployConfig : public ::testing::Test {
 };
 
 TEST_F(DeployConfig, MatcherConfigLoads) {
-  CLI::App app{"test", "vpr-matcher"};
-  SetUpCommandLine(app);
-  matcher::MatcherOptions o;
-  matcher::AddMatcherFlags(app, &o);
-  ParseArgs(app, Local({"--config", std::string(VPR_DEPLOY_DIR) + "/config/vpr-matcher.toml", "--database",
-                        dir_.File("refs.vprdb"), "--id", "host-matcher"}));
+  const matcher::MatcherOptions o =
+      vpr::testing::ParseFlags("vpr-matcher", &matcher::AddMatcherFlags,
+                               Local({"--config", std::string(VPR_DEPLOY_DIR) + "/config/vpr-matcher.toml",
+                                      "--database", dir_.File("refs.vprdb"), "--id", "host-matcher"}));
   EXPECT_EQ(o.dds.profile, "lan");
   EXPECT_EQ(o.dds.domain, 0);
   EXPECT_EQ(o.matcher_id, "host-matcher");
@@ -70,11 +58,9 @@ TEST_F(DeployConfig, MatcherConfigLoads) {
 }
 
 TEST_F(DeployConfig, ExtractorConfigLoadsWithItsCamera) {
-  CLI::App app{"test", "vpr-extractor"};
-  SetUpCommandLine(app);
-  extractor::ExtractorOptions o;
-  extractor::AddExtractorFlags(app, &o);
-  ParseArgs(app, Local({"--config", std::string(VPR_DEPLOY_DIR) + "/config/vpr-extractor.toml"}));
+  const extractor::ExtractorOptions o =
+      vpr::testing::ParseFlags("vpr-extractor", &extractor::AddExtractorFlags,
+                               Local({"--config", std::string(VPR_DEPLOY_DIR) + "/config/vpr-extractor.toml"}));
   ASSERT_EQ(o.inputs.size(), 1u);
   EXPECT_EQ(o.inputs[0].Label(), "robot1-camera (dds camera, query)");
   EXPECT_EQ(o.inputs[0].location, "camera");

@@ -7,8 +7,8 @@
 
 #include <filesystem>
 
+#include "testing/command_line_testing.h"
 #include "testing/test_support.h"
-#include "util/command_line.h"
 
 namespace vpr::extractor {
 namespace {
@@ -23,20 +23,10 @@ class ExtractorFlags : public ::testing::Test {
   }
   // Parses `args` into fresh options; throws UsageError like the executable's exit 2.
   ExtractorOptions Parse(std::vector<std::string> args) {
-    CLI::App app{"test", "vpr-extractor"};
-    SetUpCommandLine(app);
-    ExtractorOptions o;
-    AddExtractorFlags(app, &o);
-    ParseArgs(app, std::move(args));
-    return o;
+    return vpr::testing::ParseFlags("vpr-extractor", &AddExtractorFlags, std::move(args));
   }
   std::string Error(std::vector<std::string> args) {
-    try {
-      Parse(std::move(args));
-    } catch (const UsageError& e) {
-      return e.what();
-    }
-    return "(parsed)";
+    return vpr::testing::UsageErrorOf([&] { Parse(std::move(args)); });
   }
 
   vpr::testing::TempDir dir_;
@@ -44,9 +34,26 @@ class ExtractorFlags : public ::testing::Test {
 };
 
 TEST_F(ExtractorFlags, InputsKeepTheirOrderAmongOtherFlags) {
-  const ExtractorOptions o = Parse({"--vocab", vocab_, "--images", dir_.File("day_left") + "/", "--role", "query",
-                                    "--queue", "5", "--video=" + video_, "--source", "drive", "--workers", "3",
-                                    "--dds-camera", "front", "--role=query", "--source", "cam", "--domain", "7"});
+  const ExtractorOptions o = Parse({"--vocab",
+                                    vocab_,
+                                    "--images",
+                                    dir_.File("day_left") + "/",
+                                    "--role",
+                                    "query",
+                                    "--queue",
+                                    "5",
+                                    "--video=" + video_,
+                                    "--source",
+                                    "drive",
+                                    "--workers",
+                                    "3",
+                                    "--dds-camera",
+                                    "front",
+                                    "--role=query",
+                                    "--source",
+                                    "cam",
+                                    "--domain",
+                                    "7"});
   ASSERT_EQ(o.inputs.size(), 3u);
   EXPECT_EQ(o.inputs[0].Label(), "day_left (folder, query)");
   EXPECT_EQ(o.inputs[1].Label(), "drive (video, reference)");
@@ -80,14 +87,17 @@ TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
 }
 
 TEST_F(ExtractorFlags, AConfigFileCarriesTheInputsInFileOrder) {
-  const std::string file = dir_.Write("extractor.toml", "vocab = \"" + vocab_ + "\"\n"
-                                      "dds-camera = \"front\"\n"
-                                      "source = \"robot1-front\"\n"
-                                      "role = \"query\"\n"
-                                      "images = \"" + dir_.File("night") + "\"\n"
-                                      "dds-camera = \"rear\"\n"
-                                      "role = \"query\"\n"
-                                      "queue = 4\n");
+  const std::string file = dir_.Write("extractor.toml", "vocab = \"" + vocab_ +
+                                                            "\"\n"
+                                                            "dds-camera = \"front\"\n"
+                                                            "source = \"robot1-front\"\n"
+                                                            "role = \"query\"\n"
+                                                            "images = \"" +
+                                                            dir_.File("night") +
+                                                            "\"\n"
+                                                            "dds-camera = \"rear\"\n"
+                                                            "role = \"query\"\n"
+                                                            "queue = 4\n");
   const ExtractorOptions o = Parse({"--config", file});
   ASSERT_EQ(o.inputs.size(), 3u);
   EXPECT_EQ(o.inputs[0].Label(), "robot1-front (dds camera, query)");

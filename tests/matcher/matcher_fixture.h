@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "testing/child_process.h"
 #include "matcher_client.h"
 #include "matcher_test_support.h"
+#include "testing/child_process.h"
 #include "testing/test_support.h"
 
 #ifndef VPR_MATCHER_EXE

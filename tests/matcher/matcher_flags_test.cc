@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/command_line_testing.h"
 #include "testing/test_support.h"
-#include "util/command_line.h"
 
 namespace vpr::matcher {
 namespace {
@@ -14,31 +14,43 @@ class MatcherFlags : public ::testing::Test {
  protected:
   void SetUp() override { vocab_ = dir_.Write("v.vocab", "not read while parsing"); }
   MatcherOptions Parse(std::vector<std::string> args) {
-    CLI::App app{"test", "vpr-matcher"};
-    SetUpCommandLine(app);
-    MatcherOptions o;
-    AddMatcherFlags(app, &o);
-    ParseArgs(app, std::move(args));
-    return o;
+    return vpr::testing::ParseFlags("vpr-matcher", &AddMatcherFlags, std::move(args));
   }
   std::string Error(std::vector<std::string> args) {
-    try {
-      Parse(std::move(args));
-    } catch (const UsageError& e) {
-      return e.what();
-    }
-    return "(parsed)";
+    return vpr::testing::UsageErrorOf([&] { Parse(std::move(args)); });
   }
   vpr::testing::TempDir dir_;
   std::string vocab_;
 };
 
 TEST_F(MatcherFlags, EveryFlagLandsInItsField) {
-  const MatcherOptions o =
-      Parse({"--vocab", vocab_, "--database", dir_.File("refs.vprdb"), "--domain", "17", "--dds-profile", "lan",
-             "--id", "m7", "--top-k", "5", "--threshold", "0.25", "--status-period-ms", "500", "--threads", "3",
-             "--search-threads", "0", "--half-precision", "--latency-window", "50", "--shards", "3",
-             "--shard-index", "2"});
+  const MatcherOptions o = Parse({"--vocab",
+                                  vocab_,
+                                  "--database",
+                                  dir_.File("refs.vprdb"),
+                                  "--domain",
+                                  "17",
+                                  "--dds-profile",
+                                  "lan",
+                                  "--id",
+                                  "m7",
+                                  "--top-k",
+                                  "5",
+                                  "--threshold",
+                                  "0.25",
+                                  "--status-period-ms",
+                                  "500",
+                                  "--threads",
+                                  "3",
+                                  "--search-threads",
+                                  "0",
+                                  "--half-precision",
+                                  "--latency-window",
+                                  "50",
+                                  "--shards",
+                                  "3",
+                                  "--shard-index",
+                                  "2"});
   EXPECT_EQ(o.vocabulary_path, vocab_);
   EXPECT_EQ(o.database_path, dir_.File("refs.vprdb"));
   EXPECT_EQ(o.dds.domain, 17);

@@ -164,7 +164,8 @@ TEST_F(MatcherPersistenceTest, RefusesBadUsage) {
   ChildProcess shard(VPR_MATCHER_EXE, {"--vocab", vocabulary_.path, "--shards", "3", "--shard-index", "3"},
                      dir_.File("shard.log"));
   ASSERT_EQ(shard.WaitExit(kTimeout), std::optional<int>(2));
-  EXPECT_NE(shard.Output().find("--shard-index must be in [0, --shards) = [0, 3), got 3"), std::string::npos) << shard.Output();
+  EXPECT_NE(shard.Output().find("--shard-index must be in [0, --shards) = [0, 3), got 3"), std::string::npos)
+      << shard.Output();
   ChildProcess missing(VPR_MATCHER_EXE, {"--domain", "3"}, dir_.File("missing.log"));
   ASSERT_EQ(missing.WaitExit(kTimeout), std::optional<int>(2));
   EXPECT_NE(missing.Output().find("--vocab"), std::string::npos) << missing.Output();

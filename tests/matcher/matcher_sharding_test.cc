@@ -272,12 +272,14 @@ TEST_F(MatcherShardingTest, AKilledShardGivesAPartialAnswerWithinTheDeadline) {
   WriteDescriptorSet(dir_.File("q.vdesc"), set);
   const std::string d = std::to_string(domain_);
   // Generous: the new process must discover the live shards within it (seconds on a loaded machine).
-  ChildProcess vpr_query(VPR_CLI_EXE, {"query", "--descriptors", dir_.File("q.vdesc"), "--top-k", "2", "--domain", d,
-                                       "--timeout-ms", "2500"},
-                         dir_.File("vpr_query.log"));
+  ChildProcess vpr_query(
+      VPR_CLI_EXE,
+      {"query", "--descriptors", dir_.File("q.vdesc"), "--top-k", "2", "--domain", d, "--timeout-ms", "2500"},
+      dir_.File("vpr_query.log"));
   ASSERT_EQ(vpr_query.WaitExit(kTimeout), std::optional<int>(0)) << vpr_query.Output();
   const std::string out = vpr_query.Output();
-  EXPECT_NE(out.find(" vpr warn: only shards 0,1 of 3 answered within 2500 ms; answers will be partial"), std::string::npos)
+  EXPECT_NE(out.find(" vpr warn: only shards 0,1 of 3 answered within 2500 ms; answers will be partial"),
+            std::string::npos)
       << out;
   EXPECT_NE(out.find("q.jpg: partial: shards 0,1 of 3 answered (shard 2 of 3 did not answer within 2500 ms)"),
             std::string::npos)
@@ -313,7 +315,8 @@ TEST_F(MatcherShardingTest, RestartKeepsIdsAndRefusesAnotherShardsFile) {
     ChildProcess& m = StartShard(w.index, ShardDb(0), w.count, "wrong-" + std::to_string(w.index) + "-" +
                                                                     std::to_string(w.count) + ".log");
     ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Output();
-    EXPECT_NE(m.Output().find("database '" + ShardDb(0) + "' was saved by shard 0 of 3"), std::string::npos) << m.Output();
+    EXPECT_NE(m.Output().find("database '" + ShardDb(0) + "' was saved by shard 0 of 3"), std::string::npos)
+        << m.Output();
     EXPECT_NE(m.Output().find(w.says), std::string::npos) << m.Output();
     EXPECT_EQ(m.Output().find("ready"), std::string::npos) << m.Output();
   }

@@ -165,9 +165,11 @@ TEST_F(RequestHandlerTest, TheSameRefusalFromOneClientIsLoggedOncePerWindowWithI
   EXPECT_EQ(Enrol(unsorted, "cam1", 200, 20).kind(), vpr::msg::ANSWER_ERROR);
   EXPECT_EQ(handler_->counters().rejected, 7u);
   ASSERT_EQ(log_.size(), 2u);
-  EXPECT_EQ(log_[0], "warn: rejected source 'cam1' frame 100 from client 'c1' (sequence 10): non-finite value nan at index 0");
-  EXPECT_EQ(log_[1].rfind("warn: rejected source 'cam1' frame 200 from client 'c1' (sequence 20): word ids not sorted", 0),
-            0u)
+  EXPECT_EQ(log_[0],
+            "warn: rejected source 'cam1' frame 100 from client 'c1' (sequence 10): non-finite value nan at index 0");
+  EXPECT_EQ(
+      log_[1].rfind("warn: rejected source 'cam1' frame 200 from client 'c1' (sequence 20): word ids not sorted", 0),
+      0u)
       << log_[1];
   // The first window (opened at second 1) has passed at second 11: the 5 repeats are counted, the last named.
   now_ += std::chrono::seconds(5);

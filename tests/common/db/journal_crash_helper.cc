@@ -32,14 +32,14 @@
 namespace {
 
 struct Args {
-  std::string directory;        // DIR: where the database lives
-  int threads = 4;              // --threads: enrolling threads
-  long count = 0;               // --count: stop after this many (0: until killed)
+  std::string directory;         // DIR: where the database lives
+  int threads = 4;               // --threads: enrolling threads
+  long count = 0;                // --count: stop after this many (0: until killed)
   int V = 16, K = 8, words = 3;  // --V, --K, --words: the references' shape
-  long checkpoint_every = 0;    // --checkpoint-every: records between checkpoints (0: never)
-  int syncs = 4;                // --syncs: fdatasyncs in flight at most
-  bool quiet = false;           // --quiet: no ACK lines
-  bool journal_only = false;    // --journal-only: JournalWriter alone (no database; ids are sequence numbers)
+  long checkpoint_every = 0;     // --checkpoint-every: records between checkpoints (0: never)
+  int syncs = 4;                 // --syncs: fdatasyncs in flight at most
+  bool quiet = false;            // --quiet: no ACK lines
+  bool journal_only = false;     // --journal-only: JournalWriter alone (no database; ids are sequence numbers)
 };
 
 void Bind(CLI::App& app, Args* a) {
@@ -79,9 +79,10 @@ double SyncLatencyUs(const std::string& directory, size_t bytes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Enrols references into a DurableDatabase from several threads, printing ACK <id> <seed> once "
-               "each is durable (the kill -9 test's subject, and the journal's throughput probe with --count).",
-               "vpr_journal_crash_helper"};
+  CLI::App app{
+      "Enrols references into a DurableDatabase from several threads, printing ACK <id> <seed> once "
+      "each is durable (the kill -9 test's subject, and the journal's throughput probe with --count).",
+      "vpr_journal_crash_helper"};
   vpr::SetUpCommandLine(app);
   Args a;
   Bind(app, &a);

@@ -12,12 +12,7 @@
 namespace vpr {
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vpr::testing::ReadTextFile;
 
 TEST(Report, MatchesCsv) {
   EvaluationResult r;
@@ -33,7 +28,7 @@ TEST(Report, MatchesCsv) {
   testing::TempDir dir;
   const std::string path = dir.File("matches.csv");
   WriteMatchesCsv(path, r, {"q0.jpg", "q1.jpg"}, {"r0.jpg", "r1.jpg", "r2.jpg"});
-  EXPECT_EQ(Slurp(path),
+  EXPECT_EQ(ReadTextFile(path),
             "query,query_image,best_reference,reference_image,score,correct,first_correct_rank,top_k\n"
             "0,q0.jpg,2,r2.jpg,0.5,1,0,2 0\n"
             "1,q1.jpg,1,r1.jpg,0.125,0,-1,1\n");
@@ -43,7 +38,7 @@ TEST(Report, PrCurveCsvAndPng) {
   const std::vector<PrPoint> curve = {{1e300, 1.0, 0.0}, {0.75, 0.5, 0.5}, {0.25, 0.5, 1.0}};
   testing::TempDir dir;
   WritePrCurveCsv(dir.File("pr.csv"), curve);
-  EXPECT_EQ(Slurp(dir.File("pr.csv")), "threshold,precision,recall\n1e+300,1,0\n0.75,0.5,0.5\n0.25,0.5,1\n");
+  EXPECT_EQ(ReadTextFile(dir.File("pr.csv")), "threshold,precision,recall\n1e+300,1,0\n0.75,0.5,0.5\n0.25,0.5,1\n");
   WritePrCurvePng(dir.File("pr.png"), curve, "AUC 0.625");
   const cv::Mat png = cv::imread(dir.File("pr.png"));
   EXPECT_EQ(png.cols, 640);

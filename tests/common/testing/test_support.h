@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -108,6 +109,12 @@ class ScopedEnv {
   std::string name_;
   std::optional<std::string> old_;
 };
+
+// The whole file as text ("" when it cannot be read).
+inline std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 // $VPR_SHARED_DIR (set by CTest), or ../shared.
 inline std::string SharedDataDir() {

@@ -12,9 +12,9 @@ TEST(EditDistance, CountsEachEditOnce) {
   EXPECT_EQ(EditDistance("", "ab"), 2u);
   EXPECT_EQ(EditDistance("--half-precison", "--half-precision"), 1u);  // one insertion
   EXPECT_EQ(EditDistance("--exit-when-don", "--exit-when-done"), 1u);
-  EXPECT_EQ(EditDistance("--tpo-k", "--top-k"), 1u);                 // neighbours swapped
-  EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);                  // s/k, s/e->i, +g
-  EXPECT_EQ(EditDistance("ca", "abc"), 3u);  // optimal string alignment: a swap is not edited again
+  EXPECT_EQ(EditDistance("--tpo-k", "--top-k"), 1u);  // neighbours swapped
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);   // s/k, s/e->i, +g
+  EXPECT_EQ(EditDistance("ca", "abc"), 3u);           // optimal string alignment: a swap is not edited again
 }
 
 TEST(ClosestName, NearEnoughOnly) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/command_line_testing.h"
 #include "testing/test_support.h"
 #include "util/flag_checks.h"
 #include "util/version.h"
@@ -40,14 +41,7 @@ struct Toy {
   }
   void Parse(const std::vector<std::string>& args) { ParseArgs(app, args); }
   std::string Error(const std::vector<std::string>& args) {
-    try {
-      Parse(args);
-    } catch (const UsageError& e) {
-      return e.what();
-    } catch (const std::exception& e) {
-      return std::string("not a usage error: ") + e.what();
-    }
-    return "(parsed)";
+    return vpr::testing::UsageErrorOf([&] { Parse(args); });
   }
 };
 
@@ -229,7 +223,8 @@ TEST(FlagChecks, OutputPathsNeedTheirFolder) {
   EXPECT_EQ(OutputFile()(folder), "'" + folder + "' is a folder, not a file");
   std::string deep = dir.File("a/b/c"), under_file = dir.Write("f", "x") + "/sub";
   EXPECT_EQ(OutputFolder()(deep), "");  // made when written
-  EXPECT_EQ(OutputFolder()(under_file), "'" + dir.File("f") + "' is not a folder, so '" + under_file + "' cannot be made");
+  EXPECT_EQ(OutputFolder()(under_file),
+            "'" + dir.File("f") + "' is not a folder, so '" + under_file + "' cannot be made");
   std::string absent = dir.File("absent");
   EXPECT_EQ(InputFile()(absent), "file '" + absent + "' not found");
   EXPECT_EQ(InputFolder()(absent), "folder '" + absent + "' not found");

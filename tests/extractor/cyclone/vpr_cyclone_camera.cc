@@ -39,7 +39,7 @@ struct Options {
   std::string start_file;    // publish only once this file exists (the test's go signal)
   bool exit_when_done = false;
   int synthetic = 0;         // number of synthetic images (instead of files)
-  std::string size = "960x540";  // WxH of the synthetic images
+  std::string size = "960x540";   // WxH of the synthetic images
   int width = 960, height = 540;  // from size
   std::vector<std::string> files;
 };
@@ -209,9 +209,10 @@ int Run(const Options& o, const std::vector<cv::Mat>& images) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"A ROS 2 camera as rmw_cyclonedds_cpp would publish it (Cyclone DDS C API). Needs CYCLONEDDS_URI "
-               "(e.g. file://.../deploy/dds/cyclonedds-loopback.xml).",
-               "vpr_cyclone_camera"};
+  CLI::App app{
+      "A ROS 2 camera as rmw_cyclonedds_cpp would publish it (Cyclone DDS C API). Needs CYCLONEDDS_URI "
+      "(e.g. file://.../deploy/dds/cyclonedds-loopback.xml).",
+      "vpr_cyclone_camera"};
   vpr::SetUpCommandLine(app);
   Options options;
   Bind(app, &options);

@@ -17,7 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "testing/dds_domain.h"
 #include "Descriptor.h"
 #include "cnn/feature_network.h"
 #include "cnn/model_spec.h"
@@ -26,6 +25,7 @@
 #include "pipeline/place_encoder.h"
 #include "pipeline/traverse_encoder.h"
 #include "testing/child_process.h"
+#include "testing/dds_domain.h"
 #include "vlad/kmeans.h"
 
 namespace vpr::extractor_testing {
