@@ -77,7 +77,8 @@ const char* kCommandFooter =
     "flags on the command line override it.\n"
     "Exit status: 0 success, 1 error, 2 bad usage (flags, values, config file).";
 
-CLI::App* Root(CLI::App* app) {
+template <typename App>  // CLI::App or const CLI::App
+App* Root(App* app) {
   while (app->get_parent() != nullptr) app = app->get_parent();
   return app;
 }
@@ -242,7 +243,7 @@ int RunMain(CLI::App& app, int argc, char** argv, const std::function<int()>& ru
 }
 
 std::string SelectedCommandName(const CLI::App& app) {
-  const CLI::App* a = Selected(Root(const_cast<CLI::App*>(&app)));
+  const CLI::App* a = Selected(Root(&app));
   // The deepest selected one of `app`'s tree, named from the root down.
   std::string name;
   for (; a != nullptr; a = a->get_parent()) name = a->get_name() + (name.empty() ? "" : " " + name);
