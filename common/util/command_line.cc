@@ -27,10 +27,8 @@ std::string Wrapped(const std::string& text, size_t width) {
   return out + line;
 }
 
-// Deprecated names are in this group, which --help leaves out (a hidden CLI11 option, group "",
-// would lose its name in CLI11's own error messages).
-const char* const kDeprecatedGroup = "Deprecated";
-
+// Deprecated names are in kDeprecatedGroup, which --help leaves out (a hidden CLI11 option, group
+// "", would lose its name in CLI11's own error messages).
 bool Repeatable(const CLI::Option* opt) { return opt->get_type_size() != 0 && opt->get_items_expected_max() > 1; }
 
 // Help lines "  --domain N    DDS domain id (default 0)": the value's name, the default after the

@@ -63,7 +63,9 @@ struct GivenValue {
 void KeepInOrder(CLI::App& app, const std::vector<std::string>& names);
 std::vector<GivenValue> ValuesInOrder(const CLI::App& app, const std::vector<std::string>& names);
 
-// Marks a deprecated flag name: hidden from --help, writes the same field, and warns on use.
+// Marks a deprecated flag name: hidden from --help (its group, kDeprecatedGroup, is not listed), not
+// suggested, writes the same field, and warns on use.
+inline constexpr const char* kDeprecatedGroup = "Deprecated";
 void Deprecate(CLI::Option* alias, const std::string& current);
 
 }  // namespace vpr

@@ -33,7 +33,7 @@ const CLI::Option* LongOption(const CLI::App* app, const std::string& name) {
 std::vector<std::string> ConfigurableNames(const CLI::App* app) {
   std::vector<std::string> names;
   for (const CLI::Option* o : app->get_options())
-    if (o->get_configurable() && !o->get_group().empty() && o->get_group() != "Deprecated")
+    if (o->get_configurable() && !o->get_group().empty() && o->get_group() != kDeprecatedGroup)
       for (const std::string& l : o->get_lnames()) names.push_back(l);
   return names;
 }
