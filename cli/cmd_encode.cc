@@ -47,7 +47,7 @@ int Encode(const EncodeSettings& e) {
 
 void AddEncodeCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "encode", "compute the descriptors of an image folder into a descriptor file");
-  app->description(
+  Explain(app, 
       "Computes the Region-VLAD descriptor of every image in --images (file-name order) into a "
       "descriptor file (.vdesc) that vpr eval, enrol and query read.");
   auto e = std::make_shared<EncodeSettings>();

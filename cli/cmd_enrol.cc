@@ -69,7 +69,7 @@ int Enrol(const EnrolSettings& e) {
 
 void AddEnrolCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "enrol", "enrol images or descriptors as references of a running vpr-matcher");
-  app->description(
+  Explain(app, 
       "Enrols every descriptor as a reference of a running vpr-matcher (frame = position in the file "
       "or folder, metadata = image name).");
   auto e = std::make_shared<EnrolSettings>();

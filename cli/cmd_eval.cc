@@ -170,7 +170,7 @@ int Eval(const EvalSettings& e) {
 void AddEvalCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app =
       AddCommand(vpr, "eval", "match a query traverse against a reference traverse; AUC-PR, Recall@k, plots");
-  app->description(
+  Explain(app, 
       "Matches every query against every reference by VLAD dot product and writes matches.csv, "
       "pr_curve.csv, pr_curve.png and summary.txt into --out; or, with --answers, scores the answers "
       "a running matcher gave (vpr-extractor --answers-csv; query i = frame i).");

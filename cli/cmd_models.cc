@@ -51,9 +51,8 @@ int ListModels() {
 
 void AddModelsCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "models", "list the model specs and whether their files are present");
-  app->description("Lists the model specs in " + ModelSpecDir() +
-                   " (VPR_MODEL_SPECS) and whether their files exist; --layers NAME loads a model and prints every "
-                   "layer with its output shape.");
+  Explain(app, "The specs are read from " + ModelSpecDir() +
+                   " (VPR_MODEL_SPECS). --layers NAME loads a model and prints every layer with its output shape.");
   auto layers = std::make_shared<std::string>();
   app->add_option("--layers", *layers, "load this model and print every layer with its output shape")
       ->type_name("NAME|PATH");

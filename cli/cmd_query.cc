@@ -97,7 +97,7 @@ int Query(const QuerySettings& s) {
 void AddQueryCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app =
       AddCommand(vpr, "query", "ask a running vpr-matcher for the best references of images or descriptors");
-  app->description(
+  Explain(app, 
       "Asks a running vpr-matcher for the best references of each query and prints them. With "
       "shards, every shard answers and the answers are merged; a query some shard did not answer "
       "within --timeout-ms is printed with a 'partial' line naming them.");

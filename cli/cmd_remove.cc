@@ -56,7 +56,7 @@ int Remove(const RemoveSettings& r) {
 
 void AddRemoveCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "remove", "remove references (by id, or all of a source) from a running vpr-matcher");
-  app->description(
+  Explain(app, 
       "Removes references from a running vpr-matcher (every shard), journalled before it answers. "
       "Exit code 1 when some --id named no reference (the others are still removed).");
   auto r = std::make_shared<RemoveSettings>();

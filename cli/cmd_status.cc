@@ -66,7 +66,7 @@ int Status(const MatcherConnection& connection) {
 
 void AddStatusCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "status", "print the latest status of every vpr-matcher on the domain");
-  app->description(
+  Explain(app, 
       "Prints the latest status of every vpr-matcher (every shard) on the domain, one line each, "
       "waiting up to --timeout-ms for all shards to report. A matcher publishes its status every "
       "--status-period-ms (default 1000): the counts may be that much behind (uptime_ms says when "

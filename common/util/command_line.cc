@@ -56,6 +56,14 @@ class HelpFormatter : public CLI::Formatter {
     return Wrapped(d, kWidth - kColumn);
   }
 
+  // A subcommand in its parent's list: the first line of its description (Explain adds the rest).
+  std::string make_subcommand(const CLI::App* sub) const override {
+    std::stringstream out;
+    const std::string& d = sub->get_description();
+    CLI::detail::format_help(out, sub->get_display_name(true), d.substr(0, d.find('\n')), column_width_);
+    return out.str();
+  }
+
   std::string make_group(std::string group, bool is_positional, std::vector<const CLI::Option*> opts) const override {
     if (group == kDeprecatedGroup) return "";
     return CLI::Formatter::make_group(std::move(group), is_positional, std::move(opts));
@@ -188,6 +196,10 @@ CLI::App* AddCommand(CLI::App& parent, const std::string& name, const std::strin
       ->configurable(false)
       ->trigger_on_parse();
   return sub;
+}
+
+void Explain(CLI::App* command, const std::string& text) {
+  command->description(command->get_description() + "\n" + Wrapped(text, 118));
 }
 
 void ParseArgs(CLI::App& app, std::vector<std::string> args) {

@@ -37,6 +37,10 @@ void SetUpCommandLine(CLI::App& app);
 // A subcommand of `parent` set up the same way, with its own --config FILE (keys: its long flags).
 CLI::App* AddCommand(CLI::App& parent, const std::string& name, const std::string& description);
 
+// More about a subcommand, under its one-line description in its own --help (the program's list of
+// commands shows the one line only).
+void Explain(CLI::App* command, const std::string& text);
+
 // Parses `args` (without the program name). Throws UsageError (one line naming what is wrong), or
 // lets CLI11's CallForHelp / CallForAllHelp / CallForVersion through.
 void ParseArgs(CLI::App& app, std::vector<std::string> args);
