@@ -1,7 +1,8 @@
 // vpr_bench_pipeline: per-stage cost of the core pipeline (decode, preprocess, forward, regions,
 // regional features, VLAD, Score) on a Gardens Point traverse, and the traverse throughput of
-// EncodeImages on all cores against one. The targets it reports: regions + VLAD <= 2 ms per image, and
-// (forward + regions + features + VLAD) / forward <= 1.3.
+// EncodeImages on all cores against one. The targets it reports, at the shipped default (its own
+// defaults: fire7/concat, N=400, V=256): regions + VLAD <= 2 ms per image, and
+// (forward + regions + features + VLAD) / forward <= 1.3. Re-ranking is not part of these stages.
 #include <opencv2/core/utility.hpp>
 
 #include <cstdio>
@@ -11,7 +12,6 @@
 #include "bench_stats.h"
 #include "io/image_folder.h"
 #include "pipeline_stages.h"
-#include "score_prototype.h"
 #include "util/check.h"
 #include "util/command_line.h"
 #include "util/flag_checks.h"
@@ -20,21 +20,26 @@
 namespace vpr::bench {
 namespace {
 
-// The setting the speed targets were set for (the library's defaults may have moved on since; the
-// header line names them, and --model/--blob/--regions time any other).
+// The shipped default model; its spec's default blob, the library's N (RegionOptions) and V
+// (KMeansOptions) complete the setting the speed targets are stated for (docs/results.md).
 constexpr const char* kDefaultModel = "squeezenet1.1_places365";
-constexpr const char* kDefaultModelBlob = "fire6/concat";
-constexpr int kDefaultRegions = 200;
 
-// What the benchmark is told (defaults: the setting the speed targets were set for).
+// A vocabulary trained at the library's size (KMeansOptions: V=256), not VocabularySource's 128.
+VocabularySource LibraryVocabulary() {
+  VocabularySource source;
+  source.words = KMeansOptions{}.clusters;
+  return source;
+}
+
+// What the benchmark is told (defaults: the shipped default, the setting the speed targets are stated for).
 struct PipelineBenchSettings {
   std::string images;                 // --images DIR: traverse to time; empty = Gardens Point day_left
   int frames = 200;                   // --frames N: first N images only
   int repeats = 1;                    // --repeats R: passes over the images for the stage timings
-  VocabularySource vocabulary;        // --vocab FILE (else trained from --train-images), --words, --iterations
+  VocabularySource vocabulary = LibraryVocabulary();  // --vocab FILE (else trained from --train-images), --words
   std::string model = kDefaultModel;  // --model NAME
-  std::string blob;                   // --blob NAME; empty = fire6/concat with the default model, else the spec's
-  int regions = kDefaultRegions;      // --regions N
+  std::string blob;                   // --blob NAME; empty = the model spec's (fire7/concat for the default)
+  int regions = RegionOptions{}.top_n;  // --regions N (the library's)
   int pairs = 20000;                  // --pairs P: descriptor pairs timed for Score
   std::string clock = "wall";         // --clock wall|cpu
   bool no_throughput = false;         // --no-throughput: skip the EncodeImages throughput runs
@@ -51,7 +56,7 @@ void Bind(CLI::App& app, PipelineBenchSettings* s) {
       ->check(InRange(1, 1000));
   AddVocabularySourceFlags(app, &s->vocabulary);
   app.add_option("--model", s->model, "model spec")->type_name("NAME");
-  app.add_option("--blob", s->blob, "feature blob (default fire6/concat with the default model, else the spec's)")
+  app.add_option("--blob", s->blob, "feature blob (default: the model spec's, fire7/concat for the default model)")
       ->type_name("NAME");
   app.add_option("--regions", s->regions, "regions per image")->type_name("N");
   app.add_option("--pairs", s->pairs, "descriptor pairs timed for Score")->type_name("P")->check(InRange(1, 100000000));
@@ -78,8 +83,7 @@ std::string OpenCvParallelFramework() {
 void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt, int opencv_threads,
                  const std::vector<VladDescriptor>& d, const IndexPairs& pairs, int V, int top_n) {
   const ScoreTiming score = MeasureScore(d, pairs, Score);
-  const ScoreTiming score_prototype = MeasureScore(d, pairs, ScorePrototype);
-  const auto [shared_words, score_diff] = ScoreAgreement(d, pairs);
+  const double shared_words = SharedWords(d, pairs);
   double words = 0.0;
   for (const auto& x : d) words += static_cast<double>(x.words.size()) / static_cast<double>(d.size());
 
@@ -88,34 +92,24 @@ void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt
   PrintStatsHeader("ms");
   const Stats decode = Summarize(s.decode), pre = Summarize(s.preprocess), fwd = Summarize(s.forward);
   const Stats reg = Summarize(s.regions), feat = Summarize(s.features), vlad = Summarize(s.vlad);
-  const Stats together = Summarize(s.together), find_all = Summarize(s.find_all);
-  const Stats find_all_prototype = Summarize(s.find_all_prototype);
+  const Stats together = Summarize(s.together);
   PrintStatsRow("1 decode (cv::imread)", decode);
   PrintStatsRow("2 resize + blob (FeatureNetwork::Preprocess)", pre);
   PrintStatsRow("3 forward (FeatureNetwork::Forward)", fwd);
   PrintStatsRow("4 regions (DetectRegions)", reg);
-  PrintStatsRow("  4a of which FindAllRegions", find_all);
-  PrintStatsRow("  4b of which SelectTopRegions", Summarize(s.select_top));
-  PrintStatsRow("  4a' FindAllRegions, bench prototype", find_all_prototype, 1.0, 3,
-                s.prototype_mismatches ? "DIFFERENT OUTPUT on " + std::to_string(s.prototype_mismatches) + " images"
-                                       : "(same regions as 4a)");
+  PrintStatsRow("  4' all regions (FindAll + SelectTopRegions)", Summarize(s.every_region), 1.0, 3,
+                s.mismatches ? "" : "(same regions as 4; every level labelled)");
   PrintStatsRow("5 regional features (RegionalFeatures)", feat);
   PrintStatsRow("6 VLAD (EncodeVlad)", vlad);
   PrintStatsRow("  6a of which Vocabulary::Assign", Summarize(s.assign));
-  char note[160];
-  std::snprintf(note, sizeof note, "(max |difference| %.2g)", s.vlad_prototype_difference);
-  const Stats vlad_prototype = Summarize(s.vlad_prototype);
-  PrintStatsRow("  6' EncodeVlad, bench prototype", vlad_prototype, 1.0, 3, note);
   PrintStatsRow("7 regions+features+VLAD (PlaceEncoder::Encode)", together);
+  char note[160];
   std::snprintf(note, sizeof note, "(%zu pairs, %.1f shared words; untimed loop %.2f us/pair)", pairs.size(),
                 shared_words, score.batched_us);
   PrintStatsRow("8 Score per pair, in MICROseconds, wall", Summarize(score.samples), 1e3, 2, note);
-  std::snprintf(note, sizeof note, "(untimed loop %.2f us/pair; max |difference| %.2g)", score_prototype.batched_us,
-                score_diff);
-  PrintStatsRow("  8' Score, bench prototype, MICROseconds", Summarize(score_prototype.samples), 1e3, 2, note);
   PrintStatsRow("3' forward, OpenCV DEFAULT threads (" + std::to_string(opencv_threads) + "), wall", forward_mt);
   std::printf("  regions: %.0f found per image on average, %d kept; descriptors: %.1f of %d words non-empty%s\n",
-              s.regions_found / static_cast<double>(s.find_all.size()), top_n, words, V,
+              s.regions_found / static_cast<double>(s.every_region.size()), top_n, words, V,
               s.mismatches ? "; WARNING: Encode() or FindAllRegions+SelectTopRegions differed from the stages" : "");
 
   std::printf("\nSummary (medians, single-threaded, %s):\n", ToString(clock));
@@ -131,11 +125,6 @@ void PrintStages(const StageSamples& s, ClockKind clock, const Stats& forward_mt
               (front + together.median) / front);
   std::printf("  with OpenCV's default threads in forward: (forward' + regions + VLAD) / forward' = %.3f\n",
               (forward_mt.median + together.median) / forward_mt.median);
-  const double projected =
-      together.median - (find_all.median - find_all_prototype.median) - (vlad.median - vlad_prototype.median);
-  std::printf("  projected with the bench prototypes (stage 7 - 4a + 4a' - 6 + 6'): regions + VLAD = %.3f ms, "
-              "(forward + regions + VLAD) / forward = %.3f\n",
-              projected, (fwd.median + projected) / fwd.median);
 }
 
 void PrintThroughput(const ModelSpec& spec, const std::string& blob, const std::vector<std::string>& images,
@@ -170,9 +159,7 @@ int Run(const PipelineBenchSettings& settings) {
   regions.top_n = settings.regions;
   regions.Check();
   const ModelSpec spec = FindModelSpec(settings.model);
-  const std::string blob = !settings.blob.empty()            ? settings.blob
-                           : settings.model != kDefaultModel ? spec.default_blob
-                                                             : kDefaultModelBlob;
+  const std::string blob = !settings.blob.empty() ? settings.blob : spec.default_blob;
 
   // Only the shared defaults may be absent (skip); a folder named on the command line must exist.
   std::vector<std::string> dirs;

@@ -1,5 +1,6 @@
-# The `vpr` command line, the whole target: offline commands (models, vocab, encode, eval) over the
-# library, and the DDS commands (enrol, query, status, save, remove) over the matcher's client library.
+# The `vpr` command line, the whole target: offline commands (models, vocab, encode, eval and its
+# decision layer) over the library, and the DDS commands (enrol, query, status, save, remove) over the
+# matcher's client library.
 add_executable(vpr
   vpr_main.cc
   cli_support.cc
@@ -7,6 +8,8 @@ add_executable(vpr
   cmd_vocab.cc
   cmd_encode.cc
   cmd_eval.cc
+  eval_decisions.cc
+  eval_montage.cc
   dds_support.cc
   cmd_enrol.cc
   cmd_query.cc

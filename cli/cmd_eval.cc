@@ -5,11 +5,13 @@
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
+#include "cli/eval_decisions.h"
 #include "eval/evaluation.h"
 #include "eval/report.h"
 #include "io/answers_csv.h"
 #include "io/descriptor_file.h"
 #include "io/image_folder.h"
+#include "rerank/region_code.h"
 #include "util/check.h"
 #include "util/command_line.h"
 #include "util/flag_checks.h"
@@ -30,6 +32,8 @@ struct EvalSettings {
   int top_k = 10;            // --top-k: references kept per query
   std::string answers;       // --answers FILE: score a matcher's answers (vpr-extractor --answers-csv) instead
   bool quiet = false;        // --quiet: no per-query lines
+  DecisionSettings decisions;  // --rerank, --margin-window, --sequence, --precision, --open-set, ...
+  MontageSettings montage;     // --montage N, --montage-on, --query-images, --reference-images
 
   void Check() const;
   GroundTruth Truth(int queries, int references) const {
@@ -48,6 +52,8 @@ void EvalSettings::Check() const {
   }
   VPR_CHECK(top_k >= 1, "--top-k must be at least 1, got ", top_k);
   encoder.vlad.Check();
+  decisions.Check();
+  montage.Check();
 }
 
 // A traverse given as an image folder (encoded now) or as a descriptor file from `vpr encode`.
@@ -68,7 +74,9 @@ DescriptorSet LoadTraverse(const std::string& path, const EncoderSettings& encod
   const std::vector<std::string> images = ListImages(path);
   DescriptorSet set;
   int zeros = 0;
-  set.descriptors = EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsOf(encoding, label), &zeros);
+  set.descriptors =
+      EncodeImages(lv.spec, info.blob, images, encoder, TraverseOptionsOf(encoding, label), &zeros, &set.signatures);
+  set.region_code = kRegionCodeName;
   if (zeros > 0) LogWarn(zeros, " ", label, " images gave an all-zero descriptor");
   for (const auto& p : images) set.names.push_back(BaseName(p));
   set.vocabulary_id = lv.vocabulary.id();
@@ -78,15 +86,18 @@ DescriptorSet LoadTraverse(const std::string& path, const EncoderSettings& encod
   return set;
 }
 
-// Writes the PR curve files and the summary of `result` into out_dir; returns the summary text.
+// Writes the PR curve files and the summary of `result` into out_dir, `decisions` (the decision
+// table, which then also drew pr_curve.png) after the metrics; returns the summary text.
 std::string WriteReport(const std::string& out_dir, const EvaluationResult& result, const std::string& header,
-                        bool with_recall_at_5) {
+                        bool with_recall_at_5, const std::string& decisions = "") {
   std::filesystem::create_directories(out_dir);
   const std::string dir = out_dir + "/";
   WritePrCurveCsv(dir + "pr_curve.csv", result.curve);
-  char title[128];
-  std::snprintf(title, sizeof title, "Region-VLAD  AUC-PR %.4f  R@1 %.3f", result.auc, result.recall_at_1);
-  WritePrCurvePng(dir + "pr_curve.png", result.curve, title);
+  if (decisions.empty()) {
+    char title[128];
+    std::snprintf(title, sizeof title, "Region-VLAD  AUC-PR %.4f  R@1 %.3f", result.auc, result.recall_at_1);
+    WritePrCurvePng(dir + "pr_curve.png", result.curve, title);
+  }
   char metrics[256];
   if (with_recall_at_5) {
     std::snprintf(metrics, sizeof metrics, "AUC-PR %.4f\nRecall@1 %.4f\nRecall@5 %.4f\nRecall@10 %.4f\n", result.auc,
@@ -94,7 +105,7 @@ std::string WriteReport(const std::string& out_dir, const EvaluationResult& resu
   } else {
     std::snprintf(metrics, sizeof metrics, "AUC-PR %.4f\nRecall@1 %.4f\n", result.auc, result.recall_at_1);
   }
-  const std::string summary = header + "\n" + metrics;
+  const std::string summary = header + "\n" + metrics + (decisions.empty() ? "" : "\n" + decisions);
   FILE* f = std::fopen((dir + "summary.txt").c_str(), "w");
   VPR_CHECK(f != nullptr, "cannot write '", dir, "summary.txt'");
   std::fputs(summary.c_str(), f);
@@ -146,9 +157,17 @@ int Eval(const EvalSettings& e) {
             refs.vocabulary_id, ", ", refs.normalization, ") were not encoded alike");
   const int nq = static_cast<int>(queries.descriptors.size()), nr = static_cast<int>(refs.descriptors.size());
   const GroundTruth gt = e.Truth(nq, nr);
-  const EvaluationResult result = Evaluate(queries.descriptors, refs.descriptors, gt, e.top_k);
+  const DecisionRun run = DecisionRunOf(e.decisions, queries, e.queries, refs, e.references);
+  const EvalMontage montage = EvalMontageOf(e.montage, e.encoder, e.queries, queries, e.references, refs);
+  std::vector<float> scores(static_cast<size_t>(nq) * nr);
+  for (int q = 0; q < nq; ++q)
+    for (int r = 0; r < nr; ++r)
+      scores[static_cast<size_t>(q) * nr + r] = Score(queries.descriptors[q], refs.descriptors[r]);
+  const EvaluationResult result =
+      EvaluateScores(std::vector<double>(scores.begin(), scores.end()), nq, nr, gt, e.top_k);
 
   std::filesystem::create_directories(e.out);
+  const std::string decisions = RunDecisions(run, queries, refs, gt, e.out, montage);
   WriteMatchesCsv(e.out + "/matches.csv", result, queries.names, refs.names);
   if (!e.quiet) {
     for (int q = 0; q < nq; ++q) {
@@ -160,8 +179,10 @@ int Eval(const EvalSettings& e) {
   char header[256];
   std::snprintf(header, sizeof header, "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s",
                 nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str());
-  std::printf("%s", WriteReport(e.out, result, header, true).c_str());
-  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt\n", e.out.c_str());
+  std::printf("%s", WriteReport(e.out, result, header, true, decisions).c_str());
+  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt, decisions.csv, pr_curves.csv, "
+              "queries.csv%s\n",
+              e.out.c_str(), montage.count > 0 ? ", montage.png" : "");
   return 0;
 }
 
@@ -170,10 +191,12 @@ int Eval(const EvalSettings& e) {
 void AddEvalCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app =
       AddCommand(vpr, "eval", "match a query traverse against a reference traverse; AUC-PR, Recall@k, plots");
-  Explain(app, 
-      "Matches every query against every reference by VLAD dot product and writes matches.csv, "
-      "pr_curve.csv, pr_curve.png and summary.txt into --out; or, with --answers, scores the answers "
-      "a running matcher gave (vpr-extractor --answers-csv; query i = frame i).");
+  Explain(app,
+          "Matches every query against every reference by VLAD dot product and writes matches.csv, "
+          "pr_curve.csv, pr_curve.png and summary.txt into --out; or, with --answers, scores the answers "
+          "a running matcher gave (vpr-extractor --answers-csv; query i = frame i). The summary's first lines "
+          "(AUC-PR, Recall@k) are the cosine ranking's; a table of every decision variable follows (also "
+          "decisions.csv, pr_curves.csv, queries.csv; pr_curve.png draws them together).");
   auto e = std::make_shared<EvalSettings>();
   app->add_option("--queries", e->queries, "image folder (encoded with --vocab) or descriptor file (vpr encode)")
       ->type_name("DIR|FILE")
@@ -200,6 +223,8 @@ void AddEvalCommand(CLI::App& vpr, Commands& commands) {
       ->check(InputFile());
   app->add_flag("--quiet", e->quiet, "no per-query lines");
   e->encoder.Bind(*app, false);
+  e->decisions.Bind(*app);
+  e->montage.Bind(*app);
   app->final_callback([e] { e->Check(); });
   commands.push_back({app, [e] { return Eval(*e); }});
 }

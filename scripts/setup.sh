@@ -15,6 +15,7 @@ packages=(
   libsuitesparse-dev libgraphblas-dev
   libgtest-dev cyclonedds-dev cyclonedds-tools
   libcli11-dev
+  libssl-dev libtinyxml2-dev openssl
 )
 missing=()
 for p in "${packages[@]}"; do

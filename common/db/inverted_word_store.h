@@ -37,11 +37,14 @@ class InvertedWordStore final : public ReferenceDatabase {
 
   ReferenceId Add(const ReferenceInfo& info, const VladDescriptor& descriptor) override;
   std::vector<Match> Search(const VladDescriptor& query, const SearchParams& params) const override;
+  std::vector<Match> SearchAndScoreAll(const VladDescriptor& query, const SearchParams& params,
+                                       ScoresBySource* all) const override;
   bool Remove(ReferenceId id) override;
   size_t RemoveSource(const std::string& source) override;
 
   size_t size() const override;
   bool GetInfo(ReferenceId id, ReferenceInfo* info) const override;
+  ReferenceId FindKey(const std::string& key) const override;
   bool GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const override;
   std::vector<ReferenceId> Ids() const override;
   ReferenceId next_id() const override;
@@ -62,7 +65,6 @@ class InvertedWordStore final : public ReferenceDatabase {
 
   // Throws naming `what` ("add", "query", ...) unless the descriptor fits this store.
   void CheckDescriptor(const VladDescriptor& descriptor, const char* what) const;
-  static void CheckInfo(const ReferenceInfo& info);
   // Stores a validated entry under its info.id (exclusive lock held): all-or-nothing.
   void Insert(ReferenceInfo info, const VladDescriptor& descriptor);
   void MarkDead(SlotIndex slot);
@@ -70,6 +72,10 @@ class InvertedWordStore final : public ReferenceDatabase {
   void DescriptorOf(SlotIndex slot, VladDescriptor* into) const;  // reusing `into`'s memory
   // Adds the query's dot product with every slot in [first, last) (dead ones too) to scores[slot].
   void ScoreSlots(const VladDescriptor& query, SlotIndex first, SlotIndex last, float* scores) const;
+  // Search, and with `all` the rows of SearchAndScoreAll.
+  std::vector<Match> SearchImpl(const VladDescriptor& query, const SearchParams& params, ScoresBySource* all) const;
+  // The rows of SearchAndScoreAll from every slot's score (NaN: not eligible); shared lock held.
+  void GroupBySource(const std::vector<float>& scores, ScoresBySource* all) const;
 
   const DatabaseOptions options_;
   const int threads_;  // resolved: >= 1
@@ -78,13 +84,16 @@ class InvertedWordStore final : public ReferenceDatabase {
   std::vector<WordBlock> blocks_;            // V blocks, indexed by word
   std::vector<Slot> slots_;                  // insertion order; renumbered by compaction
   // What a search reads of every slot, kept apart from `slots_` (strings, words) so that the pass
-  // over all slots streams 16 bytes each: the id, and the source (kDeadSource for a tombstone).
+  // over all slots streams 24 bytes each: the id, the frame (for the rows of SearchAndScoreAll) and
+  // the source (kDeadSource for a tombstone).
   struct SlotKey {
     ReferenceId id;
+    int64_t frame;
     SourceIndex source;
   };
   std::vector<SlotKey> slot_keys_;
   std::unordered_map<ReferenceId, SlotIndex> slot_of_id_;  // live references only
+  std::unordered_multimap<std::string, ReferenceId> ids_of_key_;  // live references only
   SourceTable sources_;
   size_t dead_ = 0;
   ReferenceId next_id_ = 1;

@@ -142,6 +142,14 @@ std::string ExtrasError(const CLI::App& app) {
 // CLI11's message, reworded where it is obscure.
 std::string Reworded(const CLI::ParseError& e, const CLI::App& app) {
   const std::string what = e.what();
+  // "Could not convert: --rerank-weight = abc" (a value no number; integers are InRange's).
+  const std::string unconverted = "Could not convert: ";
+  if (dynamic_cast<const CLI::ConversionError*>(&e) && what.rfind(unconverted, 0) == 0 &&
+      what.find(" = ") != std::string::npos) {
+    const size_t eq = what.find(" = ");
+    const std::string name = what.substr(unconverted.size(), eq - unconverted.size());
+    return name + ": '" + what.substr(eq + 3) + "' is not a number";
+  }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) && what.find(" missing") != std::string::npos)
     return what.substr(0, what.find(':')) + " needs a value";
   if (dynamic_cast<const CLI::RequiredError*>(&e) && what.find("subcommand is required") != std::string::npos) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "db/reference_database.h"
@@ -29,6 +30,15 @@ inline VladDescriptor RandomDescriptor(std::mt19937& rng, int V, int K, int n_wo
   return d;
 }
 
+// The identity of frame `frame` of `source` (the other fields at their defaults).
+inline ReferenceInfo ReferenceAt(const std::string& source, int64_t frame, int64_t stamp_ns = 0) {
+  ReferenceInfo info;
+  info.source = source;
+  info.frame = frame;
+  info.stamp_ns = stamp_ns;
+  return info;
+}
+
 // The dense V x K array a descriptor stands for, in double, built here rather than with ToDense.
 inline std::vector<double> DenseOf(const VladDescriptor& d) {
   std::vector<double> dense(static_cast<size_t>(d.V) * d.K, 0.0);
@@ -48,6 +58,22 @@ inline double DenseDot(const VladDescriptor& a, const VladDescriptor& b, double*
   }
   if (sum_abs) *sum_abs = abs;
   return dot;
+}
+
+// A valid region signature of `count` regions with `code_bytes`-byte random codes and random
+// non-empty boxes within a 13 x 13 map.
+inline RegionSignature RandomRegions(std::mt19937& rng, int count, int code_bytes) {
+  RegionSignature s;
+  s.count = count;
+  s.code_bytes = code_bytes;
+  std::uniform_int_distribution<int> cell(0, 12), byte(0, 255);
+  for (int i = 0; i < count; ++i) {
+    const int r0 = cell(rng), c0 = cell(rng);
+    const int r1 = r0 + 1 + cell(rng) % (13 - r0), c1 = c0 + 1 + cell(rng) % (13 - c0);
+    for (int v : {r0, r1, c0, c1}) s.boxes.push_back(static_cast<uint8_t>(v));
+  }
+  for (int i = 0; i < count * code_bytes; ++i) s.codes.push_back(static_cast<uint8_t>(byte(rng)));
+  return s;
 }
 
 inline SearchParams TopK(int k) {

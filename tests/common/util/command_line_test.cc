@@ -24,6 +24,7 @@ struct Toy {
   std::vector<std::string> include;
   int top_k = 1;
   int timeout_ms = 5000;
+  float threshold = 0.1f;
   CLI::App app{"toy program", "toy"};
   CLI::App* status = nullptr;
 
@@ -32,6 +33,7 @@ struct Toy {
     app.add_option("--vocab", vocab, "vocabulary")->type_name("FILE");
     app.add_option("--domain", domain, "domain")->type_name("N")->check(InRange(0, 232));
     app.add_flag("--half-precision", half, "half");
+    app.add_option("--threshold", threshold, "threshold");
     app.add_option("--include-source", include, "sources")->allow_extra_args(false);
     CLI::Option* top = app.add_option("--top-k", top_k, "k");
     Deprecate(app.add_option("--k", top_k)->excludes(top), "--top-k");
@@ -83,6 +85,7 @@ TEST(CommandLine, ValueErrorsNameTheFlag) {
   EXPECT_EQ(Toy().Error({"--domain", "250"}), "--domain: 250 is outside 0..232");
   EXPECT_EQ(Toy().Error({"--domain", "x"}), "--domain: 'x' is not an integer (0..232)");
   EXPECT_EQ(Toy().Error({"--domain"}), "--domain needs a value");
+  EXPECT_EQ(Toy().Error({"--threshold", "0.5x"}), "--threshold: '0.5x' is not a number");
   EXPECT_EQ(Toy().Error({"--top-k", "0"}), "--top-k must be at least 1, got 0");  // the options' Check
   EXPECT_NE(Toy().Error({"--domain", "1", "--domain", "2"}).find("--domain"), std::string::npos);
   EXPECT_EQ(Toy().Error({"--log-level", "loud"}).rfind("--log-level: ", 0), 0u);
