@@ -51,6 +51,13 @@ class CommandLineUsage : public ::testing::Test {
     std::filesystem::create_directories(images_);
     descriptors_ = dir_.Write("q.vdesc", "not read while parsing");
   }
+  // `vpr eval` of two descriptor files with `extra` flags.
+  std::vector<std::string> Eval(const std::vector<std::string>& extra) const {
+    std::vector<std::string> args{"eval",        "--queries", descriptors_, "--references", descriptors_,
+                                  "--tolerance", "2",         "--out",      dir_.File("e")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
   vpr::testing::TempDir dir_;
   std::string vocab_, images_, descriptors_;
 };
@@ -112,6 +119,33 @@ TEST_F(CommandLineUsage, BadUsageIsOneLineNamingTheProblemAndExitsTwo) {
        {"eval", "--queries", descriptors_, "--references", descriptors_, "--out", dir_.File("e")},
        "give exactly one of --tolerance and --ground-truth",
        "vpr eval"},
+      // vpr eval's decision flags: refused while parsing, before a descriptor file is read.
+      {VPR_CLI_EXE, Eval({"--rerank", "-1"}), "--rerank: -1 is outside 0..100000", "vpr eval"},
+      {VPR_CLI_EXE, Eval({"--rerank-weight", "-2"}), "--rerank-weight must be >= 0, got -2", "vpr eval"},
+      {VPR_CLI_EXE, Eval({"--rerank-tolerance", "2x"}), "--rerank-tolerance: '2x' is not a number", "vpr eval"},
+      {VPR_CLI_EXE,
+       Eval({"--sequence-speeds", "1:x"}),
+       "--sequence-speeds: speeds '1:x': 'x' is not a number (expected MIN:MAX or MIN:MAX:STEP)",
+       "vpr eval"},
+      {VPR_CLI_EXE, Eval({"--precision", "1.5"}), "--precision must be in [0, 1], got 1.5", "vpr eval"},
+      {VPR_CLI_EXE,
+       Eval({"--open-set=5"}),
+       "--open-set '5': expected A:B, reference indices (the range [A, B) is left out)",
+       "vpr eval"},
+      {VPR_CLI_EXE,
+       Eval({"--montage-on", "cosine"}),
+       "--montage-on, --query-images and --reference-images go with --montage N",
+       "vpr eval"},
+      {VPR_CLI_EXE,
+       Eval({"--montage", "2", "--montage-on", "best"}),
+       "--montage-on: unknown decision variable 'best' (known: cosine, reranked, margin, sequence, sequence-margin)",
+       "vpr eval"},
+      // --security: a folder or "none", in every program that talks DDS.
+      {VPR_MATCHER_EXE,
+       {"--vocab", vocab_, "--security", dir_.File("no-credentials")},
+       "--security: DDS-Security folder '" + dir_.File("no-credentials") +
+           "' is not a folder; create one with deploy/security/make_credentials.sh (or 'none': unsecured)",
+       "vpr-matcher"},
       {VPR_CLI_EXE,
        {"query", "--descriptors", descriptors_, "--domain", "250"},
        "--domain: 250 is outside 0..232",
