@@ -41,11 +41,12 @@ int Encode(const EncodeSettings& e) {
   for (const auto& g : set.signatures) signature_bytes += g.bytes();
   WriteDescriptorSet(e.out, set);
   const double n = static_cast<double>(set.descriptors.size());
-  std::printf("wrote %s: %zu descriptors, vocabulary %s, %.1f non-empty words of %d on average\n"
-              "  bytes per image: VLAD %.0f (fp32) / %.0f (half), region signature %.0f (%s)\n",
-              e.out.c_str(), set.descriptors.size(), set.vocabulary_id.c_str(), static_cast<double>(words) / n, set.V,
-              static_cast<double>(words) * set.K * 4 / n, static_cast<double>(words) * set.K * 2 / n,
-              static_cast<double>(signature_bytes) / n, kRegionCodeName);
+  std::printf(
+      "wrote %s: %zu descriptors, vocabulary %s, %.1f non-empty words of %d on average\n"
+      "  bytes per image: VLAD %.0f (fp32) / %.0f (half), region signature %.0f (%s)\n",
+      e.out.c_str(), set.descriptors.size(), set.vocabulary_id.c_str(), static_cast<double>(words) / n, set.V,
+      static_cast<double>(words) * set.K * 4 / n, static_cast<double>(words) * set.K * 2 / n,
+      static_cast<double>(signature_bytes) / n, kRegionCodeName);
   if (zeros > 0) LogWarn(zeros, " images gave an all-zero descriptor (no regions)");
   return 0;
 }
@@ -55,9 +56,9 @@ int Encode(const EncodeSettings& e) {
 void AddEncodeCommand(CLI::App& vpr, Commands& commands) {
   CLI::App* app = AddCommand(vpr, "encode", "compute the descriptors of an image folder into a descriptor file");
   Explain(app,
-      "Computes the Region-VLAD descriptor of every image in --images (file-name order), with its region "
-      "signature for spatial re-ranking (vpr eval --rerank), into a descriptor file (.vdesc) that vpr eval, "
-      "enrol and query read.");
+          "Computes the Region-VLAD descriptor of every image in --images (file-name order), with its region "
+          "signature for spatial re-ranking (vpr eval --rerank), into a descriptor file (.vdesc) that vpr eval, "
+          "enrol and query read.");
   auto e = std::make_shared<EncodeSettings>();
   app->add_option("--images", e->images, "image folder")->type_name("DIR")->required()->check(InputFolder());
   app->add_option("--out", e->out, "descriptor file to write (.vdesc)")

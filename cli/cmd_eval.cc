@@ -23,15 +23,15 @@ namespace {
 
 // What `vpr eval` is told.
 struct EvalSettings {
-  EncoderSettings encoder;   // --vocab (for image folders), --model, --norm, --power, --workers
-  std::string queries;       // --queries DIR|FILE: image folder or descriptor file
-  std::string references;    // --references DIR|FILE
-  int tolerance = -1;        // --tolerance T: reference r is correct for query i when |r - i| <= T; -1 = not given
-  std::string ground_truth;  // --ground-truth FILE: lines 'QUERY REF [REF ...]' (0-based)
-  std::string out;           // --out DIR: matches.csv, pr_curve.csv, pr_curve.png, summary.txt
-  int top_k = 10;            // --top-k: references kept per query
-  std::string answers;       // --answers FILE: score a matcher's answers (vpr-extractor --answers-csv) instead
-  bool quiet = false;        // --quiet: no per-query lines
+  EncoderSettings encoder;     // --vocab (for image folders), --model, --norm, --power, --workers
+  std::string queries;         // --queries DIR|FILE: image folder or descriptor file
+  std::string references;      // --references DIR|FILE
+  int tolerance = -1;          // --tolerance T: reference r is correct for query i when |r - i| <= T; -1 = not given
+  std::string ground_truth;    // --ground-truth FILE: lines 'QUERY REF [REF ...]' (0-based)
+  std::string out;             // --out DIR: matches.csv, pr_curve.csv, pr_curve.png, summary.txt
+  int top_k = 10;              // --top-k: references kept per query
+  std::string answers;         // --answers FILE: score a matcher's answers (vpr-extractor --answers-csv) instead
+  bool quiet = false;          // --quiet: no per-query lines
   DecisionSettings decisions;  // --rerank, --margin-window, --sequence, --precision, --open-set, ...
   MontageSettings montage;     // --montage N, --montage-on, --query-images, --reference-images
 
@@ -180,9 +180,10 @@ int Eval(const EvalSettings& e) {
   std::snprintf(header, sizeof header, "queries %d, references %d, vocabulary %s, normalisation %s, ground truth %s",
                 nq, nr, queries.vocabulary_id.c_str(), queries.normalization.c_str(), gt.description().c_str());
   std::printf("%s", WriteReport(e.out, result, header, true, decisions).c_str());
-  std::printf("wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt, decisions.csv, pr_curves.csv, "
-              "queries.csv%s\n",
-              e.out.c_str(), montage.count > 0 ? ", montage.png" : "");
+  std::printf(
+      "wrote %s/matches.csv, pr_curve.csv, pr_curve.png, summary.txt, decisions.csv, pr_curves.csv, "
+      "queries.csv%s\n",
+      e.out.c_str(), montage.count > 0 ? ", montage.png" : "");
   return 0;
 }
 

@@ -17,18 +17,18 @@ namespace vpr::cli {
 
 // What the decision flags say (bound by Bind; defaults from the library's options).
 struct DecisionSettings {
-  int rerank = SingleImageOptions{}.candidates;          // --rerank K: re-score the K best by cosine; 0 = off
+  int rerank = SingleImageOptions{}.candidates;             // --rerank K: re-score the K best by cosine; 0 = off
   float rerank_tolerance = SingleImageOptions{}.tolerance;  // --rerank-tolerance T: cells
-  float rerank_weight = SingleImageOptions{}.weight;     // --rerank-weight W
-  int margin_window = MarginOptions{}.window;            // --margin-window W: frames
-  int sequence = 0;                                      // --sequence L: queries per sequence; 0 = off
-  std::string sequence_speeds;                           // --sequence-speeds MIN:MAX[:STEP]; "" = the library's
+  float rerank_weight = SingleImageOptions{}.weight;        // --rerank-weight W
+  int margin_window = MarginOptions{}.window;               // --margin-window W: frames
+  int sequence = 0;                                         // --sequence L: queries per sequence; 0 = off
+  std::string sequence_speeds;                              // --sequence-speeds MIN:MAX[:STEP]; "" = the library's
   int sequence_max_gap = static_cast<int>(SequenceOptions{}.max_frame_gap);  // --sequence-max-gap G: frames
-  double precision = 0.99;                               // --precision P: the operating point reported
-  std::string open_set_range;                            // --open-set[=A:B]: "" (or "true") = the second half
+  double precision = 0.99;     // --precision P: the operating point reported
+  std::string open_set_range;  // --open-set[=A:B]: "" (or "true") = the second half
 
   void Bind(CLI::App& app);
-  void Check() const;  // names the flag; run once parsing is done
+  void Check() const;        // names the flag; run once parsing is done
   bool RerankGiven() const;  // --rerank was given (command line or config file), not only defaulted
   bool OpenSet() const;      // --open-set was given (a config file's "open-set = false" is off)
 
@@ -38,10 +38,10 @@ struct DecisionSettings {
 
 struct DecisionRun {
   TraverseDecisionOptions options;
-  double precision = 0.99;       // --precision: the operating point reported for every decision
-  bool open_set = false;         // --open-set
-  std::string open_set_range;    // its A:B, empty for the default (the second half)
-  std::string note;              // why re-ranking is off, when the files have no signatures
+  double precision = 0.99;     // --precision: the operating point reported for every decision
+  bool open_set = false;       // --open-set
+  std::string open_set_range;  // its A:B, empty for the default (the second half)
+  std::string note;            // why re-ranking is off, when the files have no signatures
 };
 
 // The run the settings ask for; re-ranking (default on) is turned off with a note when a traverse

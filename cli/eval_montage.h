@@ -29,11 +29,11 @@ struct MontageSettings {
 };
 
 struct EvalMontage {
-  int count = 0;                             // --montage N: pairs per column; 0 = no montage
-  std::string decision = "margin";           // --montage-on: the variable whose confidence orders them
-  std::vector<std::string> query_images;     // one path per query
-  std::vector<std::string> reference_images; // one per reference
-  CellGeometry geometry;                     // feature-map cells -> image pixels
+  int count = 0;                              // --montage N: pairs per column; 0 = no montage
+  std::string decision = "margin";            // --montage-on: the variable whose confidence orders them
+  std::vector<std::string> query_images;      // one path per query
+  std::vector<std::string> reference_images;  // one per reference
+  CellGeometry geometry;                      // feature-map cells -> image pixels
 };
 
 // The montage `settings` ask for. The images are the folders given as --queries / --references, or
