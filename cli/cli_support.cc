@@ -8,7 +8,7 @@
 namespace vpr::cli {
 
 void EncoderSettings::Bind(CLI::App& app, bool vocab_required) {
-  AddEncoderFlags(app, {&vocab, &model, &vlad, &workers}, vocab_required);
+  AddEncoderFlags(app, {&vocab, &model, &vlad, &workers, &max_pixels}, vocab_required);
 }
 
 LoadedVocabulary LoadVocabularyAndModel(const EncoderSettings& settings) {
@@ -24,6 +24,7 @@ LoadedVocabulary LoadVocabularyAndModel(const EncoderSettings& settings) {
 TraverseOptions TraverseOptionsOf(const EncoderSettings& settings, const std::string& label) {
   TraverseOptions o;
   o.threads = settings.workers;
+  o.max_pixels = settings.max_pixels;
   o.label = label;
   return o;
 }

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
 #include "cnn/model_spec.h"
+#include "io/image_decode.h"
 #include "pipeline/encoder_flags.h"
 #include "pipeline/place_encoder.h"
 #include "pipeline/traverse_encoder.h"
@@ -13,12 +15,13 @@
 
 namespace vpr::cli {
 
-// What --vocab, --model, --norm, --power and --workers say (pipeline/encoder_flags.h binds them).
+// What --vocab, --model, --norm, --power, --workers and --max-pixels say (pipeline/encoder_flags.h binds them).
 struct EncoderSettings {
   std::string vocab;  // --vocab FILE: the vocabulary; it records the model, blob, N and q
   std::string model;  // --model NAME|PATH: model spec; empty = the vocabulary's model
   VladOptions vlad;   // --norm, --power
   int workers = 0;    // --workers: encoding workers, one network each; 0 = one per core
+  uint64_t max_pixels = kDefaultMaxPixels;  // --max-pixels: larger images are refused before decoding
 
   void Bind(CLI::App& app, bool vocab_required);
 };
@@ -31,7 +34,7 @@ struct LoadedVocabulary {
 };
 LoadedVocabulary LoadVocabularyAndModel(const EncoderSettings& settings);
 
-// --workers, and the progress label.
+// --workers, --max-pixels, and the progress label.
 TraverseOptions TraverseOptionsOf(const EncoderSettings& settings, const std::string& label);
 
 // File name without folders, for reports.

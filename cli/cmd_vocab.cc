@@ -26,6 +26,7 @@ struct TrainSettings {
   RegionOptions regions;            // --regions N, --step Q
   KMeansOptions kmeans;             // --words V, --iterations I, --seed S
   int workers = 0;                  // --workers: encoding workers, one network each; 0 = one per core
+  uint64_t max_pixels = kDefaultMaxPixels;  // --max-pixels: larger images are refused before decoding
 };
 
 int Train(const TrainSettings& t) {
@@ -40,6 +41,7 @@ int Train(const TrainSettings& t) {
           ", q=", t.regions.step, ", V=", t.kmeans.clusters);
   TraverseOptions traverse;
   traverse.threads = t.workers;
+  traverse.max_pixels = t.max_pixels;
   traverse.label = "regional features";
   const RegionalFeatureSet features = CollectRegionalFeatures(spec, blob, images, t.regions, traverse);
   LogInfo("vocab train: ", features.n, " regional features of K=", features.K, "; k-means...");
@@ -94,7 +96,7 @@ void AddVocabCommands(CLI::App& vpr, Commands& commands) {
   train->add_option("--step", t->regions.step, "quantisation step q of the region levels")->type_name("Q");
   train->add_option("--iterations", t->kmeans.max_iterations, "Lloyd iterations at most")->type_name("I");
   train->add_option("--seed", t->kmeans.seed, "k-means seed")->type_name("S");
-  AddEncoderFlags(*train, {nullptr, nullptr, nullptr, &t->workers}, false);
+  AddEncoderFlags(*train, {nullptr, nullptr, nullptr, &t->workers, &t->max_pixels}, false);
   train->final_callback([t] {
     t->regions.Check();
     t->kmeans.Check();

@@ -97,7 +97,8 @@ EvalMontage EvalMontageOf(const MontageSettings& settings, const EncoderSettings
   VPR_CHECK(!encoder.vocab.empty(), "--montage needs --vocab (its model and blob place the regions in the images)");
   const LoadedVocabulary lv = LoadVocabularyAndModel(encoder);
   FeatureNetwork net(lv.spec, lv.vocabulary.info().blob);
-  const FeatureMaps maps = net.Compute(ReadImage(m.query_images.front()));
+  m.max_pixels = encoder.max_pixels;
+  const FeatureMaps maps = net.Compute(ReadImage(m.query_images.front(), m.max_pixels));
   m.geometry.map_rows = maps.H;
   m.geometry.map_cols = maps.W;
   m.geometry.input_width = lv.spec.input_width;
@@ -140,8 +141,8 @@ MontagePair PairOf(int q, int rank, const DecisionSamples& chosen, const QueryDe
     if (d.single.candidates.front().id == c.id && chosen.name != "margin")
       p.scores += "   margin " + Format("%.3f", d.single.margin);
   }
-  p.query_image = ReadImage(m.query_images[static_cast<size_t>(q)]);
-  p.reference_image = ReadImage(m.reference_images[static_cast<size_t>(r)]);
+  p.query_image = ReadImage(m.query_images[static_cast<size_t>(q)], m.max_pixels);
+  p.reference_image = ReadImage(m.reference_images[static_cast<size_t>(r)], m.max_pixels);
   if (!queries.signatures.empty() && !references.signatures.empty()) {
     p.query_regions = queries.signatures[q];
     p.reference_regions = references.signatures[r];

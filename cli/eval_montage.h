@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "eval/ground_truth.h"
 #include "eval/traverse_decisions.h"
 #include "io/descriptor_file.h"
+#include "io/image_decode.h"
 
 namespace vpr::cli {
 
@@ -33,6 +35,7 @@ struct EvalMontage {
   std::string decision = "margin";            // --montage-on: the variable whose confidence orders them
   std::vector<std::string> query_images;      // one path per query
   std::vector<std::string> reference_images;  // one per reference
+  uint64_t max_pixels = kDefaultMaxPixels;    // --max-pixels: larger images are refused before decoding
   CellGeometry geometry;                      // feature-map cells -> image pixels
 };
 

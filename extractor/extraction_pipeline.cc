@@ -13,8 +13,9 @@ int ResolveWorkers(int requested) {
 
 ExtractionPipeline::ExtractionPipeline(const ModelSpec& spec, const std::string& blob, const PlaceEncoder& encoder,
                                        int workers, FrameQueue& queue, SourceStats& stats,
-                                       std::vector<std::string> source_names, Sink sink)
-    : encoder_(encoder), queue_(queue), stats_(stats), names_(std::move(source_names)), sink_(std::move(sink)) {
+                                       std::vector<std::string> source_names, Sink sink, uint64_t max_pixels)
+    : encoder_(encoder), queue_(queue), stats_(stats), names_(std::move(source_names)), sink_(std::move(sink)),
+      max_pixels_(max_pixels) {
   const int n = ResolveWorkers(workers);
   networks_.reserve(n);
   for (int i = 0; i < n; ++i) networks_.emplace_back(spec, blob);
@@ -48,7 +49,7 @@ void LogSkipped(const std::string& source, int64_t frame, const std::string& why
 
 void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   SourceCounters& c = stats_.at(frame.source);
-  const Expected<cv::Mat> image = DecodeFrame(frame);
+  const Expected<cv::Mat> image = DecodeFrame(frame, max_pixels_);
   if (!image) {
     c.failed++;
     // Rate-limited per source and reason: a camera that sends only bad frames is one line per 10 s.

@@ -46,7 +46,7 @@ void AddExtractorFlags(CLI::App& app, ExtractorOptions* o) {
   }
   KeepInOrder(app, kInputFlagNames);
 
-  AddEncoderFlags(app, {&o->vocab, &o->model, &o->vlad, &o->workers}, true);
+  AddEncoderFlags(app, {&o->vocab, &o->model, &o->vlad, &o->workers, &o->max_pixels}, true);
   app.add_option("--queue", o->queue, "frames waiting for a worker, at most")->type_name("N")->group("Encoding");
 
   const std::string queries = "Queries (inputs with --role query)";

@@ -13,9 +13,13 @@ void AddMatcherFlags(CLI::App& app, MatcherOptions* o) {
       ->check(InputFile());
   app.add_option("--database", o->database_path,
                  "snapshot loaded at start if it exists (refused if damaged or of another vocabulary), with its "
-                 "journal FILE.journal; saved on 'save' and at a clean stop; none = memory only")
+                 "journal FILE.journal; saved on 'save' and at a clean stop; locked (FILE.lock) so that no second matcher serves it; none = "
+                 "memory only")
       ->type_name("FILE")
       ->check(OutputFile());
+  app.add_flag("--salvage", o->salvage,
+               "start even when FILE.journal is damaged in the middle: copy it aside, keep every intact record, "
+               "report what was lost (docs/formats.md)");
   app.add_option("--id", o->matcher_id, "matcher id in answers, status and log lines")->type_name("NAME");
   app.add_option("--top-k", o->top_k, "matches per query when the query asks for 0")
       ->type_name("K")
@@ -40,6 +44,13 @@ void AddMatcherFlags(CLI::App& app, MatcherOptions* o) {
       ->type_name("I")
       ->check(InRange(0, kMaxShards - 1))
       ->group("Sharding");
+  app.add_option("--metrics-port", o->metrics.port, "serve Prometheus metrics on http://BIND:P/metrics; 0 = off")
+      ->type_name("P")
+      ->check(InRange(0, 65535))
+      ->group("Metrics");
+  app.add_option("--metrics-bind", o->metrics.bind, "address the metrics listen on (0.0.0.0 = every interface)")
+      ->type_name("ADDR")
+      ->group("Metrics");
   dds::AddDdsFlags(app, &o->dds);
   app.final_callback([o] { o->Check(); });
 }

@@ -9,9 +9,12 @@
 #include "MatcherStatusPubSubTypes.h"
 #include "client/decode_guard.h"
 #include "db/database_file.h"
+#include "db/durable_database.h"
+#include "io/input_file.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
 #include "io/vocabulary_file.h"
+#include "util/service_notify.h"
 #include "shard_record.h"
 #include "status_wire.h"
 #include "util/check.h"
@@ -29,11 +32,11 @@ constexpr size_t kQueryQueueCapacity = 256;
 // Most enrolments applied together (about 40 KB each at V=128, K=384, 22 words).
 constexpr size_t kMaxEnrolmentBatch = 128;
 
-// Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, opened
-// (snapshot loaded, journal replayed, a torn tail cut and logged) by DurableDatabase, which refuses
-// (naming both ids) files of another vocabulary, and any damage it cannot cut off.
-void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::unique_ptr<ReferenceDatabase>* memory,
-                  std::unique_ptr<DurableDatabase>* durable, std::string* origin) {
+// Without --database: an in-memory database. With it: snapshot FILE + journal FILE.journal, locked
+// (FILE.lock) and opened (snapshot loaded, journal replayed, a torn tail cut and logged) by
+// DurableDatabase, which refuses (naming both ids) files of another vocabulary, and any damage it
+// cannot prove harmless unless --salvage.
+std::unique_ptr<ReferenceStore> OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::string* origin) {
   DatabaseOptions d;
   d.vocabulary_id = v.id;
   d.V = v.V;
@@ -42,9 +45,11 @@ void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::uni
   d.half_precision = o.half_precision;
   if (o.database_path.empty()) {
     *origin = "new in-memory database (no --database: nothing is saved)";
-    *memory = CreateDatabase(d);
-    return;
+    return std::make_unique<MemoryStore>(CreateDatabase(d));
   }
+  // A FIFO or device would block or never end when read: refused before anything is opened.
+  CheckRegularFileOrAbsent(o.database_path, "--database");
+  CheckRegularFileOrAbsent(JournalPathOf(o.database_path), "--database's journal");
   // Fail now rather than at the first enrolment.
   const std::filesystem::path parent = std::filesystem::absolute(o.database_path).parent_path();
   VPR_CHECK(std::filesystem::is_directory(parent), "--database '", o.database_path, "': folder '", parent.string(),
@@ -52,18 +57,21 @@ void OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::uni
   DurableDatabaseOptions options;
   options.snapshot_file = o.database_path;
   options.journal_file = JournalPathOf(o.database_path);
+  options.lock_file = LockPathOf(o.database_path);
+  options.salvage = o.salvage;
   options.database = d;
-  *durable = std::make_unique<DurableDatabase>(options);
-  const RecoveryReport& r = (*durable)->recovery();
+  auto durable = std::make_unique<DurableDatabase>(options);
+  const RecoveryReport& r = durable->recovery();
   // A shard's snapshot holds only its references: refuse one saved by another shard (shard_record.h).
-  if (r.snapshot_loaded) CheckSnapshotShard(o.database_path, o.shard, (*durable)->database());
-  *origin = std::to_string((*durable)->database().size()) + " references loaded from " + o.database_path + " (" +
+  if (r.snapshot_loaded) CheckSnapshotShard(o.database_path, o.shard, durable->database());
+  *origin = std::to_string(durable->database().size()) + " references loaded from " + o.database_path + " (" +
             (r.snapshot_loaded ? std::to_string(r.snapshot_references) + " in the snapshot" : "no snapshot yet") +
             ", " + std::to_string(r.replay.records) + " records replayed from journal " + options.journal_file +
             (r.previous_journal_found ? " and " + std::to_string(r.previous.records) + " from " +
                                             options.journal_file + ".prev"
                                       : "") +
-            ")";
+            "; locked " + options.lock_file + ")";
+  return durable;
 }
 
 }  // namespace
@@ -77,15 +85,21 @@ MatcherService::MatcherService(const MatcherOptions& options)
     vocabulary_ = {vocabulary.id(), vocabulary.V(), vocabulary.K()};
   }
   std::string origin;
-  OpenDatabase(options_, vocabulary_, &memory_, &durable_, &origin);
+  store_ = OpenDatabase(options_, vocabulary_, &origin);
   // Recorded before any snapshot of this shard is written, so every one of them has its record.
   if (options_.shard.sharded() && !options_.database_path.empty()) WriteShardRecord(options_.database_path, options_.shard);
-  writer_ = durable_ ? std::make_unique<DatabaseWriter>(*durable_) : std::make_unique<DatabaseWriter>(*memory_, "");
+  writer_ = std::make_unique<DatabaseWriter>(*store_);
   HandlerOptions h;
   h.matcher_id = options_.matcher_id;
   h.default_top_k = options_.top_k;
   h.new_place_threshold = options_.new_place_threshold;
   h.shard = options_.shard;
+  if (options_.metrics.port > 0) {
+    const DatabaseWriter* writer = writer_.get();
+    metrics_ = std::make_unique<MatcherMetrics>(options_.metrics, options_.matcher_id,
+                                                [writer] { return static_cast<uint64_t>(writer->database().size()); });
+    h.on_rejected = [metrics = metrics_.get()](const std::string& kind) { metrics->CountRejection(kind); };
+  }
   handler_ = std::make_unique<RequestHandler>(vocabulary_, writer_->database(), *writer_, h);
 
   participant_ = std::make_unique<dds::Participant>(options_.dds, "vpr-matcher/" + options_.matcher_id);
@@ -108,6 +122,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
           std::to_string(options_.dds.domain) + " profile '" + options_.dds.profile + "'" +
           (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
           (options_.half_precision ? ", values stored in half precision" : ""));
+  if (metrics_) LogInfo("metrics on http://" + metrics_->address() + "/metrics");
 }
 
 MatcherService::~MatcherService() {
@@ -137,11 +152,17 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
   threads_.emplace_back(&MatcherService::DispatchLoop, this);
   for (int i = 0; i < options_.threads; ++i) threads_.emplace_back(&MatcherService::QueryLoop, this);
   threads_.emplace_back(&MatcherService::StatusLoop, this);
+  // systemd (Type=notify): ready once the threads serve; the watchdog is fed from this loop.
+  ServiceNotifier notifier;
+  notifier.Ready();
   {
     std::unique_lock<std::mutex> lock(run_mutex_);
-    while (!stop_requested_ && !(interrupted && interrupted->load()))
+    while (!stop_requested_ && !(interrupted && interrupted->load())) {
       run_cv_.wait_for(lock, std::chrono::milliseconds(50));
+      notifier.WatchdogTick();
+    }
   }
+  notifier.Stopping();
   LogInfo("stopping");
   // Dispatcher first (no new work), then the workers finish what is queued, then the status.
   {
@@ -233,7 +254,9 @@ void MatcherService::WriteAnswer(vpr::msg::Answer& answer, Clock::time_point rec
                                    std::to_string(answer.sequence_number()) + "): the answer writer refused it");
     return;
   }
-  if (record_latency) latency_.Record(MillisecondsSince(received));
+  const float ms = MillisecondsSince(received);
+  if (record_latency) latency_.Record(ms);
+  if (metrics_) metrics_->ObserveAnswer(answer.kind(), ms / 1000.0);
 }
 
 void MatcherService::StatusLoop() {

@@ -10,12 +10,13 @@ targets=("${@:2}")
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libopencv-dev libeigen3-dev zlib1g-dev
+  libopencv-dev libeigen3-dev zlib1g-dev libjpeg-dev libtiff-dev
   libfastrtps-dev fastddsgen fastdds-tools
   libsuitesparse-dev libgraphblas-dev
   libgtest-dev cyclonedds-dev cyclonedds-tools
   libcli11-dev
   libssl-dev libtinyxml2-dev openssl
+  prometheus-cpp-dev dpkg-dev file
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,8 @@
 #include "pipeline/encoder_flags.h"
 
+#include <cstdint>
+#include <limits>
+
 #include "util/command_line.h"
 #include "util/flag_checks.h"
 
@@ -37,6 +40,13 @@ void AddEncoderFlags(CLI::App& app, const EncoderFlags& f, bool vocab_required) 
         ->check(InRange(0, 1024))
         ->group("Encoding");
     Deprecate(app.add_option("--threads", *f.workers)->check(InRange(0, 1024))->excludes("--workers"), "--workers");
+  }
+  if (f.max_pixels) {
+    app.add_option("--max-pixels", *f.max_pixels,
+                   "an image whose header says more than N pixels (width x height) is refused before decoding")
+        ->type_name("N")
+        ->check(InRange(1, std::numeric_limits<int64_t>::max()))
+        ->group("Encoding");
   }
 }
 

@@ -7,7 +7,7 @@
 #include "util/closest_name.h"
 #include "util/config_file.h"
 #include "util/flag_checks.h"
-#include "util/version.h"
+#include "util/build_info.h"
 
 namespace vpr {
 

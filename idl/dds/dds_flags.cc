@@ -29,7 +29,7 @@ void AddDdsFlags(CLI::App& app, DdsOptions* options) {
       ->check(InRange(0, kMaxDomainId))
       ->group("DDS");
   app.add_option("--dds-profiles", options->profiles_file,
-                 "Fast DDS XML profiles (default $VPR_DDS_PROFILES, else deploy/dds/loopback.xml)")
+                 "Fast DDS XML profiles (default $VPR_DDS_PROFILES, else loopback.xml in <prefix>/share/vpr/dds)")
       ->type_name("FILE")
       ->check(InputFile())
       ->group("DDS");

@@ -30,7 +30,9 @@ constexpr int kMaxDomainId = 232;
 // Bound to the command line by AddDdsFlags (dds/dds_flags.h).
 struct DdsOptions {
   int domain = 0;             // --domain: DDS domain id, 0..kMaxDomainId (tests give each run its own)
-  std::string profiles_file;  // --dds-profiles: Fast DDS XML; empty = $VPR_DDS_PROFILES, else deploy/dds/loopback.xml
+  // --dds-profiles: Fast DDS XML; empty = $VPR_DDS_PROFILES, else loopback.xml in <prefix>/share/vpr/dds
+  // (util/data_dir.h)
+  std::string profiles_file;
   std::string profile =
       "loopback";  // --dds-profile: participant profile in that file: loopback | lan | ds_client | ...
   // --security: DDS-Security folder; "" = $VPR_DDS_SECURITY, else unsecured; "none" = unsecured.

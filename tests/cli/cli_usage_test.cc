@@ -9,7 +9,7 @@
 
 #include "testing/child_process.h"
 #include "testing/test_support.h"
-#include "util/version.h"
+#include "util/build_info.h"
 
 #if !defined(VPR_CLI_EXE) || !defined(VPR_MATCHER_EXE) || !defined(VPR_EXTRACTOR_EXE)
 #error "VPR_CLI_EXE, VPR_MATCHER_EXE and VPR_EXTRACTOR_EXE must be defined by the build"

@@ -9,7 +9,7 @@
 #include "testing/command_line_testing.h"
 #include "testing/test_support.h"
 #include "util/flag_checks.h"
-#include "util/version.h"
+#include "util/build_info.h"
 
 namespace vpr {
 namespace {
@@ -116,12 +116,6 @@ TEST(CommandLine, DeprecatedNameWritesTheSameFieldAndWarns) {
   EXPECT_EQ(t.top_k, 3);
   EXPECT_EQ(lines, (std::vector<std::string>{"--k is deprecated and will be removed: use --top-k"}));
   EXPECT_NE(Toy().Error({"--k", "3", "--top-k", "4"}).find("excludes"), std::string::npos);
-}
-
-TEST(VersionLine, NamesTheBuild) {
-  const std::string v = VersionLine("vpr");
-  EXPECT_EQ(v.rfind("vpr 0.1.0 (", 0), 0u) << v;
-  EXPECT_NE(v.find(VPR_TEST_NATIVE_ARCH ? "-march=native" : "portable"), std::string::npos) << v;
 }
 
 class ConfigFileTest : public ::testing::Test {
