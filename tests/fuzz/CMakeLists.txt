@@ -55,6 +55,7 @@ set(readers
   ${src}/common/vlad/nearest_word.cc
   ${src}/common/vlad/vlad_descriptor.cc
   ${src}/common/vlad/vocabulary.cc
+  ${src}/common/util/data_dir.cc
   ${src}/extractor/image_from_wire.cc
   ${src}/idl/dds/command_wire.cc
   ${src}/matcher/request_validation.cc
