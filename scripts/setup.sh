@@ -13,6 +13,7 @@ packages=(
   libgtest-dev cyclonedds-dev cyclonedds-tools
   libssl-dev libtinyxml2-dev openssl
   prometheus-cpp-dev dpkg-dev file
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
