@@ -17,6 +17,7 @@ packages=(
   libcli11-dev
   libssl-dev libtinyxml2-dev openssl
   prometheus-cpp-dev dpkg-dev file
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
