@@ -24,7 +24,7 @@ set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libvpr-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-  "libopencv-dev, libeigen3-dev, zlib1g-dev, libjpeg-dev, libtiff-dev, libfastrtps-dev (>= 2.9), libfastcdr-dev, libssl-dev, libtinyxml2-dev")
+  "libopencv-dev, libeigen3-dev, zlib1g-dev, libjpeg-dev, libtiff-dev, libfastrtps-dev (>= 2.9), libfastcdr-dev, libssl-dev, libtinyxml2-dev, libcli11-dev")
 set(CPACK_COMPONENT_DEV_DESCRIPTION
   "Headers, static libraries, CMake package (find_package(vpr): vpr::core, vpr::client) and vpr.pc")
 set(CPACK_PROJECT_CONFIG_FILE ${PROJECT_BINARY_DIR}/VprPackageCheck.cmake)

@@ -202,10 +202,11 @@ TEST_F(MatcherJournalTest, AFifoOrADeviceIsRefusedAtOnce) {
   EXPECT_NE(database_log.find("--database '" + fifo + "' is a FIFO (named pipe), not a regular file"),
             std::string::npos)
       << database_log;
+  // --vocab is checked while the command line is parsed (util/flag_checks.h): a usage error, exit 2.
   for (const std::string& vocab : {fifo, std::string("/dev/zero")}) {
     ChildProcess m(VPR_MATCHER_EXE, {"--vocab", vocab, "--domain", std::to_string(domain_)}, dir_.File("vocab.log"));
-    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Output();
-    EXPECT_NE(m.Output().find("vocabulary '" + vocab + "': is a "), std::string::npos) << m.Output();
+    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(2)) << m.Output();
+    EXPECT_NE(m.Output().find("--vocab: '" + vocab + "' is not a file"), std::string::npos) << m.Output();
   }
 }
 

@@ -124,8 +124,8 @@ TEST_F(MatcherMetricsTest, OffByDefaultAndBadPortNamed) {
   StartMatcher({"--metrics-port", "70000"}, "bad_port.log");
   const std::optional<int> code = matcher_->WaitExit(kTimeout);
   ASSERT_TRUE(code.has_value());
-  EXPECT_NE(*code, 0);
-  EXPECT_NE(MatcherLog().find("--metrics-port must be in [0, 65535]"), std::string::npos) << MatcherLog();
+  EXPECT_EQ(*code, 2);  // refused while parsing (matcher_flags.cc)
+  EXPECT_NE(MatcherLog().find("--metrics-port: 70000 is outside 0..65535"), std::string::npos) << MatcherLog();
 }
 
 }  // namespace
