@@ -26,21 +26,46 @@
 #include "rerank/region_code.h"
 #include "rerank/spatial_match.h"
 #include "util/check.h"
-#include "util/flags.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 
 namespace vpr::bench {
 namespace {
 
-const char* kHelp =
-    "usage: vpr_bench_decision [flags]\n"
-    "  Per-call timings (median, p90, mean, min) of the decision layer, single-threaded.\n"
-    "  --frames N          Gardens Point frames per traverse for the signatures (default 60)\n"
-    "  --regions N         regions per image (default 400, the shipped N)\n"
-    "  --candidates K      candidates re-ranked per query (default 10)\n"
-    "  --references R      references of the sequence rows (default 10000)\n"
-    "  --sources S         reference sources they are spread over (default 10)\n"
-    "  --length L          sequence length (default 10)\n"
-    "  --clock wall|cpu    clock of the timings (default cpu: this thread's CPU time)\n";
+// What the benchmark is told.
+struct DecisionBenchSettings {
+  int frames = 60;                      // --frames N: Gardens Point frames per traverse for the signatures
+  int regions = RegionOptions{}.top_n;  // --regions N: regions per image (the shipped N)
+  int candidates = 10;                  // --candidates K: candidates re-ranked per query
+  int references = 10000;               // --references R: references of the sequence rows
+  int sources = 10;                     // --sources S: reference sources they are spread over
+  int length = 10;                      // --length L: sequence length
+  std::string clock = "cpu";            // --clock wall|cpu
+};
+
+void Bind(CLI::App& app, DecisionBenchSettings* s) {
+  app.add_option("--frames", s->frames, "Gardens Point frames per traverse for the signatures")
+      ->type_name("N")
+      ->check(InRange(2, 1000000));
+  app.add_option("--regions", s->regions, "regions per image (the shipped N)")->type_name("N");
+  app.add_option("--candidates", s->candidates, "candidates re-ranked per query")
+      ->type_name("K")
+      ->check(InRange(1, 100000));
+  app.add_option("--references", s->references, "references of the sequence rows (>= --sources)")
+      ->type_name("R")
+      ->check(InRange(1, 100000000));
+  app.add_option("--sources", s->sources, "reference sources they are spread over")
+      ->type_name("S")
+      ->check(InRange(1, 100000));
+  app.add_option("--length", s->length, "sequence length")->type_name("L")->check(InRange(1, 100000));
+  app.add_option("--clock", s->clock, "clock of the timings: wall, or cpu (this thread's CPU time)")
+      ->type_name("wall|cpu")
+      ->check(OneOf({"wall", "cpu"}));
+  app.final_callback([s] {
+    VPR_CHECK(s->references >= s->sources, "--references (", s->references, ") must be >= --sources (", s->sources,
+              ")");
+  });
+}
 
 struct Signed {
   std::vector<RegionSignature> signatures;
@@ -164,21 +189,13 @@ SequenceCost MeasureSequence(int references, int sources, int length, ClockKind 
   return cost;
 }
 
-int Run(int argc, char** argv) {
-  const Flags flags(argc, argv, 1, {"help"});
-  if (flags.Has("help")) {
-    std::printf("%s", kHelp);
-    return 0;
-  }
-  flags.AllowOnly({"help", "frames", "regions", "candidates", "references", "sources", "length", "clock"});
-  const int frames = flags.Int("frames", 60), k = flags.Int("candidates", 10);
-  const int references = flags.Int("references", 10000), sources = flags.Int("sources", 10);
-  const int length = flags.Int("length", 10);
-  const ClockKind clock = ParseClockKind(flags.String("clock", "cpu"));
-  VPR_CHECK(frames >= 2 && k >= 1 && references >= sources && sources >= 1 && length >= 1,
-            "need --frames >= 2, --candidates >= 1, --references >= --sources >= 1, --length >= 1");
+int Run(const DecisionBenchSettings& settings) {
+  const int frames = settings.frames, k = settings.candidates;
+  const int references = settings.references, sources = settings.sources;
+  const int length = settings.length;
+  const ClockKind clock = ParseClockKind(settings.clock);
   RegionOptions regions;
-  regions.top_n = flags.Int("regions", regions.top_n);
+  regions.top_n = settings.regions;
   regions.Check();
   const ModelSpec spec = FindModelSpec("squeezenet1.1_places365");
   const std::string missing = MissingSharedData(spec, {GardensPointDir("day_left"), GardensPointDir("night_right")});
@@ -248,10 +265,10 @@ int Run(int argc, char** argv) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
-  try {
-    return vpr::bench::Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_decision: %s\n", e.what());
-    return 1;
-  }
+  CLI::App app{"Per-call timings (median, p90, mean, min) of the decision layer, single-threaded.",
+               "vpr_bench_decision"};
+  vpr::SetUpCommandLine(app);
+  vpr::bench::DecisionBenchSettings settings;
+  vpr::bench::Bind(app, &settings);
+  return vpr::RunMain(app, argc, argv, [&] { return vpr::bench::Run(settings); });
 }

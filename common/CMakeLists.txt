@@ -45,6 +45,7 @@ add_library(vpr_common
   io/image_header.cc
   io/input_file.cc
   io/vocabulary_file.cc
+  pipeline/encoder_flags.cc
   pipeline/place_encoder.cc
   pipeline/traverse_encoder.cc
   regions/level_image.cc
@@ -54,7 +55,11 @@ add_library(vpr_common
   rerank/region_code.cc
   rerank/region_signature.cc
   rerank/spatial_match.cc
-  util/flags.cc
+  util/closest_name.cc
+  util/command_line.cc
+  util/config_file.cc
+  util/flag_checks.cc
+  util/log.cc
   util/progress.cc
   util/build_info.cc
   util/data_dir.cc
@@ -69,7 +74,7 @@ add_library(vpr_common
 target_include_directories(vpr_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(vpr_common SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vpr_common
-  PUBLIC ${OpenCV_LIBS} Threads::Threads
+  PUBLIC ${OpenCV_LIBS} Threads::Threads CLI11::CLI11
   PRIVATE Eigen3::Eigen ZLIB::ZLIB JPEG::JPEG TIFF::TIFF vpr_warnings)
 
 # GCC 12 reports false 'maybe-uninitialized' inside its own AVX-512 intrinsics when Eigen's kernels
@@ -82,5 +87,3 @@ set_source_files_properties(vlad/vlad_encoder.cc PROPERTIES COMPILE_OPTIONS "-fn
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 # The same inside Eigen's AVX-512 kernels of the region-code projection.
 set_source_files_properties(rerank/region_code.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
-
-add_subdirectory(cli)

@@ -3,7 +3,7 @@
 #include "client_id.h"
 #include "dds/decode_guard.h"
 #include "dds/qos.h"
-#include "extractor/log.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -72,8 +72,8 @@ void DescriptorPublisher::OnMatched(Writer& writer, int current_count, int chang
     writer.subscribers = current_count;
   }
   matched_cv_.notify_all();
-  Log(change > 0 ? "a subscriber (matcher) matched on " : "a subscriber left ", writer.topic, " (", current_count,
-      " matched)");
+  LogInfo(change > 0 ? "a subscriber (matcher) matched on " : "a subscriber left ", writer.topic, " (", current_count,
+          " matched)");
 }
 
 int DescriptorPublisher::subscribers() const {

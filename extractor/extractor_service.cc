@@ -5,9 +5,9 @@
 
 #include "extractor/dds_image_source.h"
 #include "extractor/image_folder_source.h"
-#include "extractor/log.h"
 #include "extractor/video_source.h"
 #include "io/vocabulary_file.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -80,8 +80,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
     client.name = "vpr-extractor-queries";
     client.topics = {vpr::client::RequestTopic::kQueries};
     query_client_ = std::make_unique<vpr::client::MatcherClient>(client);
-    Log("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
-        options_.answers_csv);
+    LogInfo("queries go out as client ", query_client_->client_id(), " to collect their answers for ",
+            options_.answers_csv);
   }
 
   for (size_t i = 0; i < options_.inputs.size(); ++i) {
@@ -104,11 +104,11 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   pipeline_ = std::make_unique<ExtractionPipeline>(
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
       [this](const Frame& f, const VladDescriptor& d, std::string* error) { return Publish(f, d, error); },
-      static_cast<uint64_t>(options_.max_pixels));
-  Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
-      vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
-      ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
-      options_.queue, ", DDS domain ", options_.dds.domain, " profile ", options_.dds.profile);
+      options_.max_pixels);
+  LogInfo("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(),
+          " (V=", vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
+          ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
+          options_.queue, ", DDS domain ", options_.dds.domain, " profile ", options_.dds.profile);
 }
 
 ExtractorService::~ExtractorService() {
@@ -168,8 +168,8 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   for (const auto& in : options_.inputs) has_finite |= !in.live();
   if (has_finite) {
     // Folder and video frames are never dropped, so they wait for someone to receive them.
-    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher",
-        publisher_->writes() ? " on " + publisher_->TopicsWritten() : std::string());
+    LogInfo("waiting up to ", options_.wait_matcher_ms, " ms for a matcher",
+            publisher_->writes() ? " on " + publisher_->TopicsWritten() : std::string());
     const auto deadline = Clock::now() + std::chrono::milliseconds(options_.wait_matcher_ms);
     auto matched = [&] {
       return (!publisher_->writes() || publisher_->subscribers() > 0) &&
@@ -191,17 +191,18 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
            " with profile '", options_.dds.profile,
            "': start vpr-matcher with the same --domain and profile, or raise --wait-matcher-ms");
     }
-    Log("matcher found after ", static_cast<int>(Seconds(Clock::now() - started_) * 1000), " ms; starting input");
+    LogInfo("matcher found after ", static_cast<int>(Seconds(Clock::now() - started_) * 1000), " ms; starting input");
     StartInputs(/*live=*/false);
   }
 
   bool announced_done = false;
   while (!stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a flag a signal handler sets
+    ProcessLog().FlushRepeats();  // counts of repeated log lines whose window has passed
     notifier_.WatchdogTick();
     if (has_finite && !options_.HasLiveInputs() && FiniteInputsDone()) {
       if (options_.exit_when_done) break;
-      if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
+      if (!announced_done) LogInfo("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
       announced_done = true;
     }
     if (options_.stats_interval_ms > 0 &&
@@ -217,24 +218,23 @@ int ExtractorService::Finish() {
   queue_.Close();
   pipeline_->Join();  // what was queued is still encoded and published
   if (publisher_->published() > 0 || answers_.size() > 0)
-    Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting for acknowledgements",
-        query_client_ ? " and answers" : "");
+    LogInfo("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting for acknowledgements",
+            query_client_ ? " and answers" : "");
   int code = 0;
   const auto timeout = std::chrono::milliseconds(options_.finish_timeout_ms);
   if (publisher_->published() > 0 && !publisher_->WaitForAcknowledgments(timeout)) {
-    Log("warning: not every descriptor was acknowledged within ", options_.finish_timeout_ms, " ms (",
-        publisher_->subscribers(), " subscribers matched)");
+    LogWarn("not every descriptor was acknowledged within ", options_.finish_timeout_ms, " ms (",
+            publisher_->subscribers(), " subscribers matched)");
     code = 1;
   }
   if (query_client_) {
     const size_t missing = answers_.Collect(*query_client_, Clock::now() + timeout);
     if (missing > 0) {
-      Log("warning: ", missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms,
-          " ms");
+      LogWarn(missing, " of ", answers_.size(), " queries got no answer within ", options_.finish_timeout_ms, " ms");
       code = 1;
     }
     answers_.WriteCsv(options_.answers_csv, SourceIds(options_));
-    Log("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
+    LogInfo("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
   }
   const std::string summary = Summary();
   std::fwrite(summary.data(), 1, summary.size(), stdout);
@@ -253,7 +253,7 @@ void ExtractorService::LogStats() {
     std::snprintf(rate, sizeof rate, " (%.1f encoded/s, %llu dropped in the last %.1f s)",
                   (now.encoded - before.encoded) / dt, static_cast<unsigned long long>(now.dropped - before.dropped),
                   dt);
-    Log(stats_.Line(s), rate);
+    LogInfo(stats_.Line(s), rate);
     last_snapshot_[s] = now;
   }
 }

@@ -123,13 +123,13 @@ MatcherService::MatcherService(const MatcherOptions& options)
   command_reader_ =
       participant_->CreateReader(commands, dds::ReliableReaderQos(dds::kCommandReaderSamples), &signal_);
 
-  Log("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) + ", K=" +
-      std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " + std::to_string(options_.dds.domain) +
-      " profile '" + options_.dds.profile + "'" +
-      (options_.dds.topic_namespace.empty() ? "" : ", namespace '" + options_.dds.topic_namespace + "'") +
-      ", participant " + participant_guid_ + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
-      (options_.half_precision ? ", values stored in half precision" : ""));
-  if (metrics_) Log("metrics on http://" + metrics_->address() + "/metrics");
+  LogInfo("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) +
+          ", K=" + std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " +
+          std::to_string(options_.dds.domain) + " profile '" + options_.dds.profile + "'" +
+          (options_.dds.topic_namespace.empty() ? "" : ", namespace '" + options_.dds.topic_namespace + "'") +
+          ", participant " + participant_guid_ + (options_.shard.sharded() ? ", " + options_.shard.Describe() : "") +
+          (options_.half_precision ? ", values stored in half precision" : ""));
+  if (metrics_) LogInfo("metrics on http://" + metrics_->address() + "/metrics");
 }
 
 MatcherService::~MatcherService() {
@@ -145,10 +145,6 @@ MatcherService::~MatcherService() {
     if (t.joinable()) t.join();
 }
 
-void MatcherService::Log(const std::string& line) const {
-  std::fprintf(stderr, "vpr-matcher %s: %s\n", options_.matcher_id.c_str(), line.c_str());
-}
-
 void MatcherService::stop() {
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
@@ -159,7 +155,7 @@ void MatcherService::stop() {
 
 void MatcherService::run(const std::atomic<bool>* interrupted) {
   // Logged first: whoever sees this matcher's status or answers finds the line already written.
-  Log("ready");
+  LogInfo("ready");
   threads_.emplace_back(&MatcherService::DispatchLoop, this);
   for (int i = 0; i < options_.threads; ++i) threads_.emplace_back(&MatcherService::QueryLoop, this);
   threads_.emplace_back(&MatcherService::StatusLoop, this);
@@ -174,7 +170,7 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
     }
   }
   notifier.Stopping();
-  Log("stopping");
+  LogInfo("stopping");
   // Dispatcher first (no new work), then the workers finish what is queued, then the status.
   {
     std::lock_guard<std::mutex> lock(run_mutex_);  // so the status thread cannot miss the wake-up
@@ -188,7 +184,7 @@ void MatcherService::run(const std::atomic<bool>* interrupted) {
   threads_.clear();
   if (!options_.database_path.empty()) {
     writer_->Save();
-    Log("saved " + std::to_string(writer_->database().size()) + " references to " + options_.database_path);
+    LogInfo("saved " + std::to_string(writer_->database().size()) + " references to " + options_.database_path);
   }
 }
 
@@ -214,7 +210,7 @@ void MatcherService::DispatchLoop() {
       }
     }
   } catch (const std::exception& e) {
-    Log(std::string("dispatcher failed, stopping: ") + e.what());
+    LogError("dispatcher failed, stopping: ", e.what());
     stop();
   }
 }
@@ -291,7 +287,7 @@ void MatcherService::QueryLoop() {
       WriteAnswer(answer, q->received, true);
     }
   } catch (const std::exception& e) {
-    Log(std::string("query worker failed, stopping: ") + e.what());
+    LogError("query worker failed, stopping: ", e.what());
     stop();
   }
 }
@@ -300,9 +296,11 @@ void MatcherService::WriteAnswer(vpr_msgs::msg::Answer& answer, Clock::time_poin
   dds::SetLastWriteRefusal("");
   if (!answer_writer_->write(&answer)) {
     const std::string why = dds::LastWriteRefusal();
-    Log("could not write the answer to client '" + answer.client_id() + "' (sequence " +
-        std::to_string(answer.sequence_number()) + "): " +
-        (why.empty() ? "the answer writer refused it (no client acknowledging for 10 s?)" : why));
+    ProcessLog().WriteRepeated(
+        LogLevel::kWarn, "answer not written|" + answer.client_id(),
+        "could not write the answer to client '" + answer.client_id() + "' (sequence " +
+            std::to_string(answer.sequence_number()) + "): " +
+            (why.empty() ? "the answer writer refused it (no client acknowledging for 10 s?)" : why));
     if (why.empty()) return;
     // An answer over a wire bound (a reference enrolled before the bounds, with metadata longer
     // than 64 KiB, or 1000 matches of large metadata): the client still gets one, saying so.
@@ -320,11 +318,12 @@ void MatcherService::StatusLoop() {
     while (!stopping_) {
       lock.unlock();
       PublishStatus();
+      ProcessLog().FlushRepeats();  // counts of repeated log lines whose window has passed
       lock.lock();
       run_cv_.wait_for(lock, std::chrono::milliseconds(options_.status_period_ms), [&] { return stopping_.load(); });
     }
   } catch (const std::exception& e) {
-    Log(std::string("status publisher failed: ") + e.what());
+    LogError("status publisher failed: ", e.what());
   }
 }
 
@@ -343,7 +342,8 @@ void MatcherService::PublishStatus() {
   s.latency = latency_.Percentiles();
   s.shard = options_.shard;
   vpr_msgs::msg::MatcherStatus message = ToWire(s);
-  if (!status_writer_->write(&message)) Log("could not write the status sample");
+  if (!status_writer_->write(&message))
+    ProcessLog().WriteRepeated(LogLevel::kWarn, "status not written", "could not write the status sample");
 }
 
 }  // namespace vpr::matcher

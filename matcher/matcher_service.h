@@ -57,7 +57,6 @@ class MatcherService {
   std::vector<ReceivedDescriptor> TakeQueries();
   void WriteAnswer(vpr_msgs::msg::Answer& answer, Clock::time_point received, bool record_latency);
   void PublishStatus();
-  void Log(const std::string& line) const;
 
   const MatcherOptions options_;
   const Clock::time_point started_;

@@ -1,7 +1,5 @@
 #include "request_handler.h"
 
-#include <cstdio>
-
 #include "answer_wire.h"
 #include "dds/command_wire.h"
 #include "dds/decode_guard.h"
@@ -19,9 +17,7 @@ RequestHandler::RequestHandler(VocabularyIdentity vocabulary, const ReferenceDat
   options_.shard.Check();
   VPR_CHECK(options_.default_top_k >= 1 && static_cast<uint32_t>(options_.default_top_k) <= kMaxTopK,
             "default top-k must be in [1, ", kMaxTopK, "], got ", options_.default_top_k);
-  if (!options_.log) {
-    options_.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-  }
+  if (options_.log == nullptr) options_.log = &ProcessLog();
 }
 
 vpr_msgs::msg::Answer RequestHandler::Begin(const std::string& client_id, uint64_t sequence_number) const {
@@ -46,7 +42,9 @@ vpr_msgs::msg::Answer RequestHandler::Refuse(vpr_msgs::msg::Answer answer, const
                                              const std::string& reason, const std::string& kind) {
   ++rejected_;
   if (options_.on_rejected) options_.on_rejected(kind);
-  options_.log("vpr-matcher " + options_.matcher_id + ": rejected " + who + ": " + reason);
+  // A client that keeps sending the same bad request is one line per 10 s, with the count.
+  options_.log->WriteRepeated(LogLevel::kWarn, "rejected|" + answer.client_id() + "|" + reason,
+                              "rejected " + who + ": " + reason);
   SetError(answer, reason);
   return answer;
 }
@@ -61,9 +59,11 @@ vpr_msgs::msg::Answer RequestHandler::RefuseDescriptor(const vpr_msgs::msg::Desc
   if (options_.on_rejected) options_.on_rejected("undecodable");
   uint64_t left_out = 0;
   if (refused_sample_log_.Allow(&left_out))
-    options_.log("vpr-matcher " + options_.matcher_id + ": refused a sample from client '" + request.client_id() +
-                 "' (sequence " + std::to_string(request.sequence_number()) + "): " + reason +
-                 (left_out ? " (" + std::to_string(left_out) + " more refused samples not logged)" : ""));
+    options_.log->Write(LogLevel::kWarn, "refused a sample from client '" + request.client_id() + "' (sequence " +
+                                             std::to_string(request.sequence_number()) + "): " + reason +
+                                             (left_out ? " (" + std::to_string(left_out) +
+                                                             " more refused samples not logged)"
+                                                       : ""));
   SetError(answer, reason);
   return answer;
 }
@@ -123,9 +123,11 @@ vpr_msgs::msg::Answer RequestHandler::HandleCommand(const vpr_msgs::msg::Command
     if (options_.on_rejected) options_.on_rejected("undecodable");
     uint64_t left_out = 0;
     if (refused_sample_log_.Allow(&left_out))
-      options_.log("vpr-matcher " + options_.matcher_id + ": refused a command sample from client '" +
-                   request.client_id() + "': " + dds::UndecodableReason(request) +
-                   (left_out ? " (" + std::to_string(left_out) + " more refused samples not logged)" : ""));
+      options_.log->Write(LogLevel::kWarn, "refused a command sample from client '" + request.client_id() +
+                                               "': " + dds::UndecodableReason(request) +
+                                               (left_out ? " (" + std::to_string(left_out) +
+                                                               " more refused samples not logged)"
+                                                         : ""));
     SetError(answer, "the sample could not be decoded: " + dds::UndecodableReason(request));
   } else if (request.command() == "ping") {
     SetDone(answer);
@@ -133,11 +135,11 @@ vpr_msgs::msg::Answer RequestHandler::HandleCommand(const vpr_msgs::msg::Command
     try {
       writer_.Save();
       SetDone(answer);
-      options_.log("vpr-matcher " + options_.matcher_id + ": saved " + std::to_string(database_.size()) +
-                   " references to " + writer_.snapshot_path());
+      options_.log->Write(LogLevel::kInfo,
+                          "saved " + std::to_string(database_.size()) + " references to " + writer_.snapshot_path());
     } catch (const Error& e) {
       // Not the request's fault, so not counted as rejected; the operator gets the reason.
-      options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
+      options_.log->Write(LogLevel::kError, who + " failed: " + e.what());
       SetError(answer, e.what());
     }
   } else if (request.command() == "remove" || request.command() == "remove_source") {
@@ -181,13 +183,13 @@ vpr_msgs::msg::Answer RequestHandler::Remove(const vpr_msgs::msg::Command& reque
     const size_t removed = writer_.Apply(std::move(m)).removed;
     SetRemoved(answer, removed);
     answer.database_size(database_.size());
-    options_.log("vpr-matcher " + options_.matcher_id + ": " + request.command() + " '" + request.argument() +
-                 "': " + std::to_string(removed) + " removed, database size " + std::to_string(database_.size()) +
-                 " (client '" + request.client_id() + "', sequence " + std::to_string(request.sequence_number()) +
-                 ")");
+    options_.log->Write(LogLevel::kInfo, request.command() + " '" + request.argument() +
+                                             "': " + std::to_string(removed) + " removed, database size " +
+                                             std::to_string(database_.size()) + " (client '" + request.client_id() +
+                                             "', sequence " + std::to_string(request.sequence_number()) + ")");
   } catch (const Error& e) {
     // The journal could not be written: not the request's fault; nothing was removed.
-    options_.log("vpr-matcher " + options_.matcher_id + ": " + who + " failed: " + e.what());
+    options_.log->Write(LogLevel::kError, who + " failed: " + e.what());
     SetError(answer, e.what());
   }
   return answer;

@@ -108,7 +108,8 @@ TEST(EnrolmentJournal, ARepeatWritesNothingToTheJournal) {
   DurableDatabase durable(o);
   DatabaseWriter writer(durable);
   HandlerOptions h;
-  h.log = [](const std::string&) {};
+  Logger quiet({"vpr-matcher", "unit"}, [](const LogRecord&) {});
+  h.log = &quiet;
   RequestHandler handler({"1234abcd", kV, kK}, durable.database(), writer, h);
   std::mt19937 rng(23);
   auto enrol = [&](int64_t frame) {
@@ -311,7 +312,7 @@ TEST_F(RequestHandlerTest, UndecodableSamplesAreCountedApartAndTheirLinesLimited
   EXPECT_EQ(c.rejected, 0u);
   EXPECT_EQ(log_.size(), 10u) << "at most 10 lines per 10 s";
   EXPECT_EQ(log_.front(),
-            "vpr-matcher unit: refused a sample from client 'flood' (sequence 0): the sample could not be decoded: "
+            "warn: refused a sample from client 'flood' (sequence 0): the sample could not be decoded: "
             "field 'include_sources': 70 entries, over the bound of 64");
 }
 

@@ -40,7 +40,7 @@ class MatcherWireTest : public MatcherFixture {
   int Vpr(const std::vector<std::string>& args, std::string* output) {
     ChildProcess p(VPR_CLI_EXE, args, dir_.File("vpr_" + std::to_string(runs_++) + ".log"));
     const std::optional<int> code = p.WaitExit(kTimeout * 2);
-    *output = p.Log();
+    *output = p.Output();
     return code.value_or(-1);
   }
   int runs_ = 0;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -14,6 +15,7 @@
 #include "request_handler.h"
 #include "request_wire.h"
 #include "testing/test_support.h"
+#include "util/log.h"
 
 namespace vpr::matcher {
 
@@ -27,7 +29,13 @@ constexpr int kK = 4;
 
 class RequestHandlerTest : public ::testing::Test {
  protected:
-  explicit RequestHandlerTest(std::string snapshot = "", ShardIdentity shard = {}) {
+  explicit RequestHandlerTest(std::string snapshot = "", ShardIdentity shard = {})
+      : logger_({"vpr-matcher", "unit"},
+                [this](const LogRecord& r) {
+                  std::lock_guard<std::mutex> lock(log_mutex_);
+                  log_.push_back(std::string(ToString(r.level)) + ": " + r.message);
+                },
+                {[] { return std::chrono::system_clock::time_point(); }, [this] { return now_; }}) {
     DatabaseOptions o{"1234abcd", kV, kK, 1};
     database_ = CreateDatabase(o);
     writer_ = std::make_unique<DatabaseWriter>(*database_, snapshot);
@@ -36,10 +44,7 @@ class RequestHandlerTest : public ::testing::Test {
     h.default_top_k = 3;
     h.new_place_threshold = 0.6f;
     h.shard = shard;
-    h.log = [this](const std::string& line) {
-      std::lock_guard<std::mutex> lock(log_mutex_);
-      log_.push_back(line);
-    };
+    h.log = &logger_;
     handler_ = std::make_unique<RequestHandler>(VocabularyIdentity{"1234abcd", kV, kK}, *database_, *writer_, h);
   }
 
@@ -75,11 +80,14 @@ class RequestHandlerTest : public ::testing::Test {
     return handler_->HandleCommand(c, Clock::now());
   }
 
+  // The handler's log: "level: message" lines, at the steady time now_ (for the repeat windows).
+  std::mutex log_mutex_;
+  std::vector<std::string> log_;
+  std::chrono::steady_clock::time_point now_;
+  Logger logger_;
   std::unique_ptr<ReferenceDatabase> database_;
   std::unique_ptr<DatabaseWriter> writer_;
   std::unique_ptr<RequestHandler> handler_;
-  std::mutex log_mutex_;
-  std::vector<std::string> log_;
 };
 
 }  // namespace vpr::matcher

@@ -135,7 +135,10 @@ TEST(SecureExchange, UnsecuredParticipantNeitherReadsNorWritesASecuredTopic) {
 
   ASSERT_TRUE(mapper.writer_end.WaitMatched(1));
   ASSERT_TRUE(matcher.reader_end.WaitMatched(1));
-  ASSERT_TRUE(intruder.writer_end.WaitMatched(1));  // the control's reader (and its own)
+  // Both unsecured writers matched both unsecured readers (their own and the other's) before writing:
+  // the topic is volatile, so a sample written before a reader matched never reaches it.
+  ASSERT_TRUE(intruder.writer_end.WaitMatched(2));
+  ASSERT_TRUE(control.writer_end.WaitMatched(2));
   vpr_msgs::msg::Descriptor from_intruder = Enrolment("intruder", 1), from_control = Enrolment("control", 1),
                        from_mapper = Enrolment("robot1", 1);
   ASSERT_TRUE(intruder.writer->write(&from_intruder));

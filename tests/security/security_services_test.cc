@@ -52,7 +52,7 @@ class SecuredMatcher : public ::testing::Test {
     WriteVocabulary(vocab_, v);
     vocabulary_id_ = v.id();  // the written file's CRC
     domain_ = vpr::testing::ClaimTestDomain();
-    matcher_ = std::make_unique<extractor_testing::ChildProcess>(
+    matcher_ = std::make_unique<vpr::testing::ChildProcess>(
         VPR_MATCHER_EXE,
         std::vector<std::string>{"--vocab", vocab_, "--domain", std::to_string(domain_), "--id", "secured-matcher",
                                  "--database", tmp_ / "db.vdb", "--status-period-ms", "100", "--security",
@@ -74,7 +74,7 @@ class SecuredMatcher : public ::testing::Test {
   TempDir tmp_;
   std::string vocab_, vocabulary_id_;
   int domain_ = 0;
-  std::unique_ptr<extractor_testing::ChildProcess> matcher_;
+  std::unique_ptr<vpr::testing::ChildProcess> matcher_;
 };
 
 TEST_F(SecuredMatcher, ServesEachRoleWithItsOwnGrantsOnly) {
@@ -137,7 +137,7 @@ TEST_F(SecuredMatcher, ServesEachRoleWithItsOwnGrantsOnly) {
   }
   // vpr status as an observer, and as a mapper (whose grants leave out extractor_status).
   for (const std::string who : {"obs1", "robot1"}) {
-    extractor_testing::ChildProcess status(
+    vpr::testing::ChildProcess status(
         VPR_CLI_EXE, {"status", "--domain", std::to_string(domain_), "--security",
                       Deployments::Get().Participant("main", who), "--timeout-ms", "20000", "--listen-ms", "200"});
     EXPECT_EQ(status.WaitExit(Millis(60000)), 0) << who << ":\n" << status.Output();

@@ -46,7 +46,7 @@ inline bool HaveOpenssl() { return std::system("command -v openssl >/dev/null 2>
 
 // Runs the script with `args`; returns its exit code and puts its output in `*output`.
 inline int RunScript(const std::vector<std::string>& args, std::string* output = nullptr) {
-  extractor_testing::ChildProcess p("/bin/bash", [&] {
+  vpr::testing::ChildProcess p("/bin/bash", [&] {
     std::vector<std::string> all{kScript};
     all.insert(all.end(), args.begin(), args.end());
     return all;
