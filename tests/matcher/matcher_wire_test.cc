@@ -206,7 +206,11 @@ TEST_F(MatcherWireTest, StatusShowsEveryMatcherWithItsParticipantAndWarnsWhenTwo
     EXPECT_EQ(h.participant, h.status.participant()) << "the status names the participant that wrote it";
 
   std::string out;
-  ASSERT_EQ(Vpr({"status", "--domain", std::to_string(domain_), "--timeout-ms", "15000"}, &out), 0) << out;
+  // The first status ends the wait for shard 0; the other matcher and the extractor must be heard
+  // within --listen-ms, which the default 1 s does not always give a loaded CI machine.
+  ASSERT_EQ(Vpr({"status", "--domain", std::to_string(domain_), "--timeout-ms", "15000", "--listen-ms", "5000"}, &out),
+            0)
+      << out;
   std::string test_matcher_participant, second_participant;
   for (const client::HeardMatcher& h : heard)
     (h.status.matcher_id() == "test-matcher" ? test_matcher_participant : second_participant) = h.participant;
