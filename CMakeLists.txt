@@ -30,11 +30,14 @@ find_package(ZLIB REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(Threads REQUIRED)
+# Every executable's command line (common/util/command_line.h); Debian libcli11-dev, header-only.
+find_package(CLI11 2.1 CONFIG REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
+add_subdirectory(cli)
 
 # Install, the exported package and the .deb (docs/deployment.md): one place, naming the targets.
 include(cmake/VprInstall.cmake)

@@ -41,7 +41,8 @@
 #include "dds/topics.h"
 #include "dds/wire_version.h"
 #include "util/check.h"
-#include "util/flags.h"
+#include "util/command_line.h"
+#include "util/flag_checks.h"
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 namespace vpr::bench {
@@ -51,18 +52,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace fs = std::filesystem;
 using Millis = std::chrono::milliseconds;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-const char* kHelp =
-    "usage: vpr_bench_security [flags]\n"
-    "  DDS-Security cost on loopback per governance protection: round trip and throughput of ~40 KB samples.\n"
-    "  --rounds N          interleaved rounds (default 5)\n"
-    "  --round-trips N     round trips timed per pair and round (default 200)\n"
-    "  --samples N         descriptors per throughput run (default 500)\n"
-    "  --words W --dim K   descriptor size: W x K floats (default 26 x 384 = 40 KB)\n"
-    "  --protections LIST  comma list of: unsecured, sign, payload, rtps, rtps-origin (make_credentials.sh's\n"
-    "                      default), full, rtps+payload, submessage-origin, sign-origin+payload\n"
-    "                      (default unsecured,sign,payload,rtps,rtps-origin,full)\n"
-    "  --transports LIST   comma list of: udp, shm (default udp,shm)\n";
 
 constexpr Millis kTimeout{20000};
 
@@ -82,15 +71,50 @@ const std::vector<Protection> kProtections = {
     {"full", "ENCRYPT", "ENCRYPT", "ENCRYPT"},
 };
 
-std::vector<std::string> Split(const std::string& list) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= list.size()) {
-    const size_t comma = std::min(list.find(',', start), list.size());
-    if (comma > start) out.push_back(list.substr(start, comma - start));
-    start = comma + 1;
+// What the benchmark is told.
+struct SecurityBenchSettings {
+  int rounds = 5;          // --rounds N: interleaved rounds
+  int round_trips = 200;   // --round-trips N: round trips timed per pair and round
+  int samples = 500;       // --samples N: descriptors per throughput run
+  int words = 26;          // --words W: descriptor size W x K floats
+  int dim = 384;           // --dim K
+  // --protections LIST: the governance choices timed (kProtections' names)
+  std::vector<std::string> protections = {"unsecured", "sign", "payload", "rtps", "rtps-origin", "full"};
+  std::vector<std::string> transports = {"udp", "shm"};  // --transports LIST
+};
+
+void Bind(CLI::App& app, SecurityBenchSettings* s) {
+  app.add_option("--rounds", s->rounds, "interleaved rounds")->type_name("N")->check(InRange(1, 1000));
+  app.add_option("--round-trips", s->round_trips, "round trips timed per pair and round")
+      ->type_name("N")
+      ->check(InRange(1, 1000000));
+  app.add_option("--samples", s->samples, "descriptors per throughput run")
+      ->type_name("N")
+      ->check(InRange(1, 10000000));
+  app.add_option("--words", s->words, "descriptor size: W x K floats (26 x 384 = 40 KB)")
+      ->type_name("W")
+      ->check(InRange(1, 100000));
+  app.add_option("--dim", s->dim, "K of the descriptor size")->type_name("K")->check(InRange(1, 100000));
+  std::vector<std::string> names;
+  std::string listed;
+  for (const Protection& p : kProtections) {
+    names.push_back(p.name);
+    listed += (listed.empty() ? "" : ", ") + p.name;
   }
-  return out;
+  app.add_option("--protections", s->protections,
+                 "comma list of: " + listed +
+                     " (make_credentials.sh's default: rtps-origin); must include unsecured, the ratios' baseline")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->check(OneOf(names));
+  app.add_option("--transports", s->transports, "comma list of: udp, shm")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->check(OneOf({"udp", "shm"}));
+  app.final_callback([s] {
+    VPR_CHECK(std::find(s->protections.begin(), s->protections.end(), "unsecured") != s->protections.end(),
+              "--protections must include 'unsecured' (the ratios' baseline)");
+  });
 }
 
 // Runs the credentials script for one protection into `dir` (participants bench-matcher, bench-mapper).
@@ -311,27 +335,14 @@ std::string LoadAverage() {
   return a + " " + b + " " + c;
 }
 
-int Run(int argc, char** argv) {
-  Flags flags(argc, argv, 1, {"help"});
-  if (flags.Has("help")) {
-    std::printf("%s", kHelp);
-    return 0;
-  }
-  flags.AllowOnly({"help", "rounds", "round-trips", "samples", "words", "dim", "protections", "transports"});
-  const int rounds = flags.Int("rounds", 5), round_trips = flags.Int("round-trips", 200);
-  const int samples = flags.Int("samples", 500), words = flags.Int("words", 26), dim = flags.Int("dim", 384);
-  VPR_CHECK(rounds >= 1 && round_trips >= 1 && samples >= 1 && words >= 1 && dim >= 1,
-            "--rounds, --round-trips, --samples, --words and --dim must be >= 1");
+int Run(const SecurityBenchSettings& settings) {
+  const int rounds = settings.rounds, round_trips = settings.round_trips;
+  const int samples = settings.samples, words = settings.words, dim = settings.dim;
   std::vector<Protection> protections;
-  for (const std::string& name : Split(flags.String("protections", "unsecured,sign,payload,rtps,rtps-origin,full"))) {
-    const auto it = std::find_if(kProtections.begin(), kProtections.end(), [&](const auto& p) { return p.name == name; });
-    VPR_CHECK(it != kProtections.end(), "--protections: unknown protection '", name, "'");
-    protections.push_back(*it);
-  }
-  VPR_CHECK(std::any_of(protections.begin(), protections.end(), [](const auto& p) { return p.rtps.empty(); }),
-            "--protections must include 'unsecured' (the ratios' baseline)");
-  const std::vector<std::string> transports = Split(flags.String("transports", "udp,shm"));
-  for (const std::string& t : transports) VPR_CHECK(t == "udp" || t == "shm", "--transports: unknown '", t, "'");
+  for (const std::string& name : settings.protections)
+    protections.push_back(
+        *std::find_if(kProtections.begin(), kProtections.end(), [&](const auto& p) { return p.name == name; }));
+  const std::vector<std::string>& transports = settings.transports;
   if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
     std::printf("vpr_bench_security: skipped (openssl not found; Debian: openssl)\n");
     return 0;
@@ -394,10 +405,11 @@ int Run(int argc, char** argv) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
-  try {
-    return vpr::bench::Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vpr_bench_security: %s\n", e.what());
-    return 1;
-  }
+  CLI::App app{"DDS-Security cost on loopback per governance protection: round trip and throughput of ~40 KB "
+               "samples.",
+               "vpr_bench_security"};
+  vpr::SetUpCommandLine(app);
+  vpr::bench::SecurityBenchSettings settings;
+  vpr::bench::Bind(app, &settings);
+  return vpr::RunMain(app, argc, argv, [&] { return vpr::bench::Run(settings); });
 }

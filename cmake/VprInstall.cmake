@@ -42,6 +42,9 @@ file(GLOB vpr_dds_profiles ${PROJECT_SOURCE_DIR}/deploy/dds/*.xml)
 file(GLOB vpr_model_specs ${PROJECT_SOURCE_DIR}/deploy/models/*.model)
 install(FILES ${vpr_dds_profiles} DESTINATION ${VPR_INSTALL_DATA_DIR}/dds COMPONENT runtime)
 install(FILES ${vpr_model_specs} DESTINATION ${VPR_INSTALL_DATA_DIR}/models COMPONENT runtime)
+# Example settings for the units' --config /etc/vpr/*.toml (docs/deployment.md, "Config files").
+file(GLOB vpr_configs ${PROJECT_SOURCE_DIR}/deploy/config/*.toml)
+install(FILES ${vpr_configs} DESTINATION ${VPR_INSTALL_DATA_DIR}/config COMPONENT runtime)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh
         DESTINATION ${VPR_INSTALL_DATA_DIR}/security COMPONENT runtime)
 file(GLOB vpr_docs ${PROJECT_SOURCE_DIR}/docs/*.md)

@@ -7,13 +7,13 @@ add_library(vpr_extractor STATIC
   delivery_window.cc
   extraction_pipeline.cc
   extractor_status_wire.cc
+  extractor_flags.cc
   extractor_options.cc
   extractor_service.cc
   frame.cc
   frame_message.cc
   image_folder_source.cc
   image_from_wire.cc
-  log.cc
   source_stats.cc
   video_source.cc
 )

@@ -2,7 +2,7 @@
 
 #include <exception>
 
-#include "extractor/log.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -46,11 +46,19 @@ void ExtractionPipeline::Work(FeatureNetwork& network) {
   while (std::optional<Frame> frame = queue_.Pop()) Process(network, *frame);
 }
 
+namespace {
+void LogSkipped(const std::string& source, int64_t frame, const std::string& why) {
+  ProcessLog().WriteRepeated(LogLevel::kWarn, source + "|" + why,
+                             "source " + source + " frame " + std::to_string(frame) + ": " + why);
+}
+}  // namespace
+
 void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   SourceCounters& c = stats_.at(frame.source);
   const Expected<cv::Mat> image = DecodeFrame(frame, max_pixels_);
   if (!image) {
     c.failed++;
+    // Rate-limited per source and reason: a camera that sends only bad frames is one line per 10 s.
     Fail(frame, "skipped: " + image.error());
     return;
   }
@@ -79,7 +87,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
 }
 
 void ExtractionPipeline::Fail(const Frame& frame, const std::string& reason) {
-  Log("source ", names_[frame.source], " frame ", frame.frame, ": ", reason);
+  LogSkipped(names_[frame.source], frame.frame, reason);
   if (failed_) failed_(frame, reason);
 }
 

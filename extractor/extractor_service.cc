@@ -6,9 +6,9 @@
 #include "extractor/dds_image_source.h"
 #include "extractor/frame_message.h"
 #include "extractor/image_folder_source.h"
-#include "extractor/log.h"
 #include "extractor/video_source.h"
 #include "io/vocabulary_file.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -123,7 +123,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
         report_.Add(o);
       },
       static_cast<uint64_t>(options_.max_pixels));
-  Log("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
+  LogInfo("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
       options_.queue, ", in flight at most ", options_.max_in_flight, ", DDS domain ", options_.dds.domain,
@@ -159,7 +159,7 @@ void ExtractorService::OnResolved(const FrameOutcome& outcome, const vpr_msgs::m
   if (outcome.frame.role == Role::kQuery)
     answers_.Add(answer ? ToAnswerRecord(outcome.frame, *answer) : UnansweredRecord(outcome.frame, outcome.reason));
   if (outcome.outcome == Outcome::kRejected)
-    Log("source ", outcome.frame.source, " frame ", outcome.frame.frame, ": rejected by the matcher: ", outcome.reason);
+    LogWarn("source ", outcome.frame.source, " frame ", outcome.frame.frame, ": rejected by the matcher: ", outcome.reason);
 }
 
 void ExtractorService::StartInputs(bool live) {
@@ -194,7 +194,7 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
   for (const auto& in : options_.inputs) has_finite |= !in.live();
   if (has_finite) {
     // Folder and video frames are never dropped, so they wait for a matcher to answer the handshake.
-    Log("waiting up to ", options_.wait_matcher_ms, " ms for a matcher");
+    LogInfo("waiting up to ", options_.wait_matcher_ms, " ms for a matcher");
     const auto deadline = Clock::now() + std::chrono::milliseconds(options_.wait_matcher_ms);
     // In slices, so that SIGINT is not ignored while waiting.
     bool matched = false;
@@ -208,23 +208,24 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
            " with profile '", options_.dds.profile,
            "': start vpr-matcher with the same --domain and profile, or raise --wait-matcher-ms");
     }
-    Log("matcher found after ", static_cast<int>(Seconds(Clock::now() - started_) * 1000), " ms; starting input");
+    LogInfo("matcher found after ", static_cast<int>(Seconds(Clock::now() - started_) * 1000), " ms; starting input");
     StartInputs(/*live=*/false);
   }
 
   bool announced_done = false;
   while (!stopping()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling a flag a signal handler sets
+    ProcessLog().FlushRepeats();  // counts of repeated log lines whose window has passed
     notifier_.WatchdogTick();
     if (has_finite && !options_.HasLiveInputs() && FiniteInputsDone()) {
       if (options_.exit_when_done) break;
-      if (!announced_done) Log("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
+      if (!announced_done) LogInfo("all folder/video input delivered; running until SIGINT (see --exit-when-done)");
       announced_done = true;
     }
     // Folder/video input whose matcher went silent: waited for within --finish-timeout-ms, then the
     // run ends (a live input keeps running: its frames wait in the window or are dropped, counted).
     if (!options_.HasLiveInputs() && window_->Stalled() >= std::chrono::milliseconds(options_.finish_timeout_ms)) {
-      Log("error: the matcher answered none of ", window_->in_flight(), " requests for ", options_.finish_timeout_ms,
+      LogError("the matcher answered none of ", window_->in_flight(), " requests for ", options_.finish_timeout_ms,
           " ms (--finish-timeout-ms): giving up; the frames not stored are listed below");
       return Finish(/*gave_up=*/true);
     }
@@ -247,21 +248,21 @@ int ExtractorService::Finish(bool gave_up) {
   queue_.Close();
   pipeline_->Join();  // what was queued is still encoded and handed to the window
   if (window_->in_flight() > 0)
-    Log("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting up to ",
+    LogInfo("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting up to ",
         options_.finish_timeout_ms, " ms for the matcher's answers to ", window_->in_flight(), " requests");
   const size_t unconfirmed = window_->Drain();
   if (unconfirmed > 0)
-    Log("warning: ", unconfirmed, " requests got no answer from the matcher within ", options_.finish_timeout_ms,
+    LogWarn(unconfirmed, " requests got no answer from the matcher within ", options_.finish_timeout_ms,
         " ms");
   int code = report_.AllDelivered() ? 0 : 1;
   try {
     if (!options_.answers_csv.empty()) {
       answers_.WriteCsv(options_.answers_csv, SourceIds(options_));
-      Log("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
+      LogInfo("wrote ", answers_.size(), " query answers to ", options_.answers_csv);
     }
     if (!options_.not_stored_file.empty()) report_.WriteNotDelivered(options_.not_stored_file);
   } catch (const Error& e) {
-    Log("error: ", e.what());
+    LogError(e.what());
     code = 1;
   }
   const std::string summary = Summary();
@@ -281,7 +282,7 @@ void ExtractorService::LogStats() {
     std::snprintf(rate, sizeof rate, " (%.1f encoded/s, %llu dropped in the last %.1f s)",
                   (now.encoded - before.encoded) / dt, static_cast<unsigned long long>(now.dropped - before.dropped),
                   dt);
-    Log(stats_.Line(s), rate);
+    LogInfo(stats_.Line(s), rate);
     last_snapshot_[s] = now;
   }
 }

@@ -3,8 +3,8 @@
 #include <chrono>
 #include <filesystem>
 
-#include "extractor/log.h"
 #include "util/check.h"
+#include "util/log.h"
 
 namespace vpr::extractor {
 
@@ -31,10 +31,10 @@ void VideoSource::Run() {
     try {
       got = capture_.read(image);
     } catch (const cv::Exception& e) {
-      Log(device_ ? "camera device " : "video ", location_, ": read failed at frame ", index, ": ", e.what());
+      LogWarn(device_ ? "camera device " : "video ", location_, ": read failed at frame ", index, ": ", e.what());
     }
     if (!got || image.empty()) {
-      if (device_) Log("camera device ", location_, ": no more frames after ", index, " (disconnected?)");
+      if (device_) LogWarn("camera device ", location_, ": no more frames after ", index, " (disconnected?)");
       break;
     }
     Frame f;

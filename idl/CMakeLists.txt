@@ -58,6 +58,7 @@ add_library(vpr_idl
   dds/command_wire.cc
   dds/credential_check.cc
   dds/decode_guard.cc
+  dds/dds_flags.cc
   dds/descriptor_wire.cc
   dds/middleware_log.cc
   dds/participant.cc

@@ -20,6 +20,7 @@
 #include "log_limiter.h"
 #include "request_validation.h"
 #include "shard_identity.h"
+#include "util/log.h"
 
 namespace vpr::matcher {
 
@@ -30,8 +31,9 @@ struct HandlerOptions {
   int default_top_k = 10;              // matches per query when the request's top_k is 0
   DeciderOptions decision;             // how queries are decided (re-ranking, margin, sequences, threshold)
   ShardIdentity shard;                 // which enrolments are this matcher's; echoed in every answer
-  // Where refusals and failures are reported, one line each; default: stderr.
-  std::function<void(const std::string& line)> log;
+  // Where refusals (rate-limited per client and reason), changes and failures are logged, one line
+  // each; nullptr = the process's log (ProcessLog()).
+  Logger* log = nullptr;
   // Called with each refusal's kind ("vocabulary", "shape", "command", ...: RequestStatus::kind) for
   // the metrics; empty = nothing. Runs on the handling thread: must not block.
   std::function<void(const std::string& kind)> on_rejected;

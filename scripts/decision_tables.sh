@@ -18,7 +18,7 @@ work=${2:-$build/decisions}
 mkdir -p "$work"
 export VPR_SHARED_DIR=${VPR_SHARED_DIR:-$root/../shared}
 gp=$VPR_SHARED_DIR/datasets/gardens_point_walking
-vpr=$build/common/cli/vpr
+vpr=$build/cli/vpr
 seeds=${SEEDS:-"20190101 1 2"}
 tolerances=${TOLERANCES:-"2 3"}
 [ -x "$vpr" ] || { echo "build first: $vpr not found" >&2; exit 1; }

@@ -30,6 +30,7 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(idl)
+add_subdirectory(cli)
 add_subdirectory(extractor)
 add_subdirectory(matcher)
 add_subdirectory(deploy)

@@ -24,12 +24,20 @@
 
 namespace vpr::dds {
 
+// The largest DDS domain id: RTPS port numbers (7400 + 250 x domain + ...) must fit in 16 bits.
+constexpr int kMaxDomainId = 232;
+
+// Bound to the command line by AddDdsFlags (dds/dds_flags.h).
 struct DdsOptions {
-  int domain = 0;              // DDS domain id (tests give each run its own)
-  std::string profiles_file;   // Fast DDS XML; empty = $VPR_DDS_PROFILES, else loopback.xml in share/vpr/dds (util/data_dir.h)
-  std::string profile = "loopback";  // participant profile in that file: loopback | lan | ds_client | ...
-  std::string topic_namespace{};     // ROS 2 namespace of the vpr topics (dds/topics.h); empty = none
-  std::string security_dir = "";  // DDS-Security folder; "" = $VPR_DDS_SECURITY, else unsecured; "none" = unsecured
+  int domain = 0;             // --domain: DDS domain id, 0..kMaxDomainId (tests give each run its own)
+  // --dds-profiles: Fast DDS XML; empty = $VPR_DDS_PROFILES, else loopback.xml in <prefix>/share/vpr/dds
+  // (util/data_dir.h)
+  std::string profiles_file;
+  std::string profile =
+      "loopback";  // --dds-profile: participant profile in that file: loopback | lan | ds_client | ...
+  std::string topic_namespace{};  // ROS 2 namespace of the vpr topics (dds/topics.h); empty = none
+  // --security: DDS-Security folder; "" = $VPR_DDS_SECURITY, else unsecured; "none" = unsecured.
+  std::string security_dir = "";
   void Check() const;
 };
 

@@ -56,6 +56,7 @@ set(readers
   ${src}/common/vlad/nearest_word.cc
   ${src}/common/vlad/vlad_descriptor.cc
   ${src}/common/vlad/vocabulary.cc
+  ${src}/common/util/data_dir.cc
   ${src}/extractor/image_from_wire.cc
   ${src}/idl/dds/cdr_check.cc
   ${src}/idl/dds/command_wire.cc

@@ -26,8 +26,8 @@ class MatcherJournalTest : public MatcherFixture {
   std::pair<int, std::string> StartAndExit(const std::vector<std::string>& args, const std::string& log) {
     ChildProcess& m = StartMatcher(args, log);
     const std::optional<int> code = m.WaitExit(kTimeout);
-    EXPECT_TRUE(code.has_value()) << "vpr-matcher kept running: " << m.Log();
-    return {code.value_or(-1), m.Log()};
+    EXPECT_TRUE(code.has_value()) << "vpr-matcher kept running: " << m.Output();
+    return {code.value_or(-1), m.Output()};
   }
 };
 
@@ -88,7 +88,7 @@ TEST_F(MatcherJournalTest, DamageInTheMiddleRefusesTheStartAndSalvageKeepsEveryI
   StartMatcher({"--database", db_path(), "--salvage"}, "salvage.log");
   auto c = Connect();
   EXPECT_EQ(c->LatestStatus(kTimeout).database_size(), 39u);
-  const std::string salvage_log = matcher_->Log();
+  const std::string salvage_log = matcher_->Output();
   EXPECT_NE(salvage_log.find("salvaged: kept 39 valid records, lost 1 record"), std::string::npos) << salvage_log;
   const size_t kept_as = salvage_log.find("the damaged journal is kept as '");
   ASSERT_NE(kept_as, std::string::npos) << salvage_log;
@@ -111,7 +111,7 @@ TEST_F(MatcherJournalTest, DamageInTheMiddleRefusesTheStartAndSalvageKeepsEveryI
   // Ids go on above any the lost record could have held.
   EXPECT_GT(c->Enrol(enrolled.begin()->second, "cam", 99, 0, "", kTimeout), 41u);
   c.reset();
-  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Log();
+  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Output();
 }
 
 TEST_F(MatcherJournalTest, ASecondMatcherOnTheSameDatabaseIsRefusedNamingTheFirst) {
@@ -126,10 +126,10 @@ TEST_F(MatcherJournalTest, ASecondMatcherOnTheSameDatabaseIsRefusedNamingTheFirs
   ChildProcess second(VPR_MATCHER_EXE,
                       {"--vocab", vocabulary_.path, "--domain", std::to_string(TestDomain()), "--database", db_path()},
                       dir_.File("second.log"));
-  ASSERT_EQ(second.WaitExit(kTimeout), std::optional<int>(1)) << second.Log();
+  ASSERT_EQ(second.WaitExit(kTimeout), std::optional<int>(1)) << second.Output();
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
-  const std::string log = second.Log();
+  const std::string log = second.Output();
   EXPECT_NE(log.find("database '" + db_path() + "' is in use by another process (pid " +
                      std::to_string(first.pid()) + " host " + host + " since "),
             std::string::npos)
@@ -144,7 +144,7 @@ TEST_F(MatcherJournalTest, ASecondMatcherOnTheSameDatabaseIsRefusedNamingTheFirs
   CleanSharedMemoryOfTheDead();
   StartMatcher({"--database", db_path()}, "after.log");
   EXPECT_EQ(Connect()->LatestStatus(kTimeout).database_size(), 2u);
-  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Log();
+  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Output();
 }
 
 // The real matcher on a 1 MiB filesystem that fills up: the enrolments it cannot journal are
@@ -183,7 +183,7 @@ TEST_F(MatcherJournalTest, AFullDiskRefusesOnlyTheEnrolmentsItHits) {
   EXPECT_EQ(next, acknowledged.rbegin()->first + 1) << "a refused enrolment spent an id";
   acknowledged[next] = d;
   c.reset();
-  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Log();
+  EXPECT_EQ(matcher_->Terminate(), 0) << matcher_->Output();
   const std::unique_ptr<ReferenceDatabase> saved = ReadDatabase(db, vocabulary_.id, 1);
   EXPECT_EQ(saved->size(), acknowledged.size());
   for (const auto& [id, descriptor] : acknowledged) {
@@ -202,10 +202,11 @@ TEST_F(MatcherJournalTest, AFifoOrADeviceIsRefusedAtOnce) {
   EXPECT_NE(database_log.find("--database '" + fifo + "' is a FIFO (named pipe), not a regular file"),
             std::string::npos)
       << database_log;
+  // --vocab is checked while the command line is parsed (util/flag_checks.h): a usage error, exit 2.
   for (const std::string& vocab : {fifo, std::string("/dev/zero")}) {
     ChildProcess m(VPR_MATCHER_EXE, {"--vocab", vocab, "--domain", std::to_string(domain_)}, dir_.File("vocab.log"));
-    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(1)) << m.Log();
-    EXPECT_NE(m.Log().find("vocabulary '" + vocab + "': is a "), std::string::npos) << m.Log();
+    ASSERT_EQ(m.WaitExit(kTimeout), std::optional<int>(2)) << m.Output();
+    EXPECT_NE(m.Output().find("--vocab: '" + vocab + "' is not a file"), std::string::npos) << m.Output();
   }
 }
 

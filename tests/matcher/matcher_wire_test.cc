@@ -40,7 +40,7 @@ class MatcherWireTest : public MatcherFixture {
   int Vpr(const std::vector<std::string>& args, std::string* output) {
     ChildProcess p(VPR_CLI_EXE, args, dir_.File("vpr_" + std::to_string(runs_++) + ".log"));
     const std::optional<int> code = p.WaitExit(kTimeout * 2);
-    *output = p.Log();
+    *output = p.Output();
     return code.value_or(-1);
   }
   int runs_ = 0;
@@ -206,7 +206,11 @@ TEST_F(MatcherWireTest, StatusShowsEveryMatcherWithItsParticipantAndWarnsWhenTwo
     EXPECT_EQ(h.participant, h.status.participant()) << "the status names the participant that wrote it";
 
   std::string out;
-  ASSERT_EQ(Vpr({"status", "--domain", std::to_string(domain_), "--timeout-ms", "15000"}, &out), 0) << out;
+  // The first status ends the wait for shard 0; the other matcher and the extractor must be heard
+  // within --listen-ms, which the default 1 s does not always give a loaded CI machine.
+  ASSERT_EQ(Vpr({"status", "--domain", std::to_string(domain_), "--timeout-ms", "15000", "--listen-ms", "5000"}, &out),
+            0)
+      << out;
   std::string test_matcher_participant, second_participant;
   for (const client::HeardMatcher& h : heard)
     (h.status.matcher_id() == "test-matcher" ? test_matcher_participant : second_participant) = h.participant;

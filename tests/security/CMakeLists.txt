@@ -13,9 +13,8 @@ endif()
 foreach(name documents credentials grants exchange flags services)
   set(target security_${name}_test)
   add_executable(${target} security_${name}_test.cc)
-  # tests/extractor/testing/child_process.h runs the script and the executables; tests/common/testing/.
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/extractor
-                                               ${PROJECT_SOURCE_DIR}/tests/common)
+  # tests/common/testing/ (child_process.h runs the script and the executables, dds_domain.h).
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/common)
   target_link_libraries(${target} PRIVATE GTest::gtest_main vpr_common vpr_idl vpr_warnings)
   target_compile_definitions(${target} PRIVATE
     VPR_MAKE_CREDENTIALS="${PROJECT_SOURCE_DIR}/deploy/security/make_credentials.sh"

@@ -36,7 +36,7 @@ std::string StartError(const std::string& dir, int domain = -1) {
 void SignWithPermissionsCa(const std::string& xml, const std::string& root, const std::string& out) {
   const std::string in = out + ".xml";
   WriteText(in, xml);
-  extractor_testing::ChildProcess openssl("/usr/bin/env", {"openssl", "smime", "-sign", "-text", "-in", in, "-out", out,
+  vpr::testing::ChildProcess openssl("/usr/bin/env", {"openssl", "smime", "-sign", "-text", "-in", in, "-out", out,
                                                            "-signer", root + "/ca/permissions_ca.pem", "-inkey",
                                                            root + "/ca/permissions_ca.key"});
   ASSERT_EQ(openssl.WaitExit(Millis(30000)), 0) << openssl.Output();

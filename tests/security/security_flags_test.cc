@@ -33,7 +33,7 @@ class SecurityFlags : public ::testing::Test {
 
   // Runs `exe args...`; expects exit code 1 with the missing key named.
   void ExpectRefusedNamingTheKey(const std::string& exe, const std::vector<std::string>& args) {
-    extractor_testing::ChildProcess p(exe, args);
+    vpr::testing::ChildProcess p(exe, args);
     const std::optional<int> code = p.WaitExit(Millis(60000));
     EXPECT_EQ(code, 1) << p.Output();
     EXPECT_NE(p.Output().find("'" + dir_ + "/key.pem' is missing"), std::string::npos) << p.Output();
