@@ -72,6 +72,29 @@ TEST_F(ExtractorFlags, ExitWhenDoneTakesAValue) {
             "unknown option --exit-when-don (did you mean --exit-when-done?)");
 }
 
+TEST_F(ExtractorFlags, DeliveryFlagsLandInTheirFields) {
+  const std::string night = dir_.File("night");
+  const ExtractorOptions d = Parse({"--vocab", vocab_, "--images", night});
+  EXPECT_EQ(d.max_in_flight, 128);
+  EXPECT_EQ(d.resend_after_ms, 2000);
+  EXPECT_FALSE(d.allow_duplicates);
+  EXPECT_EQ(d.not_stored_file, "");
+  const ExtractorOptions o = Parse({"--vocab", vocab_, "--images", night, "--max-in-flight", "4", "--resend-after-ms",
+                                    "250", "--allow-duplicates", "--not-stored", dir_.File("missing.csv"),
+                                    "--finish-timeout-ms", "700"});
+  EXPECT_EQ(o.max_in_flight, 4);
+  EXPECT_EQ(o.resend_after_ms, 250);
+  EXPECT_TRUE(o.allow_duplicates);
+  EXPECT_EQ(o.not_stored_file, dir_.File("missing.csv"));
+  EXPECT_EQ(o.finish_timeout_ms, 700);
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", night, "--max-in-flight", "0"}),
+            "--max-in-flight must be >= 1, got 0");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", night, "--resend-after-ms", "0"}),
+            "--resend-after-ms must be >= 1, got 0");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", night, "--not-stored", "/nonexistent/dir/x.csv"}),
+            "--not-stored: folder '/nonexistent/dir' does not exist");
+}
+
 TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
   EXPECT_EQ(Error({"--images", dir_.File("night")}), "missing required flag --vocab");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", "/nonexistent"}), "--images: folder '/nonexistent' not found");
