@@ -54,8 +54,8 @@ void AddDecisionFlags(CLI::App& app, DecisionFlags* f) {
       ->type_name("L")
       ->default_str("10")
       ->group(group);
-  app.add_option("--sequence-speeds", f->sequence_speeds, "relative speeds of the sequence lines")
-      ->type_name("MIN:MAX[:STEP]")
+  app.add_option("--sequence-speeds", f->sequence_speeds, "relative speeds of the sequence lines, MIN:MAX or MIN:MAX:STEP")
+      ->type_name("SPEEDS")
       ->default_str("0.8:1.25:0.05")
       ->group(group);
   app.add_option("--sequence-max-gap", f->sequence_max_gap, "a query frame jump above G restarts the source's sequence")
@@ -69,7 +69,7 @@ void AddDecisionFlags(CLI::App& app, DecisionFlags* f) {
       ->check(OneOf({"cosine", "reranked", "margin", "sequence", "sequence-margin"}))
       ->group(group);
   app.add_option("--threshold", f->threshold,
-                 "default: V's threshold at precision 0.99 in docs/results.md: margin 0.0852, reranked 0.3494, "
+                 "the decision's threshold; default: V's threshold at precision 0.99 in docs/results.md: margin 0.0852, reranked 0.3494, "
                  "sequence 0.164, sequence-margin 0.0204; cosine 0.1")
       ->type_name("T")
       ->default_str("")
