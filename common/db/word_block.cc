@@ -3,26 +3,16 @@
 #include <algorithm>
 #include <cassert>
 
+#include "vlad/fixed_order_dot.h"
+
 namespace vpr {
 
 namespace {
 
-// Dot product in a fixed order: 32 interleaved partial sums, a fixed pairwise reduction, then the
-// K % 32 tail. Eigen's gemv was measured as fast here (memory-bound) but rounds a row differently
-// depending on how many rows the block has and where the row sits, which would let identical
-// descriptors score differently and break ties by rounding noise.
-inline float RowDot(const float* a, const float* b, int K) {
-  constexpr int kLanes = 32;
-  float acc[kLanes] = {};
-  int k = 0;
-  for (; k + kLanes <= K; k += kLanes)
-    for (int l = 0; l < kLanes; ++l) acc[l] += a[k + l] * b[k + l];
-  for (int width = kLanes / 2; width > 0; width /= 2)
-    for (int l = 0; l < width; ++l) acc[l] += acc[l + width];
-  float sum = acc[0];
-  for (; k < K; ++k) sum += a[k] * b[k];
-  return sum;
-}
+// Float rows are scored with FixedOrderDot (vlad/fixed_order_dot.h): 32 interleaved partial sums, a
+// fixed pairwise reduction, then the K % 32 tail. Eigen's gemv was measured as fast here (memory-bound)
+// but rounds a row differently depending on how many rows the block has and where the row sits, which
+// would let identical descriptors score differently and break ties by rounding noise.
 
 // The same order over a half row: each 32-value chunk is widened exactly, then accumulated as above,
 // so a half row scores bit-identically to a float row holding the same (rounded) values.
@@ -113,7 +103,7 @@ void WordBlock::AddDots(const float* query, size_t begin, size_t end, float* sco
                    [](const Half* a, const float* b, int K) { return RowDotHalf(a, b, K); });
   else
     AddChunkedDots(floats_, slot_of_row_, query, K_, begin, end, scores,
-                   [](const float* a, const float* b, int K) { return RowDot(a, b, K); });
+                   [](const float* a, const float* b, int K) { return FixedOrderDot(a, b, K); });
 }
 
 void WordBlock::Compact(const std::vector<SlotIndex>& new_slot) {
