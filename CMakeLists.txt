@@ -22,6 +22,10 @@ endif()
 if(VPR_NATIVE_ARCH)
   add_compile_options(-march=native)
 endif()
+# No build path in any binary: __FILE__ in library macros (OpenSSL's OPENSSL_free, asserts) would
+# otherwise name the source and build trees in installed programs (tests/install checks). The
+# build tree is listed last so that it wins when it lies inside the source tree.
+add_compile_options("-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=" "-ffile-prefix-map=${CMAKE_BINARY_DIR}/=")
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
