@@ -10,6 +10,7 @@ add_executable(vpr
   cmd_eval.cc
   eval_decisions.cc
   eval_montage.cc
+  query_montage.cc
   dds_support.cc
   cmd_enrol.cc
   cmd_query.cc

@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/dds_support.h"
+#include "cli/query_montage.h"
 #include "util/check.h"
 #include "util/command_line.h"
 
@@ -26,12 +27,14 @@ struct QuerySettings {
   double exclude_recent_seconds = 0;  // --exclude-recent-seconds: the source's references younger than this
   std::string source;                 // --source NAME: the queries' own source; query i is its frame i
   MatcherConnection connection;       // DDS flags, --timeout-ms, --shards
+  QueryMontageSettings montage;       // --montage FILE, --reference-images, --query-images
 
   void Check() const;
 };
 
 void QuerySettings::Check() const {
   inputs.Check();
+  montage.Check(inputs);
   VPR_CHECK(query.k >= 1, "--top-k must be at least 1, got ", query.k);
   VPR_CHECK(query.exclude_recent_frames >= 0, "--exclude-recent-frames must be >= 0, got ",
             query.exclude_recent_frames);
@@ -46,6 +49,9 @@ int Query(const QuerySettings& s) {
   client::QueryOptions o = s.query;
   o.exclude_recent_ns = static_cast<int64_t>(s.exclude_recent_seconds * 1e9);
   const client::Millis timeout = s.connection.timeout();
+  // Prepared before anything is sent: a missing image or flag fails the command first.
+  std::unique_ptr<QueryMontage> montage;
+  if (!s.montage.path.empty()) montage = std::make_unique<QueryMontage>(s.montage, s.inputs, in);
   auto c = Connect(s.connection, in.vocabulary_id, client::RequestTopic::kQueries);
   int known = 0;
   size_t partial = 0;
@@ -73,6 +79,7 @@ int Query(const QuerySettings& s) {
       std::printf("%s: partial: shards %s of %u answered (%s)\n", in.names[i].c_str(),
                   ShardList(a.shards_answered).c_str(), a.shard_count, a.error.c_str());
     }
+    if (montage) montage->Add(i, a);
     if (a.matches.empty()) {
       std::printf("%s: no reference (database size %llu) -> new place\n", in.names[i].c_str(),
                   static_cast<unsigned long long>(a.database_size));
@@ -102,6 +109,7 @@ int Query(const QuerySettings& s) {
               in.descriptors.size() - known,
               in.descriptors.empty() ? 0.0 : total_round_trip_ms / in.descriptors.size());
   if (partial > 0) std::printf("%zu partial answers (some shard did not answer)\n", partial);
+  if (montage) std::printf("%s\n", montage->Write().c_str());
   return 0;
 }
 
@@ -134,6 +142,7 @@ void AddQueryCommand(CLI::App& vpr, Commands& commands) {
                   "leave out the source's own references younger than S seconds (needs --source)")
       ->type_name("S");
   s->connection.Bind(*app);
+  s->montage.Bind(*app);
   app->final_callback([s] { s->Check(); });
   commands.push_back({app, [s] { return Query(*s); }});
 }

@@ -104,6 +104,7 @@ Inputs LoadInputs(const InputSettings& s) {
                                 nullptr, &in.signatures);
   in.vocabulary_id = lv.vocabulary.id();
   for (const auto& p : images) in.names.push_back(BaseName(p));
+  in.image_paths = std::move(images);
   return in;
 }
 

@@ -49,6 +49,7 @@ struct Inputs {
   std::vector<VladDescriptor> descriptors;
   std::vector<RegionSignature> signatures;  // parallel to descriptors, or empty (a file without them)
   std::string origin;  // folder or file name: the default source
+  std::vector<std::string> image_paths;  // the images encoded here, parallel to descriptors (none for a file)
   // The signature sent with descriptor i (none when the input has none).
   RegionSignature SignatureOf(size_t i) const { return i < signatures.size() ? signatures[i] : RegionSignature{}; }
 };

@@ -95,16 +95,21 @@ EvalMontage EvalMontageOf(const MontageSettings& settings, const EncoderSettings
   m.query_images = images(queries_path, queries, settings.query_images, "query-images");
   m.reference_images = images(references_path, references, settings.reference_images, "reference-images");
   VPR_CHECK(!encoder.vocab.empty(), "--montage needs --vocab (its model and blob place the regions in the images)");
-  const LoadedVocabulary lv = LoadVocabularyAndModel(encoder);
-  FeatureNetwork net(lv.spec, lv.vocabulary.info().blob);
   m.max_pixels = encoder.max_pixels;
-  const FeatureMaps maps = net.Compute(ReadImage(m.query_images.front(), m.max_pixels));
-  m.geometry.map_rows = maps.H;
-  m.geometry.map_cols = maps.W;
-  m.geometry.input_width = lv.spec.input_width;
-  m.geometry.input_height = lv.spec.input_height;
-  m.geometry.resize = lv.spec.resize;
+  m.geometry = CellGeometryOf(LoadVocabularyAndModel(encoder), m.query_images.front(), m.max_pixels);
   return m;
+}
+
+CellGeometry CellGeometryOf(const LoadedVocabulary& lv, const std::string& image, uint64_t max_pixels) {
+  FeatureNetwork net(lv.spec, lv.vocabulary.info().blob);
+  const FeatureMaps maps = net.Compute(ReadImage(image, max_pixels));
+  CellGeometry g;
+  g.map_rows = maps.H;
+  g.map_cols = maps.W;
+  g.input_width = lv.spec.input_width;
+  g.input_height = lv.spec.input_height;
+  g.resize = lv.spec.resize;
+  return g;
 }
 
 namespace {

@@ -47,6 +47,10 @@ EvalMontage EvalMontageOf(const MontageSettings& settings, const EncoderSettings
                           const std::string& queries_path, const DescriptorSet& queries,
                           const std::string& references_path, const DescriptorSet& references);
 
+// Where the feature-map cells of `lv`'s model and blob lie in an image: one forward pass of `image`
+// gives the maps' size.
+CellGeometry CellGeometryOf(const LoadedVocabulary& lv, const std::string& image, uint64_t max_pixels);
+
 // Writes out_dir/montage.png for `decisions` (and their variables, `samples`); returns its path.
 std::string WriteEvalMontage(const EvalMontage& montage, const TraverseDecisionOptions& options,
                              const std::vector<DecisionSamples>& samples, const std::vector<QueryDecision>& decisions,

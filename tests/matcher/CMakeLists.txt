@@ -45,3 +45,20 @@ foreach(name service rejection persistence crash cli sharding wire decision jour
     DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 30)
 endforeach()
+
+# `vpr query --montage` against the real matcher: it encodes images, so it needs the shared model
+# and the model specs as well (one variable per property: see vpr_add_gtest).
+add_executable(matcher_query_montage_test matcher_query_montage_test.cc)
+target_include_directories(matcher_query_montage_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/common)
+target_link_libraries(matcher_query_montage_test PRIVATE GTest::gtest_main vpr_common vpr_matcher_client vpr_warnings)
+target_compile_definitions(matcher_query_montage_test PRIVATE VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>"
+                           VPR_CLI_EXE="$<TARGET_FILE:vpr>" VPR_MODEL_SPEC_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
+add_dependencies(matcher_query_montage_test vpr-matcher vpr)
+gtest_discover_tests(matcher_query_montage_test
+  TEST_PREFIX "matcher."
+  PROPERTIES ENVIRONMENT "VPR_DDS_PROFILES=${PROJECT_SOURCE_DIR}/deploy/dds/loopback.xml"
+             ENVIRONMENT_MODIFICATION "VPR_SHARED_DIR=set:${VPR_SHARED_DIR}"
+             FIXTURES_REQUIRED matcher_dds
+             TIMEOUT 180
+  DISCOVERY_MODE PRE_TEST
+  DISCOVERY_TIMEOUT 30)
