@@ -33,8 +33,12 @@ foreach(idl ${VPR_IDL_FILES})
   set(files ${out}/${name}.cxx ${out}/${name}.h ${out}/${name}PubSubTypes.cxx ${out}/${name}PubSubTypes.h)
   add_custom_command(
     OUTPUT ${files}
+    # -t: fastddsgen preprocesses into <temp dir>/<file name>.idl, by default in /tmp, where two
+    # builds at once (two checkouts, or two IDL files of one name) overwrite each other's input.
     COMMAND ${CMAKE_COMMAND} -E make_directory ${out} ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name}
-    COMMAND ${FASTDDSGEN} -typeros2 -replace -d ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name} -I ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
+            ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name}.tmp
+    COMMAND ${FASTDDSGEN} -typeros2 -replace -t ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name}.tmp
+            -d ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name} -I ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
     COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${name} -DDST=${out} -DNAME=${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/std_string_members.cmake
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl} ${VPR_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/std_string_members.cmake
     COMMENT "fastddsgen ${idl}"
