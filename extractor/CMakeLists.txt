@@ -3,8 +3,6 @@
 add_library(vpr_extractor STATIC
   answer_table.cc
   dds_image_source.cc
-  delivery_report.cc
-  delivery_window.cc
   extraction_pipeline.cc
   extractor_status_wire.cc
   extractor_flags.cc
@@ -12,9 +10,11 @@ add_library(vpr_extractor STATIC
   extractor_service.cc
   frame.cc
   frame_message.cc
+  frame_order.cc
   image_folder_source.cc
   image_from_wire.cc
   source_stats.cc
+  status_publisher.cc
   video_source.cc
 )
 # Included as "extractor/<file>.h".

@@ -20,7 +20,8 @@ AnswerRecord UnansweredRecord(const FrameInfo& query, const std::string& error) 
 AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer& answer) {
   if (answer.kind() == vpr_msgs::msg::ANSWER_ERROR)
     return UnansweredRecord(query, answer.error().empty() ? "matcher error" : answer.error());
-  if (answer.kind() != vpr_msgs::msg::ANSWER_MATCHES)
+  // A map request's answer is its query's, with whether it was enrolled too.
+  if (answer.kind() != vpr_msgs::msg::ANSWER_MATCHES && answer.kind() != vpr_msgs::msg::ANSWER_MAPPED)
     return UnansweredRecord(query, "unexpected answer kind " + vpr::client::AnswerKindName(answer.kind()));
   // The query's identity as this extractor sent it (the answer echoes the same).
   AnswerRecord r = UnansweredRecord(query, "");

@@ -1,6 +1,6 @@
 // --answers-csv: the matcher's answer to each query this run sent, written through the one answers
 // CSV format (common/io/answers_csv.h) that `vpr eval --answers` reads. The delivery window
-// (extractor/delivery_window.h) hands each query's answer, or its absence, over as it is known.
+// (matcher/client/delivery_window.h) hands each query's answer, or its absence, over as it is known.
 #pragma once
 
 #include <mutex>

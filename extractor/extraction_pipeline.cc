@@ -1,6 +1,7 @@
 #include "extractor/extraction_pipeline.h"
 
 #include <exception>
+#include <memory>
 
 #include "util/log.h"
 
@@ -21,7 +22,9 @@ ExtractionPipeline::ExtractionPipeline(const ModelSpec& spec, const std::string&
       names_(std::move(source_names)),
       sink_(std::move(sink)),
       failed_(std::move(failed)),
-      max_pixels_(max_pixels) {
+      max_pixels_(max_pixels),
+      // Two frames parked per worker: enough for one slow frame not to idle the others.
+      order_(names_.size(), 2 * static_cast<size_t>(ResolveWorkers(workers))) {
   const int n = ResolveWorkers(workers);
   networks_.reserve(n);
   for (int i = 0; i < n; ++i) networks_.emplace_back(spec, blob);
@@ -43,7 +46,17 @@ void ExtractionPipeline::Join() {
 }
 
 void ExtractionPipeline::Work(FeatureNetwork& network) {
-  while (std::optional<Frame> frame = queue_.Pop()) Process(network, *frame);
+  for (;;) {
+    std::optional<Frame> frame;
+    uint64_t place = 0;
+    {
+      std::lock_guard<std::mutex> lock(pop_mutex_);
+      frame = queue_.Pop();
+      if (!frame) return;
+      place = order_.Take(frame->source);
+    }
+    Process(network, std::move(*frame), place);
+  }
 }
 
 namespace {
@@ -53,24 +66,36 @@ void LogSkipped(const std::string& source, int64_t frame, const std::string& why
 }
 }  // namespace
 
-void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
+void ExtractionPipeline::Process(FeatureNetwork& network, Frame frame, uint64_t place) {
   SourceCounters& c = stats_.at(frame.source);
   const Expected<cv::Mat> image = DecodeFrame(frame, max_pixels_);
   if (!image) {
     c.failed++;
     // Rate-limited per source and reason: a camera that sends only bad frames is one line per 10 s.
     Fail(frame, "skipped: " + image.error());
+    order_.Done(frame.source, place, nullptr);  // its place is free: the later frames go on
     return;
   }
-  PlaceEncoding encoding;  // the signature too: the matcher re-ranks with it (issue 12)
+  auto encoding = std::make_shared<PlaceEncoding>();  // the signature too: the matcher re-ranks with it (issue 12)
   try {
-    encoding = encoder_.EncodeWithSignature(network.Compute(image.value()));
+    *encoding = encoder_.EncodeWithSignature(network.Compute(image.value()));
   } catch (const std::exception& e) {  // vpr::Error or cv::Exception from the network
     c.failed++;
     Fail(frame, std::string("skipped: encoding failed: ") + e.what());
+    order_.Done(frame.source, place, nullptr);
     return;
   }
   c.encoded++;
+  // Parked until the input's earlier frames are handed over, so that this worker can take the next
+  // one; without its payload (decoded, no longer needed: a camera's sample is the image itself).
+  frame.payload = std::string();
+  const int source = frame.source;
+  auto parked = std::make_shared<const Frame>(std::move(frame));
+  order_.Done(source, place, [this, parked, encoding] { Publish(*parked, *encoding); });
+}
+
+void ExtractionPipeline::Publish(const Frame& frame, const PlaceEncoding& encoding) {
+  SourceCounters& c = stats_.at(frame.source);
   std::string error;
   bool published = false;
   try {

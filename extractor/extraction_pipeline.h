@@ -1,17 +1,20 @@
 // The extractor's worker pool: decode -> forward pass -> regions and VLAD, one frame per worker at a
 // time, so that while one worker runs the network another does regions/VLAD of the previous frame
 // and a single stream keeps every core busy. Each worker owns its FeatureNetwork (not thread-safe);
-// the PlaceEncoder is shared (immutable). Workers finish frames in any order: descriptors of one
-// source may leave out of order (each carries its frame number).
+// the PlaceEncoder is shared (immutable). Workers finish frames in any order, but each input's
+// encoded frames reach the sink in queue (frame) order (extractor/frame_order.h), whatever the
+// worker count.
 #pragma once
 
 #include <functional>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cnn/feature_network.h"
 #include "cnn/model_spec.h"
+#include "extractor/frame_order.h"
 #include "extractor/frame_source.h"
 #include "pipeline/place_encoder.h"
 
@@ -19,8 +22,9 @@ namespace vpr::extractor {
 
 class ExtractionPipeline {
  public:
-  // Called on a worker thread for each encoded frame (its descriptor and region signature); returns
-  // false (with `error` set) when it could not be published. Must be thread-safe.
+  // Called on a worker thread for each encoded frame (its descriptor and region signature), one input's
+  // frames one at a time and in queue order; returns false (with `error` set) when it could not be
+  // published. Must be thread-safe.
   using Sink = std::function<bool(const Frame& frame, const PlaceEncoding& encoding, std::string* error)>;
   // Called on a worker thread for each frame that failed (unreadable, not encodable, or the sink
   // refused it), with the reason logged. Must be thread-safe.
@@ -40,7 +44,8 @@ class ExtractionPipeline {
 
  private:
   void Work(FeatureNetwork& network);
-  void Process(FeatureNetwork& network, const Frame& frame);
+  void Process(FeatureNetwork& network, Frame frame, uint64_t place);
+  void Publish(const Frame& frame, const PlaceEncoding& encoding);
   void Fail(const Frame& frame, const std::string& reason);
 
   std::vector<FeatureNetwork> networks_;
@@ -51,6 +56,8 @@ class ExtractionPipeline {
   Sink sink_;
   Failed failed_;
   const uint64_t max_pixels_;
+  std::mutex pop_mutex_;  // a frame's place in its input's order is taken with its pop
+  FrameOrder order_;
   std::vector<std::thread> threads_;
 };
 

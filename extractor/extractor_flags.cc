@@ -36,8 +36,9 @@ void AddExtractorFlags(CLI::App& app, ExtractorOptions* o) {
       "local camera /dev/videoN (live: may drop frames, counted)",
       "ROS 2 camera: rt/NAME/image_raw and rt/NAME/image_raw/compressed (live)",
       "source id of the input just before (default: folder name, file stem, camera<N>, camera name)",
-      "reference (enrol the frames, default) or query (ask where they are), for the input just before"};
-  const char* type[] = {"DIR", "FILE", "N", "NAME", "ID", "reference|query"};
+      "reference (enrol the frames, default for folders and videos), query (ask where they are) or map "
+      "(ask, then enrol: map while localising), for the input just before; a live camera must say"};
+  const char* type[] = {"DIR", "FILE", "N", "NAME", "ID", "reference|query|map"};
   for (size_t i = 0; i < kInputFlagNames.size(); ++i) {
     app.add_option("--" + kInputFlagNames[i], (*given)[i], help[i])
         ->type_name(type[i])
@@ -82,6 +83,10 @@ void AddExtractorFlags(CLI::App& app, ExtractorOptions* o) {
   app.add_option("--stats-interval-ms", o->stats_interval_ms, "period of the counters log line; 0 = off")
       ->type_name("MS")
       ->group(run);
+  app.add_option("--status-period-ms", o->status_period_ms,
+                 "period of the extractor status on rt/vpr/extractor_status (vpr status); 0 = none")
+      ->type_name("MS")
+      ->group(run);
   app.add_flag("--exit-when-done", o->exit_when_done,
                "folder/video input: exit once every frame is answered; exit 0 only when every frame was "
                "stored (queries: answered), else 1")
@@ -97,6 +102,12 @@ void AddExtractorFlags(CLI::App& app, ExtractorOptions* o) {
   app.add_flag("--allow-duplicates", o->allow_duplicates,
                "store frames even if an earlier run stored the same source and frame")
       ->group(delivery);
+  app.add_option_function<std::string>(
+         "--enrol", [o](const std::string& v) { o->enrol_new_only = v == "new-only"; },
+         "map inputs: enrol every frame (all, default) or only those at places the map does not know (new-only)")
+      ->type_name("all|new-only")
+      ->check(CLI::IsMember({"all", "new-only"}))
+      ->group(queries);
   app.add_option("--not-stored", o->not_stored_file,
                  "write the frames not stored or answered here (CSV) instead of listing them")
       ->type_name("FILE")

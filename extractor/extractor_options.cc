@@ -28,12 +28,11 @@ std::string FlagName(InputKind kind) {
   return "?";
 }
 
-std::string ToString(Role role) { return role == Role::kQuery ? "query" : "reference"; }
-
 Role ParseRole(const std::string& name) {
   if (name == "reference") return Role::kReference;
   if (name == "query") return Role::kQuery;
-  Fail("--role must be 'reference' or 'query', got '", name, "'");
+  if (name == "map") return Role::kMap;
+  Fail("--role must be 'reference', 'query' or 'map', got '", name, "'");
 }
 
 std::string InputOptions::DefaultSourceId() const {
@@ -52,9 +51,11 @@ std::string InputOptions::DefaultSourceId() const {
 
 std::string InputOptions::Label() const { return SourceId() + " (" + ToString(kind) + ", " + ToString(role) + ")"; }
 
-bool ExtractorOptions::HasQueries() const {
+bool ExtractorOptions::HasQueries() const { return HasRole(Role::kQuery); }
+
+bool ExtractorOptions::HasRole(Role role) const {
   for (const auto& in : inputs)
-    if (in.role == Role::kQuery) return true;
+    if (in.role == role) return true;
   return false;
 }
 
@@ -81,6 +82,8 @@ void ExtractorOptions::Check() const {
   VPR_CHECK(max_in_flight >= 1, "--max-in-flight must be >= 1, got ", max_in_flight);
   VPR_CHECK(resend_after_ms >= 1, "--resend-after-ms must be >= 1, got ", resend_after_ms);
   VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);
+  VPR_CHECK(status_period_ms >= 0 && status_period_ms <= 3600 * 1000,
+            "--status-period-ms must be in [0, 3600000] (0 = no status), got ", status_period_ms);
   std::map<std::string, std::string> seen;
   for (const auto& in : inputs) {
     VPR_CHECK(!in.location.empty(), "--", FlagName(in.kind), " input with an empty argument");
@@ -89,6 +92,10 @@ void ExtractorOptions::Check() const {
     VPR_CHECK(!seen.count(id), "inputs '", seen[id], "' and '", in.location, "' both have source id '", id,
               "'; give one of them --source ID");
     seen[id] = in.location;
+    // A live camera enrolling every frame by default filled maps silently: its role is a choice.
+    VPR_CHECK(!in.live() || in.role_given, "--", FlagName(in.kind), " ", in.location,
+              " is a live camera: choose its role with --role after it: reference (enrol every frame), query "
+              "(localise only) or map (localise, and enrol the frames: --enrol all|new-only)");
     if (in.kind == InputKind::kCameraDevice) {
       VPR_CHECK(in.location.find_first_not_of("0123456789") == std::string::npos,
                 "--camera-device takes a device number (0 for /dev/video0), got '", in.location, "'");
@@ -96,7 +103,9 @@ void ExtractorOptions::Check() const {
   }
   VPR_CHECK(!exit_when_done || !HasLiveInputs(),
             "--exit-when-done needs every input to be --images or --video (a live camera never ends)");
-  VPR_CHECK(answers_csv.empty() || HasQueries(), "--answers-csv needs at least one input with --role query");
+  VPR_CHECK(answers_csv.empty() || HasQueries() || HasRole(Role::kMap),
+            "--answers-csv needs at least one input with --role query or --role map");
+  VPR_CHECK(!enrol_new_only || HasRole(Role::kMap), "--enrol new-only needs at least one input with --role map");
 }
 
 std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string, std::string>>& flags) {
@@ -122,6 +131,7 @@ std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string,
         inputs.back().source = value;
       } else {
         inputs.back().role = ParseRole(value);
+        inputs.back().role_given = true;
       }
     } else {
       Fail("'--", name, "' is not an input flag");

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dds/participant.h"
+#include "delivery_request.h"
 #include "io/image_decode.h"
 #include "vlad/vlad_encoder.h"
 
@@ -18,13 +19,15 @@ enum class InputKind {
   kDdsCamera,     // --dds-camera NAME: ROS 2 images on rt/NAME/image_raw[/compressed] (live)
 };
 
-enum class Role { kReference, kQuery };
+// reference (enrol), query, map (query, then enrol): matcher/client/delivery_request.h.
+using Role = client::Role;
 
 struct InputOptions {
   InputKind kind = InputKind::kImageFolder;
   std::string location;  // folder, video file, device number, or camera name
   std::string source;    // source id on the wire; empty = DefaultSourceId()
   Role role = Role::kReference;
+  bool role_given = false;  // --role was given for it: a live input must choose (Check)
 
   // Live inputs cannot wait for the pipeline, so their frames may be dropped (and are counted).
   bool live() const { return kind == InputKind::kCameraDevice || kind == InputKind::kDdsCamera; }
@@ -37,8 +40,7 @@ struct InputOptions {
 
 std::string ToString(InputKind kind);
 std::string FlagName(InputKind kind);  // "images", "video", "camera-device", "dds-camera"
-std::string ToString(Role role);
-Role ParseRole(const std::string& name);  // "reference" | "query"; throws otherwise
+Role ParseRole(const std::string& name);  // "reference" | "query" | "map"; throws otherwise
 
 struct ExtractorOptions {
   std::string vocab;          // vocabulary file (required); the model, blob, N and q come from it
@@ -52,23 +54,26 @@ struct ExtractorOptions {
   int top_k = 0;              // queries: matches asked for; 0 = the matcher's default
   std::vector<std::string> include_sources;  // queries: match only these reference sources (empty = all)
   std::vector<std::string> exclude_sources;  // queries: never match these sources
-  int exclude_recent_frames = 0;      // queries: not the query's own source's last M frames (loop closure)
+  int exclude_recent_frames = 0;      // queries and map: not the query's own source's last M frames (loop closure)
   double exclude_recent_seconds = 0;  // queries: nor its references younger than this
   std::string answers_csv;    // wait for the answers to this run's queries and write them here
   int wait_matcher_ms = 10000;  // before folder/video input: wait this long for a subscriber; fail if none
   int finish_timeout_ms = 30000;  // at the end: wait this long for the matcher's answers (a paused or
                                   // restarted matcher included)
   int stats_interval_ms = 10000;  // period of the counters log line; 0 = only the final summary
+  int status_period_ms = 1000;    // --status-period-ms: ExtractorStatus publication period; 0 = none
   bool exit_when_done = false;    // exit once every folder/video frame is answered (stored or not)
   // Delivery (docs/dds.md, "Extractor: acknowledgement and retries"):
   int max_in_flight = 128;        // requests held until the matcher answers them; the pipeline waits beyond
   int resend_after_ms = 2000;     // unanswered this long (and a probe answered): sent again
   bool allow_duplicates = false;  // store frames even when an earlier run stored the same source and frame
   std::string not_stored_file;    // write the frames not stored (or not answered) here as CSV
+  bool enrol_new_only = false;    // --enrol new-only: a map input's frame is enrolled only at a new place
 
   // Throws vpr::Error naming the flag that is wrong.
   void Check() const;
-  bool HasQueries() const;
+  bool HasQueries() const;     // an input with --role query
+  bool HasRole(Role role) const;
   bool HasLiveInputs() const;
 };
 

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "extractor/dds_image_source.h"
+#include "extractor/extractor_status_wire.h"
 #include "extractor/frame_message.h"
 #include "extractor/image_folder_source.h"
 #include "extractor/video_source.h"
@@ -57,7 +58,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
       inputs_(InputInfos(options_)),
       stats_(Labels(options_)),
       queue_(static_cast<size_t>(options_.queue)),
-      report_(SourceIds(options_)) {
+      report_(SourceIds(options_)),
+      last_errors_(options_.inputs.size()) {
   const VocabularyInfo& info = vocabulary_.info();
   VPR_CHECK(spec_.name == info.model_id, "vocabulary ", vocabulary_.id(), " (", options_.vocab,
             ") was learned for model '", info.model_id, "' but --model gives '", spec_.name, "'");
@@ -69,7 +71,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   query_.exclude_recent_frames = options_.exclude_recent_frames;
   query_.exclude_recent_ns = static_cast<int64_t>(options_.exclude_recent_seconds * 1e9);
   bool references = false;
-  for (const auto& in : options_.inputs) references |= in.role == Role::kReference;
+  // Map requests go on the enrolments topic (they enrol), and are probed like enrolments.
+  for (const auto& in : options_.inputs) references |= in.role == Role::kReference || in.role == Role::kMap;
 
   // Only the topics the inputs send on: an extractor of queries needs only the right to query.
   vpr::client::ClientOptions client;
@@ -92,6 +95,9 @@ ExtractorService::ExtractorService(ExtractorOptions options)
   window_ = std::make_unique<DeliveryWindow>(
       *client_, delivery, [this](const FrameOutcome& o, const vpr_msgs::msg::Answer* a) { OnResolved(o, a); });
 
+  // On the client's participant, before any request (entity creation is not thread-safe).
+  if (options_.status_period_ms > 0)
+    status_ = std::make_unique<StatusPublisher>(client_->participant(), options_.dds.topic_namespace);
   for (size_t i = 0; i < options_.inputs.size(); ++i) {
     const InputOptions& in = options_.inputs[i];
     const int s = static_cast<int>(i);
@@ -113,6 +119,7 @@ ExtractorService::ExtractorService(ExtractorOptions options)
       spec_, info.blob, *encoder_, options_.workers, queue_, stats_, SourceIds(options_),
       [this](const Frame& f, const PlaceEncoding& e, std::string* error) { return Publish(f, e, error); },
       [this](const Frame& f, const std::string& reason) {
+        NoteError(f.source, reason);
         // A folder's or video's frame is owed to the matcher; a live camera's malformed sample is
         // counted (like a dropped one) but does not fail the run.
         if (options_.inputs[f.source].live()) return;
@@ -151,12 +158,17 @@ FrameInfo ExtractorService::InfoOf(const Frame& frame) const {
 
 bool ExtractorService::Publish(const Frame& frame, const PlaceEncoding& encoding, std::string* error) {
   const FrameInfo info = InfoOf(frame);
-  return window_->Submit(info, FrameMessage(info, encoding, vocabulary_.id(), query_, keys_), error);
+  return window_->Submit(info, FrameMessage(info, encoding, vocabulary_.id(), query_, keys_, options_.enrol_new_only),
+                         error);
 }
 
 void ExtractorService::OnResolved(const FrameOutcome& outcome, const vpr_msgs::msg::Answer* answer) {
+  if (!client::Delivered(outcome.outcome)) {
+    for (size_t i = 0; i < inputs_.size(); ++i)
+      if (inputs_[i].source == outcome.frame.source) NoteError(static_cast<int>(i), outcome.reason);
+  }
   report_.Add(outcome);
-  if (outcome.frame.role == Role::kQuery)
+  if (outcome.frame.role == Role::kQuery || outcome.frame.role == Role::kMap)
     answers_.Add(answer ? ToAnswerRecord(outcome.frame, *answer) : UnansweredRecord(outcome.frame, outcome.reason));
   if (outcome.outcome == Outcome::kRejected)
     LogWarn("source ", outcome.frame.source, " frame ", outcome.frame.frame, ": rejected by the matcher: ", outcome.reason);
@@ -178,8 +190,10 @@ bool ExtractorService::FiniteInputsDone() const {
 }
 
 int ExtractorService::run(const std::atomic<bool>* interrupted) {
-  started_ = last_stats_ = Clock::now();
+  started_ = last_stats_ = last_status_ = Clock::now();
   last_snapshot_.assign(stats_.size(), CountersSnapshot{});
+  encoded_at_last_status_.assign(stats_.size(), 0);
+  PublishStatus();
   auto stopping = [&] { return stop_ || (interrupted && *interrupted); };
   pipeline_->Start();
   // The handshake starts now for every input (it creates the request writers, so a matcher discovers
@@ -232,6 +246,8 @@ int ExtractorService::run(const std::atomic<bool>* interrupted) {
     if (options_.stats_interval_ms > 0 &&
         Clock::now() - last_stats_ >= std::chrono::milliseconds(options_.stats_interval_ms))
       LogStats();
+    if (status_ && Clock::now() - last_status_ >= std::chrono::milliseconds(options_.status_period_ms))
+      PublishStatus();
   }
   return Finish();
 }
@@ -251,6 +267,7 @@ int ExtractorService::Finish(bool gave_up) {
     LogInfo("every frame encoded after ", Seconds(Clock::now() - started_), " s; waiting up to ",
         options_.finish_timeout_ms, " ms for the matcher's answers to ", window_->in_flight(), " requests");
   const size_t unconfirmed = window_->Drain();
+  PublishStatus();  // the final counts, for whoever listens while the process exits
   if (unconfirmed > 0)
     LogWarn(unconfirmed, " requests got no answer from the matcher within ", options_.finish_timeout_ms,
         " ms");
@@ -285,6 +302,37 @@ void ExtractorService::LogStats() {
     LogInfo(stats_.Line(s), rate);
     last_snapshot_[s] = now;
   }
+}
+
+void ExtractorService::NoteError(int source, const std::string& error) {
+  std::lock_guard<std::mutex> lock(errors_mutex_);
+  last_errors_.at(static_cast<size_t>(source)) = error;
+}
+
+void ExtractorService::PublishStatus() {
+  if (!status_) return;
+  const auto now = Clock::now();
+  const double dt = Seconds(now - last_status_);
+  last_status_ = now;
+  std::vector<float> rates(inputs_.size());
+  std::vector<uint64_t> confirmed(inputs_.size()), rejected(inputs_.size());
+  for (size_t i = 0; i < inputs_.size(); ++i) {
+    const uint64_t encoded = stats_.Snapshot(static_cast<int>(i)).encoded;
+    rates[i] = dt > 0 ? static_cast<float>((encoded - encoded_at_last_status_[i]) / dt) : 0.f;
+    encoded_at_last_status_[i] = encoded;
+    const std::string& s = inputs_[i].source;
+    confirmed[i] = report_.Count(s, Outcome::kStored) + report_.Count(s, Outcome::kDuplicate) +
+                   report_.Count(s, Outcome::kAnswered);
+    rejected[i] = report_.Count(s, Outcome::kRejected);
+  }
+  std::vector<std::string> errors;
+  {
+    std::lock_guard<std::mutex> lock(errors_mutex_);
+    errors = last_errors_;
+  }
+  const auto uptime = std::chrono::duration_cast<Millis>(now - started_).count();
+  status_->Publish(ExtractorStatusMessage(client_id(), static_cast<uint64_t>(uptime), inputs_, stats_, rates, errors,
+                                          confirmed, rejected));
 }
 
 std::string ExtractorService::Summary() const {

@@ -7,23 +7,32 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "cnn/model_spec.h"
+#include "delivery_report.h"
+#include "delivery_window.h"
 #include "extractor/answer_table.h"
-#include "extractor/delivery_report.h"
-#include "extractor/delivery_window.h"
 #include "extractor/extraction_pipeline.h"
 #include "extractor/extractor_options.h"
 #include "extractor/frame_message.h"
 #include "extractor/frame_source.h"
+#include "extractor/status_publisher.h"
 #include "matcher_client.h"
 #include "pipeline/place_encoder.h"
 #include "util/service_notify.h"
 #include "vlad/vocabulary.h"
 
 namespace vpr::extractor {
+
+// Confirmed delivery, shared with `vpr enrol` (matcher/client/delivery_window.h).
+using client::DeliveryOptions;
+using client::DeliveryReport;
+using client::DeliveryWindow;
+using client::FrameOutcome;
+using client::Outcome;
 
 // One instance per process. run() on one thread; stop() from any thread or a signal handler.
 class ExtractorService {
@@ -57,6 +66,8 @@ class ExtractorService {
   // `gave_up`: the matcher answered nothing for finish_timeout_ms during the run; no more waiting.
   int Finish(bool gave_up = false);
   void LogStats();
+  void PublishStatus();
+  void NoteError(int source, const std::string& error);
 
   ExtractorOptions options_;
   Vocabulary vocabulary_;
@@ -79,6 +90,11 @@ class ExtractorService {
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_stats_;
   std::vector<CountersSnapshot> last_snapshot_;
+  std::unique_ptr<StatusPublisher> status_;  // null with --status-period-ms 0
+  std::chrono::steady_clock::time_point last_status_;
+  std::vector<uint64_t> encoded_at_last_status_;
+  std::mutex errors_mutex_;
+  std::vector<std::string> last_errors_;  // per input, for the status
   ServiceNotifier notifier_;  // systemd Type=notify: READY, WATCHDOG from run()'s loops, STOPPING
 };
 

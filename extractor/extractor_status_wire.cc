@@ -10,7 +10,9 @@ namespace vpr::extractor {
 vpr_msgs::msg::ExtractorStatus ExtractorStatusMessage(const std::string& client_id, uint64_t uptime_ms,
                                                       const std::vector<FrameInfo>& inputs, const SourceStats& stats,
                                                       const std::vector<float>& rates_hz,
-                                                      const std::vector<std::string>& last_errors) {
+                                                      const std::vector<std::string>& last_errors,
+                                                      const std::vector<uint64_t>& confirmed,
+                                                      const std::vector<uint64_t>& rejected) {
   vpr_msgs::msg::ExtractorStatus m;
   m.wire_version(dds::kWireVersion);
   m.client_id(client_id);
@@ -24,11 +26,11 @@ vpr_msgs::msg::ExtractorStatus ExtractorStatusMessage(const std::string& client_
     in.received(c.received);
     in.encoded(c.encoded);
     in.published(c.published);
-    in.confirmed(0);
+    in.confirmed(i < confirmed.size() ? confirmed[i] : 0);
     in.dropped(c.dropped);
     in.lost(c.lost);
     in.failed(c.failed);
-    in.rejected(0);
+    in.rejected(i < rejected.size() ? rejected[i] : 0);
     in.rate_hz(i < rates_hz.size() ? rates_hz[i] : 0.f);
     in.last_error(i < last_errors.size() ? last_errors[i].substr(0, dds::kMaxLastErrorBytes) : std::string());
     m.inputs().push_back(std::move(in));

@@ -15,12 +15,15 @@
 namespace vpr::extractor {
 
 // Per input (source id and role of `inputs`, counters of `stats` at the same index): received, encoded,
-// published, dropped, lost, failed; confirmed and rejected stay 0 until the extractor reads the
-// matcher's acknowledgements of its enrolments; `rates_hz` (encoded per second recently, one per
-// input, or empty: 0) and `last_errors` (or empty) as given. At most the wire's 64 inputs.
+// published, dropped, lost, failed; `rates_hz` (encoded per second recently, one per input, or
+// empty: 0), `last_errors`, `confirmed` (frames the matcher's answer stored or answered) and
+// `rejected` (refused by the matcher) as given, one per input, or empty (""/0). At most the wire's 64
+// inputs.
 vpr_msgs::msg::ExtractorStatus ExtractorStatusMessage(const std::string& client_id, uint64_t uptime_ms,
                                                       const std::vector<FrameInfo>& inputs, const SourceStats& stats,
                                                       const std::vector<float>& rates_hz = {},
-                                                      const std::vector<std::string>& last_errors = {});
+                                                      const std::vector<std::string>& last_errors = {},
+                                                      const std::vector<uint64_t>& confirmed = {},
+                                                      const std::vector<uint64_t>& rejected = {});
 
 }  // namespace vpr::extractor

@@ -56,10 +56,10 @@ echo "== vpr-extractor: enrolling night_right"
 "$extractor" --vocab "$vocab" --norm "$norm" --domain "$domain" --images "$gp/night_right" --source night_right \
   --role reference --exit-when-done --stats-interval-ms 0
 echo "== vpr-extractor: querying with day_left"
-# One worker: the queries leave in frame order, which the matcher's sequence of day_left needs (a frame
-# arriving after a later one restarts the sequence; docs/dds.md, Decisions).
+# Any number of workers: each input's queries leave in frame order, which the matcher's sequence of
+# day_left needs (a frame arriving after a later one restarts the sequence; docs/dds.md, Decisions).
 "$extractor" --vocab "$vocab" --norm "$norm" --domain "$domain" --images "$gp/day_left" --source day_left \
-  --role query --answers-csv "$work/answers.csv" --exit-when-done --stats-interval-ms 0 --workers 1
+  --role query --answers-csv "$work/answers.csv" --exit-when-done --stats-interval-ms 0
 
 # 5. Each query's best match and the accuracy of the services' answers.
 echo "== answers of the services"

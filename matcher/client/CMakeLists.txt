@@ -2,6 +2,9 @@
 add_library(vpr_matcher_client STATIC
   answer_mailbox.cc
   client_id.cc
+  delivery_report.cc
+  delivery_request.cc
+  delivery_window.cc
   handshake.cc
   matcher_client.cc
   query_answer.cc

@@ -4,6 +4,7 @@ vpr_add_gtest(extractor_image_from_wire_test image_from_wire_test.cc LIBS vpr_ex
 vpr_add_gtest(extractor_options_test extractor_options_test.cc LIBS vpr_extractor)
 vpr_add_gtest(extractor_status_wire_test extractor_status_wire_test.cc LIBS vpr_extractor)
 vpr_add_gtest(extractor_flags_test extractor_flags_test.cc LIBS vpr_extractor)
+vpr_add_gtest(extractor_frame_order_test frame_order_test.cc LIBS vpr_extractor)
 
 foreach(name extractor_folder_test extractor_dds_camera_test)
   vpr_add_gtest(${name} ${name}.cc LIBS vpr_extractor)

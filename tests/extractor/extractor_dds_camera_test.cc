@@ -4,17 +4,22 @@
 // malformed samples are counted and skipped and the next good one still gets through.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <set>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "io/answers_csv.h"
 #include "io/image_folder.h"
 #include "testing/child_process.h"
 #include "testing/dds_endpoints.h"
 #include "testing/extractor_fixture.h"
+#include "testing/test_support.h"
 
 namespace vpr::extractor_testing {
 namespace {
@@ -145,12 +150,58 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
 }
 
 
+// Issue 11 section 2: a ROS 2-style camera (bgr8, best effort, 5 Hz) that publishes before the
+// extractor's client has found any matcher. The first frame waits in the delivery window (bounded)
+// instead of failing with "no matcher answered within 0 ms", and every one of the 40 is answered.
+TEST_F(ExtractorDdsCamera, EveryLiveFrameIsAnsweredTheFirstIncludedThoughNoMatcherWasThereYet) {
+  const int domain = TestDomain();
+  vpr::testing::TempDir tmp;
+  const std::string answers = tmp.File("answers.csv");
+  CameraPublisher camera(domain, "live_cam", /*reliable=*/false);
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "live_cam", "--role", "query",
+                                             "--domain", std::to_string(domain), "--workers", "2",
+                                             "--stats-interval-ms", "0", "--answers-csv", answers});
+  // A best-effort reader drops samples of a writer it has not matched yet: publish once it has.
+  ASSERT_TRUE(camera.WaitDiscovery(kTimeout)) << extractor.Output();
+  ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/live_cam/image_raw ", kTimeout)) << extractor.Output();
+
+  constexpr int kFrames = 40;
+  std::vector<cv::Mat> small(4);
+  for (int i = 0; i < 4; ++i) cv::resize(images_[i], small[i], cv::Size(320, 180), 0, 0, cv::INTER_AREA);
+  std::unique_ptr<DescriptorSink> matcher;  // none on the domain when frame 0 is published
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < kFrames; ++i) {
+    std::this_thread::sleep_until(start + std::chrono::milliseconds(200 * i));  // 5 Hz
+    auto m = RawImage(small[i % 4], 200 + i);
+    ASSERT_TRUE(camera.Publish(m));
+    if (i == 0) matcher = std::make_unique<DescriptorSink>(domain);
+  }
+  ASSERT_TRUE(matcher->BlockFor(kFrames, kTimeout)) << extractor.Output();
+  // SIGINT: the extractor waits for the answers still due, then writes them.
+  EXPECT_EQ(extractor.Interrupt(), 0) << extractor.Output();
+  const std::string out = extractor.Output();
+  EXPECT_EQ(out.find("not published"), std::string::npos) << out;
+  EXPECT_NE(out.find("live_cam (dds camera, query): received 40, encoded 40, published 40, dropped 0, lost 0, failed 0"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("live_cam queries: answered 40, rejected 0, unconfirmed 0, failed 0"), std::string::npos) << out;
+  const std::vector<AnswerRecord> rows = ReadAnswersCsv(answers);
+  ASSERT_EQ(rows.size(), static_cast<size_t>(kFrames));
+  for (int i = 0; i < kFrames; ++i) {
+    EXPECT_EQ(rows[i].frame, i);
+    EXPECT_TRUE(rows[i].answered) << "frame " << i << ": " << rows[i].error;
+    EXPECT_EQ(rows[i].stamp_ns, (200 + i) * 1000000000LL + 250) << "frame " << i << ": the header stamp it was sent with";
+    EXPECT_EQ(rows[i].frame_id, "test_camera_optical");
+  }
+}
+
 TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
   const int domain = TestDomain();
   DescriptorSink sink(domain);
   CameraPublisher camera(domain, "burst_cam");
   // One worker and room for one waiting frame: a burst must overflow.
-  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "burst_cam", "--domain",
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "burst_cam", "--role",
+                                             "reference", "--domain",
                                              std::to_string(domain), "--workers", "1", "--queue", "1",
                                              "--stats-interval-ms", "200"});
   ASSERT_TRUE(camera.WaitDiscovery(kTimeout)) << extractor.Output();

@@ -95,6 +95,26 @@ TEST_F(ExtractorFlags, DeliveryFlagsLandInTheirFields) {
             "--not-stored: folder '/nonexistent/dir' does not exist");
 }
 
+TEST_F(ExtractorFlags, MapRoleEnrolAndStatusFlags) {
+  const std::string night = dir_.File("night");
+  const ExtractorOptions d = Parse({"--vocab", vocab_, "--images", night});
+  EXPECT_FALSE(d.enrol_new_only);
+  EXPECT_EQ(d.status_period_ms, 1000);
+  const ExtractorOptions o = Parse({"--vocab", vocab_, "--images", night, "--role", "map", "--enrol", "new-only",
+                                    "--status-period-ms", "250"});
+  EXPECT_EQ(o.inputs[0].role, Role::kMap);
+  EXPECT_TRUE(o.enrol_new_only);
+  EXPECT_EQ(o.status_period_ms, 250);
+  EXPECT_FALSE(Parse({"--vocab", vocab_, "--images", night, "--role", "map", "--enrol", "all"}).enrol_new_only);
+  EXPECT_NE(Error({"--vocab", vocab_, "--images", night, "--role", "map", "--enrol", "some"}).find("--enrol"),
+            std::string::npos);
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "front"}),
+            "--dds-camera front is a live camera: choose its role with --role after it: reference (enrol every "
+            "frame), query (localise only) or map (localise, and enrol the frames: --enrol all|new-only)");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", night, "--status-period-ms", "-1"}),
+            "--status-period-ms must be in [0, 3600000] (0 = no status), got -1");
+}
+
 TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
   EXPECT_EQ(Error({"--images", dir_.File("night")}), "missing required flag --vocab");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", "/nonexistent"}), "--images: folder '/nonexistent' not found");

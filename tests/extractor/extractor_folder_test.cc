@@ -364,3 +364,49 @@ TEST(ExtractorCommandLine, BadUsageExitsWithTwoNamingTheFlag) {
 
 }  // namespace
 }  // namespace vpr::extractor_testing
+
+namespace vpr::extractor_testing {
+namespace {
+
+// Four workers, and frame 0 four times larger than the rest (its forward pass the slowest by far):
+// the workers finish frames 1..3 first, yet the matcher receives the input's frames in frame order
+// (the matcher's per-source sequence restarts on a frame that comes after a later one), and the
+// corrupt frame 4 holds up none after it.
+TEST_F(ExtractorFolder, FourWorkersSendEachInputsFramesInFrameOrder) {
+  const std::string dir = tmp_.File("ordered");
+  std::filesystem::create_directories(dir);
+  cv::imwrite(dir + "/f00.png", SyntheticImage(50, 1280, 960));
+  for (int i = 1; i < 12; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/f%02d.png", i);
+    if (i == 4) {
+      tmp_.Write("ordered/f04.png", "not a PNG at all");
+    } else {
+      WriteSyntheticImage(dir + name, 50 + i);
+    }
+  }
+  const int domain = TestDomain();
+  DescriptorSink sink(domain);
+  std::vector<std::string> args = {"--vocab", vocab_->path, "--domain", std::to_string(domain), "--workers", "4",
+                                   "--stats-interval-ms", "0", "--images", dir, "--source", "ordered", "--role",
+                                   "query", "--exit-when-done"};
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  const std::optional<int> code = extractor.WaitExit(kRunTimeout);
+  ASSERT_TRUE(code.has_value()) << "extractor did not finish:\n" << extractor.Output();
+  EXPECT_EQ(*code, 1) << "frame 4 is unreadable: " << extractor.Output();
+  ASSERT_TRUE(sink.BlockFor(11, Millis(10000))) << extractor.Output();
+  std::vector<int64_t> frames;
+  std::vector<uint64_t> sequence_numbers;
+  for (const vpr_msgs::msg::Descriptor& d : sink.Received()) {
+    frames.push_back(d.frame());
+    sequence_numbers.push_back(d.sequence_number());
+  }
+  EXPECT_EQ(frames, (std::vector<int64_t>{0, 1, 2, 3, 5, 6, 7, 8, 9, 10, 11})) << extractor.Output();
+  EXPECT_EQ(sequence_numbers, (std::vector<uint64_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}));
+  EXPECT_NE(extractor.Output().find("ordered queries: answered 11, rejected 0, unconfirmed 0, failed 1"),
+            std::string::npos)
+      << extractor.Output();
+}
+
+}  // namespace
+}  // namespace vpr::extractor_testing

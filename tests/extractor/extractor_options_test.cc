@@ -46,7 +46,34 @@ TEST(ExtractorOptions, DefaultSourceIds) {
 TEST(ExtractorOptions, TagBeforeAnyInputOrTwiceIsRefused) {
   EXPECT_VPR_ERROR(Parse({"--role", "query", "--images", "d"}), "--role query comes before any input");
   EXPECT_VPR_ERROR(Parse({"--images", "d", "--source", "a", "--source", "b"}), "--source given twice");
-  EXPECT_VPR_ERROR(Parse({"--images", "d", "--role", "enrol"}), "--role must be 'reference' or 'query', got 'enrol'");
+  EXPECT_VPR_ERROR(Parse({"--images", "d", "--role", "enrol"}),
+                   "--role must be 'reference', 'query' or 'map', got 'enrol'");
+}
+
+TEST(ExtractorOptions, MapRoleAndALiveCameraMustChooseItsRole) {
+  ExtractorOptions o;
+  o.vocab = "v.vocab";
+  o.inputs = Parse({"--images", "a", "--role", "map", "--dds-camera", "front", "--role", "map"});
+  EXPECT_EQ(o.inputs[0].role, Role::kMap);
+  EXPECT_EQ(o.inputs[1].Label(), "front (dds camera, map)");
+  o.enrol_new_only = true;
+  o.answers_csv = "answers.csv";  // map answers are written like queries'
+  EXPECT_NO_THROW(o.Check());
+  EXPECT_TRUE(o.HasRole(Role::kMap));
+  EXPECT_FALSE(o.HasQueries());
+  // Folders and videos default to reference; a live camera has no default.
+  o.inputs = Parse({"--images", "a", "--dds-camera", "front"});
+  o.answers_csv.clear();
+  o.enrol_new_only = false;
+  EXPECT_EQ(o.inputs[0].role, Role::kReference);
+  EXPECT_VPR_ERROR(o.Check(), "--dds-camera front is a live camera: choose its role with --role after it: reference "
+                              "(enrol every frame), query (localise only) or map");
+  o.inputs = Parse({"--camera-device", "0"});
+  EXPECT_VPR_ERROR(o.Check(), "--camera-device 0 is a live camera: choose its role");
+  o.inputs = Parse({"--camera-device", "0", "--role", "reference"});
+  EXPECT_NO_THROW(o.Check()) << "an explicit reference role is accepted";
+  o.enrol_new_only = true;
+  EXPECT_VPR_ERROR(o.Check(), "--enrol new-only needs at least one input with --role map");
 }
 
 ExtractorOptions Valid() {
@@ -100,7 +127,7 @@ TEST(ExtractorOptions, ExitWhenDoneNeedsFiniteInputs) {
   auto o = Valid();
   o.exit_when_done = true;
   EXPECT_NO_THROW(o.Check());
-  o.inputs = Parse({"--images", "a", "--dds-camera", "front"});
+  o.inputs = Parse({"--images", "a", "--dds-camera", "front", "--role", "query"});
   EXPECT_VPR_ERROR(o.Check(), "--exit-when-done");
 }
 
@@ -109,12 +136,12 @@ TEST(ExtractorOptions, AnswersCsvNeedsQueries) {
   o.answers_csv = "answers.csv";
   EXPECT_NO_THROW(o.Check());
   o.inputs = Parse({"--images", "a"});
-  EXPECT_VPR_ERROR(o.Check(), "--answers-csv", "--role query");
+  EXPECT_VPR_ERROR(o.Check(), "--answers-csv", "--role query or --role map");
 }
 
 TEST(ExtractorOptions, CameraDeviceMustBeANumber) {
   auto o = Valid();
-  o.inputs = Parse({"--camera-device", "/dev/video0"});
+  o.inputs = Parse({"--camera-device", "/dev/video0", "--role", "query"});
   EXPECT_VPR_ERROR(o.Check(), "device number");
 }
 

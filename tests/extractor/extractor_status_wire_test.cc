@@ -24,7 +24,8 @@ TEST(ExtractorStatusWire, OneInputStatusPerInputWithItsCounters) {
   inputs[1].source = "night";
   inputs[1].role = Role::kReference;
   const vpr_msgs::msg::ExtractorStatus s =
-      ExtractorStatusMessage("vpr-extractor-host-1-ab", 98765, inputs, stats, {4.5f}, {"step 1439 < width 480 x 3"});
+      ExtractorStatusMessage("vpr-extractor-host-1-ab", 98765, inputs, stats, {4.5f}, {"step 1439 < width 480 x 3"},
+                             {35, 197}, {1, 3});
   EXPECT_EQ(s.wire_version(), 1u);
   EXPECT_EQ(s.client_id(), "vpr-extractor-host-1-ab");
   EXPECT_EQ(s.uptime_ms(), 98765u);
@@ -38,14 +39,16 @@ TEST(ExtractorStatusWire, OneInputStatusPerInputWithItsCounters) {
   EXPECT_EQ(a.dropped(), 2u);
   EXPECT_EQ(a.lost(), 3u);
   EXPECT_EQ(a.failed(), 1u);
-  EXPECT_EQ(a.confirmed(), 0u);
-  EXPECT_EQ(a.rejected(), 0u);
+  EXPECT_EQ(a.confirmed(), 35u);
+  EXPECT_EQ(a.rejected(), 1u);
   EXPECT_EQ(a.rate_hz(), 4.5f);
   EXPECT_EQ(a.last_error(), "step 1439 < width 480 x 3");
   const vpr_msgs::msg::InputStatus& b = s.inputs()[1];
   EXPECT_EQ(b.source(), "night");
   EXPECT_EQ(b.role(), "reference");
   EXPECT_EQ(b.received(), 200u);
+  EXPECT_EQ(b.confirmed(), 197u);
+  EXPECT_EQ(b.rejected(), 3u);
   EXPECT_EQ(b.rate_hz(), 0.f) << "no rate given";
   EXPECT_EQ(b.last_error(), "");
 }

@@ -16,3 +16,12 @@ set_tests_properties(integration.MatcherFaultsDuringEnrolment PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 400
   FIXTURES_REQUIRED matcher_dds)
+# vpr-extractor's roles and status: a live camera without --role refused, --role map from two robots
+# into one matcher (the second finds the first's places), the extractor's status in `vpr status`.
+add_test(NAME integration.ExtractorRolesAndStatus
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/extractor_roles_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(integration.ExtractorRolesAndStatus PROPERTIES
+  ENVIRONMENT "VPR_SHARED_DIR=${VPR_SHARED_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  FIXTURES_REQUIRED matcher_dds)

@@ -53,6 +53,10 @@ TEST_F(MatcherCliTest, EnrolQueryStatusSave) {
   // Source defaults to the file name; ids start at 1.
   EXPECT_TRUE(Has(out, "enrolled 6 references as source 'night' into matcher 'test-matcher' (ids 1..6); database size 6"))
       << out;
+  // Each one confirmed by the matcher's answer (the summary the extractor prints).
+  EXPECT_TRUE(Has(out, "  night enrolments: stored 6 (duplicates already stored 0), rejected 0, unconfirmed 0, failed 0\n"
+                       "  every one of the 6 frames was stored or answered\n"))
+      << out;
 
   args = {"query", "--descriptors", dir_.File("day.vdesc"), "--top-k", "2"};
   for (const auto& a : Dds()) args.push_back(a);
@@ -107,12 +111,21 @@ TEST_F(MatcherCliTest, RefusedDescriptorsFailTheCommand) {
   DescriptorSet refs{other.id, "global", 32, 8, {"a.jpg"}, {RandomDescriptor(32, 8, 4, rng)}, "", {}};
   WriteDescriptorSet(dir_.File("other.vdesc"), refs);
   std::string out;
-  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("other.vdesc")};
+  const std::string not_stored = dir_.File("other.not_stored.csv");
+  std::vector<std::string> args{"enrol", "--descriptors", dir_.File("other.vdesc"), "--not-stored", not_stored};
   for (const auto& a : Dds()) args.push_back(a);
   EXPECT_EQ(Vpr(args, &out), 1) << out;
-  EXPECT_TRUE(Has(out, "a.jpg: matcher 'test-matcher' refused request 1: descriptor made with vocabulary '" +
-                           other.id + "'"))
+  const std::string reason = "descriptor made with vocabulary '" + other.id + "'";
+  EXPECT_TRUE(Has(out, "enrolled 0 of 1 references as source 'other'\n")) << out;
+  EXPECT_TRUE(Has(out, "  other enrolments: stored 0 (duplicates already stored 0), rejected 1, unconfirmed 0, failed 0\n"
+                       "  rejected 1: " + reason))
       << out;
+  EXPECT_TRUE(Has(out, "  not stored or answered: 1 of 1 frames, listed in " + not_stored)) << out;
+  // The not-stored file names the frame, its file and the matcher's reason.
+  const std::string csv = vpr::testing::ReadTextFile(not_stored);
+  EXPECT_EQ(csv.rfind("source,frame,frame_id,role,outcome,attempts,reason\nother,0,a.jpg,reference,rejected,1,", 0), 0u)
+      << csv;
+  EXPECT_TRUE(Has(csv, reason)) << csv;
 }
 
 TEST_F(MatcherCliTest, LoopClosureFlagsAreUsageErrorsCheckedBeforeConnecting) {
@@ -141,6 +154,23 @@ TEST_F(MatcherCliTest, SaysWhenNoMatcherAnswers) {
   EXPECT_TRUE(Has(out, "no matcher status received within 300 ms on domain " + domain)) << out;
   EXPECT_EQ(Vpr({"save", "--domain", domain, "--timeout-ms", "400"}, &out), 1) << out;
   EXPECT_TRUE(Has(out, "no matcher answered within 400 ms on domain " + domain + " (is vpr-matcher running")) << out;
+
+  // vpr enrol with no matcher: every reference unconfirmed (never sent), listed, exit 1.
+  std::mt19937 rng(34);
+  DescriptorSet refs{vocabulary_.id, "global", 32, 8, {"a.jpg", "b.jpg", "c.jpg"}, {}, "", {}};
+  for (int i = 0; i < 3; ++i) refs.descriptors.push_back(RandomDescriptor(32, 8, 4, rng));
+  WriteDescriptorSet(dir_.File("none.vdesc"), refs);
+  EXPECT_EQ(Vpr({"enrol", "--descriptors", dir_.File("none.vdesc"), "--domain", domain, "--timeout-ms", "400"}, &out), 1)
+      << out;
+  EXPECT_TRUE(Has(out, "no matcher answered within 400 ms on domain " + domain)) << out;
+  EXPECT_TRUE(Has(out, "enrolled 0 of 3 references as source 'none'\n"
+                       "  none enrolments: stored 0 (duplicates already stored 0), rejected 0, unconfirmed 3, failed 0\n"
+                       "  unconfirmed 3: never sent: no matcher answered the handshake within 400 ms (--timeout-ms)\n"
+                       "  not stored or answered: 3 of 3 frames:\n"
+                       "    none frame 0 (a.jpg): unconfirmed\n"
+                       "    none frame 1 (b.jpg): unconfirmed\n"
+                       "    none frame 2 (c.jpg): unconfirmed\n"))
+      << out;
 }
 
 }  // namespace

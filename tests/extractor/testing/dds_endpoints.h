@@ -148,17 +148,18 @@ class DescriptorSink : public fdds::DataReaderListener {
 };
 
 // A ROS 2 camera: sensor_msgs/Image on rt/<camera>/image_raw and CompressedImage on
-// rt/<camera>/image_raw/compressed (reliable writers; the extractor reads best effort).
+// rt/<camera>/image_raw/compressed (reliable writers, or best effort as most camera drivers publish;
+// the extractor reads best effort).
 class CameraPublisher : public fdds::DataWriterListener {
  public:
-  CameraPublisher(int domain, const std::string& camera)
+  CameraPublisher(int domain, const std::string& camera, bool reliable = true)
       : participant_(dds::DdsOptions{domain, "", "loopback"}, "extractor-test-camera") {
     fdds::Topic* raw =
         participant_.GetTopic(dds::ImageTopic(camera), dds::WriterType<sensor_msgs::msg::Image>());
     fdds::Topic* compressed = participant_.GetTopic(dds::CompressedImageTopic(camera),
                                                     dds::WriterType<sensor_msgs::msg::CompressedImage>());
-    raw_ = participant_.CreateWriter(raw, dds::ImageWriterQos(true), this);
-    compressed_ = participant_.CreateWriter(compressed, dds::ImageWriterQos(true), this);
+    raw_ = participant_.CreateWriter(raw, dds::ImageWriterQos(reliable), this);
+    compressed_ = participant_.CreateWriter(compressed, dds::ImageWriterQos(reliable), this);
   }
   ~CameraPublisher() override {
     raw_->set_listener(nullptr);

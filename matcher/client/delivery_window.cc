@@ -1,9 +1,9 @@
-#include "extractor/delivery_window.h"
+#include "delivery_window.h"
 
 #include "request_wire.h"
 #include "util/check.h"
 
-namespace vpr::extractor {
+namespace vpr::client {
 
 namespace {
 
@@ -23,8 +23,11 @@ FrameOutcome OutcomeOf(const FrameInfo& info, const std::vector<uint64_t>& sent,
       o.outcome = answer.duplicate() && sequence_number == sent.front() ? Outcome::kDuplicate : Outcome::kStored;
       break;
     case vpr_msgs::msg::ANSWER_MATCHES:
+      o.outcome = Outcome::kAnswered;
+      break;
     case vpr_msgs::msg::ANSWER_MAPPED:
       o.outcome = Outcome::kAnswered;
+      o.enrolled = answer.enrolled();
       break;
     case vpr_msgs::msg::ANSWER_ERROR:
       o.outcome = Outcome::kRejected;
@@ -32,7 +35,7 @@ FrameOutcome OutcomeOf(const FrameInfo& info, const std::vector<uint64_t>& sent,
       break;
     default:
       o.outcome = Outcome::kRejected;
-      o.reason = "unexpected answer kind " + vpr::client::AnswerKindName(answer.kind());
+      o.reason = "unexpected answer kind " + AnswerKindName(answer.kind());
   }
   return o;
 }
@@ -42,6 +45,7 @@ FrameOutcome OutcomeOf(const FrameInfo& info, const std::vector<uint64_t>& sent,
 void DeliveryOptions::Check() const {
   VPR_CHECK(max_in_flight >= 1, "--max-in-flight must be >= 1, got ", max_in_flight);
   VPR_CHECK(resend_after_ms >= 1, "--resend-after-ms must be >= 1, got ", resend_after_ms);
+  VPR_CHECK(give_up_after_ms >= 0, "the delivery window's give-up time must be >= 0 ms, got ", give_up_after_ms);
 }
 
 DeliveryWindow::DeliveryWindow(vpr::client::MatcherClient& client, DeliveryOptions options, Resolved resolved)
@@ -98,9 +102,9 @@ void DeliveryWindow::FinishBy(Clock::time_point deadline) {
 
 size_t DeliveryWindow::Drain() {
   std::unique_lock<std::mutex> lock(mutex_);
-  VPR_CHECK(has_deadline_, "DeliveryWindow::Drain needs FinishBy first");
+  VPR_CHECK(has_deadline_ || options_.give_up_after_ms > 0, "DeliveryWindow::Drain needs FinishBy first");
   const size_t before = unconfirmed_;
-  changed_.wait(lock, [&] { return entries_.empty() || stopping_; });
+  changed_.wait(lock, [&] { return (entries_.empty() && resolving_ == 0) || stopping_; });
   return unconfirmed_ - before;
 }
 
@@ -125,6 +129,13 @@ void DeliveryWindow::Loop() {
     TakeAnswers();
     ProbeAndResend();
     lock.lock();
+    const auto now = Clock::now();
+    if (options_.give_up_after_ms > 0 && !entries_.empty() && (!has_deadline_ || deadline_ > now) &&
+        now - last_progress_ >= Millis(options_.give_up_after_ms)) {
+      has_deadline_ = true;  // the matcher went silent: Submit gives up, what is held is unconfirmed
+      deadline_ = now;
+      changed_.notify_all();
+    }
     if (has_deadline_ && Clock::now() >= deadline_) {
       while (!entries_.empty()) Resolve(entries_.begin()->first, nullptr, 0, lock);
     }
@@ -163,8 +174,12 @@ void DeliveryWindow::SendQueued() {
       for (uint64_t s : entry.sequence_numbers) by_sequence_.erase(s);
       entries_.erase(id);
       unsent_.pop_front();
+      ++resolving_;
       lock.unlock();
       resolved_(o, nullptr);
+      lock.lock();
+      --resolving_;
+      lock.unlock();
       changed_.notify_all();
       continue;
     }
@@ -248,7 +263,7 @@ void DeliveryWindow::ProbeAndResend() {
   }
   if (!stale) return;
   try {
-    probe_ = client_.SendDescriptor(vpr::client::PingMessage(), Millis(0));
+    probe_ = client_.SendDescriptor(PingMessage(), Millis(0));
     probe_sent_ = now;
   } catch (const Error&) {  // no matcher ready: the handshake goes on at the next send
     probe_ = 0;
@@ -256,6 +271,8 @@ void DeliveryWindow::ProbeAndResend() {
 }
 
 std::string DeliveryWindow::UnconfirmedReason(const Entry& e) const {
+  if (e.sequence_numbers.empty() && !client_.shards_ready().ready.empty())
+    return "never sent: the matcher stopped answering before its turn came (finish deadline)";
   if (e.sequence_numbers.empty())
     return "never sent: no matcher completed the handshake by the finish deadline" +
            (last_send_error_.empty() ? std::string() : " (" + last_send_error_ + ")");
@@ -278,6 +295,7 @@ void DeliveryWindow::Resolve(uint64_t id, const vpr_msgs::msg::Answer* answer, u
     o.reason = UnconfirmedReason(e);
     ++unconfirmed_;
   }
+  ++resolving_;
   lock.unlock();
   resolved_(o, answer);
   // The other copies' answers, if they come, are dropped by the client.
@@ -288,8 +306,9 @@ void DeliveryWindow::Resolve(uint64_t id, const vpr_msgs::msg::Answer* answer, u
     } catch (const Error&) {
     }
   }
-  changed_.notify_all();
   lock.lock();
+  --resolving_;
+  changed_.notify_all();
 }
 
-}  // namespace vpr::extractor
+}  // namespace vpr::client

@@ -1,4 +1,4 @@
-#include "extractor/delivery_report.h"
+#include "delivery_report.h"
 
 #include <algorithm>
 
@@ -6,7 +6,7 @@
 #include "io/atomic_file.h"
 #include "util/check.h"
 
-namespace vpr::extractor {
+namespace vpr::client {
 
 std::string ToString(Outcome outcome) {
   switch (outcome) {
@@ -28,7 +28,14 @@ DeliveryReport::DeliveryReport(std::vector<std::string> sources) : sources_(std:
 
 void DeliveryReport::Add(FrameOutcome outcome) {
   std::lock_guard<std::mutex> lock(mutex_);
+  ++counts_[{outcome.frame.source, outcome.outcome}];
   outcomes_.push_back(std::move(outcome));
+}
+
+size_t DeliveryReport::Count(const std::string& source, Outcome outcome) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = counts_.find({source, outcome});
+  return it == counts_.end() ? 0 : it->second;
 }
 
 bool DeliveryReport::AllDelivered() const {
@@ -74,14 +81,21 @@ std::string DeliveryReport::Summary(const std::string& not_stored_file) const {
   // Per input, in command-line order; an input with no frame at all still gets its line.
   for (const std::string& source : sources_) {
     std::map<Outcome, size_t> n;
-    bool queries = false;
+    size_t enrolled = 0;
+    Role role = Role::kReference;
     for (const FrameOutcome& o : all) {
       if (o.frame.source != source) continue;
       ++n[o.outcome];
-      queries |= o.frame.role == Role::kQuery;
+      enrolled += o.enrolled;
+      role = o.frame.role;
     }
-    if (queries) {
+    if (role == Role::kQuery) {
       text += detail::Concat("  ", source, " queries: answered ", n[Outcome::kAnswered], ", rejected ",
+                             n[Outcome::kRejected], ", unconfirmed ", n[Outcome::kUnconfirmed], ", failed ",
+                             n[Outcome::kFailed], "\n");
+    } else if (role == Role::kMap) {
+      text += detail::Concat("  ", source, " map requests: answered ", n[Outcome::kAnswered], " (enrolled ", enrolled,
+                             ", known places not enrolled ", n[Outcome::kAnswered] - enrolled, "), rejected ",
                              n[Outcome::kRejected], ", unconfirmed ", n[Outcome::kUnconfirmed], ", failed ",
                              n[Outcome::kFailed], "\n");
     } else {
@@ -128,4 +142,4 @@ void DeliveryReport::WriteNotDelivered(const std::string& path) const {
   }
 }
 
-}  // namespace vpr::extractor
+}  // namespace vpr::client

@@ -1,7 +1,8 @@
-// What became of every frame the extractor was given: stored (the matcher's ANSWER_ENROLLED, written
-// after its journal), a duplicate of a reference stored before this run, rejected (ANSWER_ERROR,
-// with the matcher's reason), unconfirmed (no answer by the deadline), or failed before it could be
-// sent (unreadable image, encoding error); queries: answered, rejected, unconfirmed, failed. The
+// What became of every frame a confirmed sender (vpr-extractor, `vpr enrol`) was given: stored
+// (the matcher's ANSWER_ENROLLED, written after its journal), a duplicate of a reference stored
+// before this run, rejected (ANSWER_ERROR, with the matcher's reason), unconfirmed (no answer by
+// the deadline), or failed before it could be sent (unreadable image, encoding error); queries and
+// map requests: answered (a map request: enrolled or not), rejected, unconfirmed, failed. The
 // summary counts them per input, groups the reasons, and lists (or writes, --not-stored FILE) every
 // frame that was not stored or answered, so that a retry can send just those.
 #pragma once
@@ -12,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "extractor/frame_message.h"
+#include "delivery_request.h"
 
-namespace vpr::extractor {
+namespace vpr::client {
 
 enum class Outcome {
   kStored,       // ENROLLED: a new reference, or on a re-send this run's own earlier try
   kDuplicate,    // ENROLLED with `duplicate` to the first try: stored before this run under the key
-  kAnswered,     // a query's answer (MATCHES)
+  kAnswered,     // a query's answer (MATCHES), a map request's (MAPPED)
   kRejected,     // ANSWER_ERROR: the matcher refused it (reason)
   kUnconfirmed,  // sent (or waiting to be sent) but no answer by the deadline
   kFailed,       // never sent: unreadable, not encodable, or refused by the wire's bounds
@@ -33,6 +34,7 @@ struct FrameOutcome {
   Outcome outcome = Outcome::kUnconfirmed;
   std::string reason;  // rejected, unconfirmed, failed: why
   int attempts = 0;    // times sent
+  bool enrolled = false;  // a map request answered: the matcher also enrolled it (not a known place)
 };
 
 // Thread-safe: workers add failures, the delivery window adds answers, the service reads at the end.
@@ -46,6 +48,7 @@ class DeliveryReport {
   bool AllDelivered() const;
   size_t size() const;
   size_t Count(Outcome outcome) const;
+  size_t Count(const std::string& source, Outcome outcome) const;  // of one input
   // The frames not delivered, by input order then frame.
   std::vector<FrameOutcome> NotDelivered() const;
 
@@ -63,6 +66,7 @@ class DeliveryReport {
   const std::vector<std::string> sources_;
   mutable std::mutex mutex_;
   std::vector<FrameOutcome> outcomes_;
+  std::map<std::pair<std::string, Outcome>, size_t> counts_;  // by source and outcome, for the status
 };
 
-}  // namespace vpr::extractor
+}  // namespace vpr::client

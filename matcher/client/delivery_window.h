@@ -1,5 +1,6 @@
-// The extractor's requests between the pipeline and the matcher's answers (docs/dds.md, "Extractor:
-// acknowledgement and retries"). Every encoded frame is handed over as its wire message; one thread
+// A confirmed sender's requests (vpr-extractor's, `vpr enrol`'s) between its producer and the
+// matcher's answers (docs/dds.md, "Extractor: acknowledgement and retries"). Every encoded frame is
+// handed over as its wire message; one thread
 // sends it through the MatcherClient and keeps it until the matcher's own answer for it arrives
 // (ANSWER_ENROLLED after the journal write, ANSWER_ERROR, a query's matches). Only that answer
 // resolves a frame: a DDS acknowledgement says nothing about the journal.
@@ -28,16 +29,19 @@
 
 #include "Answer.h"
 #include "Descriptor.h"
-#include "extractor/delivery_report.h"
+#include "delivery_report.h"
 #include "matcher_client.h"
 
-namespace vpr::extractor {
+namespace vpr::client {
 
 struct DeliveryOptions {
   int max_in_flight = 128;     // requests held until answered, at most (--max-in-flight); Submit waits beyond
   int resend_after_ms = 2000;  // an unanswered request is sent again after this long (--resend-after-ms)
   // The client writes enrolments (probes go there); false: queries only, re-sent without a probe.
   bool probe_on_enrolments = true;
+  // > 0: once requests have been held this long with no answer arriving (Stalled), the window acts as
+  // if FinishBy(now) had been called (`vpr enrol --timeout-ms`); 0: only the caller's FinishBy ends it.
+  int give_up_after_ms = 0;
 
   void Check() const;  // throws vpr::Error naming the flag
 };
@@ -49,7 +53,7 @@ class DeliveryWindow {
   // resolved it (nullptr when unconfirmed).
   using Resolved = std::function<void(const FrameOutcome& outcome, const vpr_msgs::msg::Answer* answer)>;
 
-  DeliveryWindow(vpr::client::MatcherClient& client, DeliveryOptions options, Resolved resolved);
+  DeliveryWindow(MatcherClient& client, DeliveryOptions options, Resolved resolved);
   ~DeliveryWindow();  // stops the thread; what is still held is dropped unreported (Drain first)
   DeliveryWindow(const DeliveryWindow&) = delete;
   DeliveryWindow& operator=(const DeliveryWindow&) = delete;
@@ -59,8 +63,9 @@ class DeliveryWindow {
   bool Submit(const FrameInfo& info, vpr_msgs::msg::Descriptor message, std::string* error);
   // From now on nothing waits past `deadline`: Submit gives up, Drain resolves what is left.
   void FinishBy(Clock::time_point deadline);
-  // Waits until every request handed over is answered, or the FinishBy deadline; then resolves each
-  // one left as unconfirmed. Returns how many were.
+  // Waits until every request handed over is answered, or the FinishBy deadline (or the give-up
+  // time); then resolves each one left as unconfirmed, and returns, once every Resolved callback has
+  // returned, how many were.
   size_t Drain();
 
   size_t in_flight() const;
@@ -87,7 +92,7 @@ class DeliveryWindow {
                std::unique_lock<std::mutex>& lock);
   std::string UnconfirmedReason(const Entry& e) const;
 
-  vpr::client::MatcherClient& client_;
+  MatcherClient& client_;
   const DeliveryOptions options_;
   const Resolved resolved_;
 
@@ -106,8 +111,9 @@ class DeliveryWindow {
   Clock::time_point probe_sent_{};
   std::string last_send_error_;
   size_t unconfirmed_ = 0;  // resolved as unconfirmed, so far
+  size_t resolving_ = 0;    // removed from entries_, its Resolved callback still running (Drain waits)
   std::atomic<uint64_t> sent_{0}, resent_{0};
   std::thread thread_;
 };
 
-}  // namespace vpr::extractor
+}  // namespace vpr::client
