@@ -4,8 +4,8 @@
 #   refusal: a live camera without --role is refused at start, naming the input and the choices;
 #   map:     two robots map while localising into one vpr-matcher (--role map): robot_a maps day_right,
 #            then robot_b maps night_right (the same 20 places at night): every frame of both is
-#            enrolled (the summary says so, the matcher holds 40), and robot_b's frames find robot_a's
-#            places (best match robot_a at the same place +-1, for most of them);
+#            enrolled (the summary says so, the matcher holds 40), and robot_b's frames, looking for
+#            other robots' places, find robot_a's (best match at the same place +-1, for most of them);
 #   status:  an extractor left running after its folder prints, through `vpr status`, beside the
 #            matcher: its input with received / encoded / published / confirmed counts.
 # Usage: extractor_roles_test.sh BUILD_DIR; exit 77 (CTest: skipped) without the shared data.
@@ -60,9 +60,11 @@ grep -q -- "--dds-camera front is a live camera: choose its role with --role aft
 pids+=($!)
 
 echo "=== map"
+# Each robot's map requests look for the other robot's places (--exclude-source: a loop closure across
+# robots; its own frames are still enrolled, and found by the other).
 for robot in robot_a robot_b; do
   timeout 120 "$extractor_exe" --vocab "$work/v.vocab" --domain "$domain" --images "$work/$robot" --source "$robot" \
-    --role map --exclude-recent-frames 2 --answers-csv "$work/$robot.csv" --exit-when-done --stats-interval-ms 0 \
+    --role map --exclude-source "$robot" --answers-csv "$work/$robot.csv" --exit-when-done --stats-interval-ms 0 \
     > "$work/$robot.log" 2>&1 || { echo "$robot: exit $?"; cat "$work/$robot.log"; exit 1; }
   grep -q "$robot map requests: answered $n (enrolled $n, known places not enrolled 0), rejected 0, unconfirmed 0, failed 0" \
     "$work/$robot.log" || { echo "$robot: summary"; cat "$work/$robot.log"; exit 1; }
@@ -74,9 +76,9 @@ found=$(awk -F, -v n=$n 'NR > 1 && $5 == 1 && $7 == "robot_a" { d = $8 - $2; if 
   "$work/robot_b.csv")
 echo "robot_b frames whose best match is robot_a's place: $found of $n"
 [ "$found" -ge $((n / 2)) ] || { echo "robot_b found robot_a's places $found times of $n"; cat "$work/robot_b.csv"; exit 1; }
-# robot_a mapped first: its answers are matched only against its own earlier frames (none from robot_b).
-if awk -F, 'NR > 1 && $7 == "robot_b"' "$work/robot_a.csv" | grep -q .; then
-  echo "robot_a matched robot_b, which enrolled after it"; exit 1
+# robot_a mapped first, looking only for other robots' places: there were none, so no match at all.
+if awk -F, 'NR > 1 && $7 != ""' "$work/robot_a.csv" | grep -q .; then
+  echo "robot_a matched something although it mapped first"; cat "$work/robot_a.csv"; exit 1
 fi
 
 echo "=== status"
