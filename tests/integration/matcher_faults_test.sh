@@ -25,7 +25,7 @@ if [ ! -d "$shared/models/squeezenet1.1_places365" ] || [ ! -d "$gp/day_right" ]
   exit 77
 fi
 export VPR_SHARED_DIR=$shared
-vpr=$bin/common/cli/vpr
+vpr=$bin/cli/vpr  # the vpr tool lives in cli/ since the CLI11 move
 matcher_exe=$bin/matcher/vpr-matcher
 extractor_exe=$bin/extractor/vpr-extractor
 work=$(mktemp -d)
@@ -126,6 +126,10 @@ run_fault() {  # $1 = case
     sleep 0.05
   done
   sleep 0.5
+  # The fault must come during enrolment: neither extractor has finished (its summary) yet.
+  if grep -q "requests sent" "$dir/robot_a.log" || grep -q "requests sent" "$dir/robot_b.log"; then
+    echo "$c: an extractor had finished before the fault"; return 1
+  fi
   case $c in
     pause) kill -STOP "$matcher"; sleep 3; kill -CONT "$matcher" ;;
     kill9) kill -KILL "$matcher"; wait "$matcher" || true; sleep 1; start_matcher "$db" "$dir/matcher.log" ;;
@@ -136,8 +140,10 @@ run_fault() {  # $1 = case
   wait $a || ca=$?
   wait $b || cb=$?
   # It must have come during enrolment: some frames were sent again, or never confirmed.
+  # A killed matcher loses what it had not answered, so something was re-sent; a clean SIGTERM may
+  # answer all it received first (then the rest simply waits for the restart), a pause loses nothing.
   grep -q "requests sent $n (re-sent 0)" "$dir/robot_a.log" && grep -q "requests sent $n (re-sent 0)" "$dir/robot_b.log" &&
-    [ "$c" != pause ] && { echo "$c: nothing was re-sent: the fault came after enrolment"; return 1; }
+    [ "$c" = kill9 ] && { echo "$c: nothing was re-sent: the fault came after enrolment"; return 1; }
   if [ "$c" != gone ]; then
     [ $ca -eq 0 ] && [ $cb -eq 0 ] || { echo "$c: extractors exited $ca/$cb"; cat "$dir"/robot_*.log; return 1; }
     kill -TERM "$matcher"; wait "$matcher" || true
