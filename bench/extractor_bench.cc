@@ -53,13 +53,17 @@ void Bind(CLI::App& app, ExtractorBenchSettings* s) {
   dds::AddDdsFlags(app, &s->dds);
 }
 
-// Counts the descriptors arriving on rt/vpr/enrolments, noting when the first and last came.
+// Counts the descriptors arriving on rt/vpr/enrolments, noting when the first and last came, and
+// answers like a matcher that stores everything (the handshake's pings ANSWER_DONE, each enrolment
+// ANSWER_ENROLLED): the extractor counts a frame as delivered only on the matcher's answer.
 class ArrivalCounter : public fdds::DataReaderListener {
  public:
   using Clock = std::chrono::steady_clock;
   explicit ArrivalCounter(const dds::DdsOptions& dds) : participant_(dds, "bench-sink") {
-    fdds::Topic* t = participant_.GetTopic(dds::Topics(dds.topic_namespace).enrolments,
-                                           dds::ReaderType<vpr_msgs::msg::Descriptor>());
+    const dds::TopicNames topics = dds::Topics(dds.topic_namespace);
+    fdds::Topic* a = participant_.GetTopic(topics.answers, dds::WriterType<vpr_msgs::msg::Answer>());
+    answer_writer_ = participant_.CreateWriter(a, dds::ReliableWriterQos());
+    fdds::Topic* t = participant_.GetTopic(topics.enrolments, dds::ReaderType<vpr_msgs::msg::Descriptor>());
     reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(dds::kEnrolmentReaderSamples), this);
   }
   ~ArrivalCounter() override { reader_->set_listener(nullptr); }
@@ -72,6 +76,16 @@ class ArrivalCounter : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&d, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      vpr_msgs::msg::Answer answer;
+      answer.client_id(d.client_id());
+      answer.sequence_number(d.sequence_number());
+      answer.source(d.source());
+      answer.frame(d.frame());
+      const bool ping = d.kind() == vpr_msgs::msg::KIND_PING;
+      answer.kind(ping ? vpr_msgs::msg::ANSWER_DONE : vpr_msgs::msg::ANSWER_ENROLLED);
+      if (!ping) answer.reference_id(d.sequence_number());
+      answer_writer_->write(&answer);
+      if (ping) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       if (count_++ == 0) first_ = Clock::now();
       last_ = Clock::now();
@@ -89,6 +103,7 @@ class ArrivalCounter : public fdds::DataReaderListener {
  private:
   dds::Participant participant_;
   fdds::DataReader* reader_ = nullptr;
+  fdds::DataWriter* answer_writer_ = nullptr;
   std::mutex mutex_;
   size_t count_ = 0;
   Clock::time_point first_, last_;
