@@ -82,8 +82,11 @@ class ArrivalCounter : public fdds::DataReaderListener {
       answer.source(d.source());
       answer.frame(d.frame());
       const bool ping = d.kind() == vpr_msgs::msg::KIND_PING;
-      answer.kind(ping ? vpr_msgs::msg::ANSWER_DONE : vpr_msgs::msg::ANSWER_ENROLLED);
+      // A map request (--role map): answered as a new place, enrolled.
+      const bool map = d.kind() == vpr_msgs::msg::KIND_MAP;
+      answer.kind(ping ? vpr_msgs::msg::ANSWER_DONE : map ? vpr_msgs::msg::ANSWER_MAPPED : vpr_msgs::msg::ANSWER_ENROLLED);
       if (!ping) answer.reference_id(d.sequence_number());
+      answer.enrolled(map);
       answer_writer_->write(&answer);
       if (ping) continue;
       std::lock_guard<std::mutex> lock(mutex_);
@@ -115,11 +118,12 @@ struct ServiceTiming {
 };
 
 ServiceTiming RunService(const std::string& vocab_file, const std::string& images, int workers,
-                         const dds::DdsOptions& dds, ArrivalCounter& sink) {
+                         const dds::DdsOptions& dds, ArrivalCounter& sink, extractor::Role role) {
   extractor::ExtractorOptions o;
   o.vocab = vocab_file;
   extractor::InputOptions in;
   in.location = images;
+  in.role = role;
   o.inputs = {in};
   o.dds = dds;
   o.workers = workers;
@@ -172,16 +176,20 @@ int Run(const ExtractorBenchSettings& settings) {
   traverse.show_progress = false;
   ArrivalCounter sink(settings.dds);
   double best_bare = 1e300;
-  ServiceTiming best;
-  best.construct_ms = best.run_ms = 1e300;
+  ServiceTiming best, best_map;
+  best.construct_ms = best.run_ms = best_map.construct_ms = best_map.run_ms = 1e300;
   for (int r = 0; r < repeats; ++r) {
-    Stopwatch clock;
-    EncodeImages(spec, spec.default_blob, images, encoder, traverse);
-    best_bare = std::min(best_bare, clock.ElapsedMs());
-    const ServiceTiming t = RunService(vocab_file, tmp + "/images", workers, settings.dds, sink);
-    VPR_CHECK(t.received == images.size(), "the subscriber received ", t.received, " of ", images.size(),
-              " descriptors");
-    if (t.construct_ms + t.run_ms < best.construct_ms + best.run_ms) best = t;
+    // bare, reference, bare, map: each service run after a bare one, as the rows were first measured.
+    for (const extractor::Role role : {extractor::Role::kMap, extractor::Role::kReference}) {
+      Stopwatch clock;
+      EncodeImages(spec, spec.default_blob, images, encoder, traverse);
+      best_bare = std::min(best_bare, clock.ElapsedMs());
+      const ServiceTiming t = RunService(vocab_file, tmp + "/images", workers, settings.dds, sink, role);
+      VPR_CHECK(t.received == images.size(), "the subscriber received ", t.received, " of ", images.size(),
+                " descriptors");
+      ServiceTiming& b = role == extractor::Role::kMap ? best_map : best;
+      if (t.construct_ms + t.run_ms < b.construct_ms + b.run_ms) b = t;
+    }
   }
   std::filesystem::remove_all(tmp);
 
@@ -196,6 +204,9 @@ int Run(const ExtractorBenchSettings& settings) {
   std::printf("  %-52s %8.1f ms\n", "  of which construct (vocabulary, networks, DDS)", best.construct_ms);
   std::printf("  %-52s %8.1f ms  %6.2f images/s\n", "  first to last descriptor at the subscriber",
               best.first_to_last_ms, (n - 1) / (best.first_to_last_ms / 1000));
+  const double map = n / ((best_map.construct_ms + best_map.run_ms) / 1000);
+  std::printf("  %-52s %8.1f ms  %6.2f images/s  %.3fx\n", "extractor service, --role map (query + enrol each)",
+              best_map.construct_ms + best_map.run_ms, map, map / bare);
   std::printf("target: service >= 0.9x bare: %s\n", service >= 0.9 * bare ? "met" : "NOT met");
   return 0;
 }
