@@ -1,7 +1,10 @@
 #include "dds/dds_flags.h"
 
+#include <cstdlib>
 #include <filesystem>
 
+#include "dds/topics.h"
+#include "util/check.h"
 #include "util/flag_checks.h"
 
 namespace vpr::dds {
@@ -21,12 +24,48 @@ CLI::Validator SecurityFolder() {
       "", "DDS-Security folder");
 }
 
+// --domain, whose default is ROS 2's $ROS_DOMAIN_ID (CLI11 reads the variable when the flag is not
+// given and checks it alike): a bad value names the variable when it is the variable's.
+CLI::Validator DomainId() {
+  CLI::Validator range = InRange(0, kMaxDomainId);
+  return CLI::Validator(
+      [range](std::string& value) -> std::string {
+        std::string error = range(value);
+        const char* env = std::getenv(kDomainIdVariable);
+        if (!error.empty() && env != nullptr && value == env)
+          error += std::string(" (from $") + kDomainIdVariable + "; --domain N overrides it)";
+        return error;
+      },
+      "", "DDS domain id");
+}
+
+// --namespace: ROS 2's name rules (dds/topics.h), checked while parsing.
+CLI::Validator TopicNamespace() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        try {
+          CheckNamespace(value);
+        } catch (const Error& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "", "ROS 2 namespace");
+}
+
 }  // namespace
 
 void AddDdsFlags(CLI::App& app, DdsOptions* options) {
-  app.add_option("--domain", options->domain, "DDS domain id; every process of one deployment uses the same")
+  app.add_option("--domain", options->domain,
+                 "DDS domain id; every process of one deployment uses the same (default $ROS_DOMAIN_ID, else 0)")
       ->type_name("N")
-      ->check(InRange(0, kMaxDomainId))
+      ->envname(kDomainIdVariable)
+      ->check(DomainId())
+      ->group("DDS");
+  app.add_option("--namespace", options->topic_namespace,
+                 "ROS 2 namespace of the vpr topics: rt/NS/vpr/... (two maps on one domain; default none)")
+      ->type_name("NS")
+      ->check(TopicNamespace())
       ->group("DDS");
   app.add_option("--dds-profiles", options->profiles_file,
                  "Fast DDS XML profiles (default $VPR_DDS_PROFILES, else loopback.xml in <prefix>/share/vpr/dds)")

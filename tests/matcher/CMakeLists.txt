@@ -26,7 +26,7 @@ endif()
 
 # Integration tests over loopback DDS: as vpr_add_gtest, plus the paths of the executables they start
 # and the shared-memory clean-up fixture.
-foreach(name service rejection persistence crash cli sharding wire decision journal metrics notify)
+foreach(name service rejection persistence crash cli sharding wire decision journal metrics notify namespace)
   set(target matcher_${name}_test)
   add_executable(${target} matcher_${name}_test.cc)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/common)
