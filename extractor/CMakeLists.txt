@@ -14,6 +14,7 @@ add_library(vpr_extractor STATIC
   frame_message.cc
   image_folder_source.cc
   image_from_wire.cc
+  rate_gate.cc
   source_stats.cc
   video_source.cc
 )

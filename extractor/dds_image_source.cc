@@ -1,6 +1,7 @@
 #include "extractor/dds_image_source.h"
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 
 #include "dds/decode_guard.h"
@@ -17,6 +18,11 @@ namespace {
 
 int64_t StampNs(const std_msgs::msg::Header& header) {
   return static_cast<int64_t>(header.stamp().sec()) * 1000000000 + header.stamp().nanosec();
+}
+
+int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 // The part both listeners share: matching and loss reports. Never lets an exception escape into
@@ -50,8 +56,8 @@ class ListenerBase : public fdds::DataReaderListener {
 template <typename Message>
 class DdsImageSource::Listener : public ListenerBase {
  public:
-  Listener(DdsImageSource& owner, const std::string& topic, std::atomic<int>& matched)
-      : ListenerBase(owner.camera_, topic, matched, owner.stats_.at(owner.source_)), owner_(owner) {}
+  explicit Listener(DdsImageSource& owner)
+      : ListenerBase(owner.name_, owner.topic_, owner.matched_, owner.stats_.at(owner.source_)), owner_(owner) {}
   void on_data_available(fdds::DataReader* reader) override {
     try {
       fdds::SampleInfo info;
@@ -63,7 +69,7 @@ class DdsImageSource::Listener : public ListenerBase {
         Frame f;
         f.frame_id = image.header().frame_id();
         f.payload = std::move(image);
-        owner_.Deliver(std::move(f), stamp);
+        owner_.Deliver(std::move(f), stamp, NowNs());
       }
     } catch (const std::exception& e) {
       ProcessLog().WriteRepeated(LogLevel::kWarn, "read error|" + topic_,
@@ -75,42 +81,52 @@ class DdsImageSource::Listener : public ListenerBase {
   DdsImageSource& owner_;
 };
 
-DdsImageSource::DdsImageSource(dds::Participant& participant, const std::string& camera, int source,
+DdsImageSource::DdsImageSource(dds::Participant& participant, const InputOptions& input, int source,
                                FrameQueue& queue, SourceStats& stats)
-    : participant_(participant), camera_(camera), source_(source), queue_(queue), stats_(stats) {}
+    : participant_(participant),
+      name_(input.location),
+      topic_(input.DdsTopic()),
+      transport_(input.transport),
+      source_(source),
+      queue_(queue),
+      stats_(stats),
+      rate_(input.max_rate_hz) {}
 
 DdsImageSource::~DdsImageSource() { Stop(); }
 
 void DdsImageSource::Start() {
-  if (raw_reader_ != nullptr) return;
-  const std::string raw_topic = dds::ImageTopic(camera_), compressed_topic = dds::CompressedImageTopic(camera_);
-  raw_listener_ = std::make_unique<Listener<sensor_msgs::msg::Image>>(*this, raw_topic, matched_raw_);
-  compressed_listener_ =
-      std::make_unique<Listener<sensor_msgs::msg::CompressedImage>>(*this, compressed_topic, matched_compressed_);
-  fdds::Topic* raw = participant_.GetTopic(raw_topic, dds::ReaderType<sensor_msgs::msg::Image>());
-  fdds::Topic* compressed = participant_.GetTopic(
-      compressed_topic, dds::ReaderType<sensor_msgs::msg::CompressedImage>());
-  raw_reader_ = participant_.CreateReader(raw, dds::ImageReaderQos(), raw_listener_.get());
-  compressed_reader_ = participant_.CreateReader(compressed, dds::ImageReaderQos(), compressed_listener_.get());
-  LogInfo("dds camera '", camera_, "': subscribed to ", raw_topic, " and ", compressed_topic);
+  if (reader_ != nullptr) return;
+  fdds::Topic* topic = nullptr;
+  if (transport_ == Transport::kCompressed) {
+    listener_ = std::make_unique<Listener<sensor_msgs::msg::CompressedImage>>(*this);
+    topic = participant_.GetTopic(topic_, dds::ReaderType<sensor_msgs::msg::CompressedImage>());
+  } else {
+    listener_ = std::make_unique<Listener<sensor_msgs::msg::Image>>(*this);
+    topic = participant_.GetTopic(topic_, dds::ReaderType<sensor_msgs::msg::Image>());
+  }
+  reader_ = participant_.CreateReader(topic, dds::ImageReaderQos(), listener_.get());
+  LogInfo("dds camera '", name_, "': subscribed to ", topic_, " (",
+          transport_ == Transport::kCompressed ? "sensor_msgs/CompressedImage" : "sensor_msgs/Image", ")");
 }
 
 void DdsImageSource::Stop() {
   // Listener first, so no new callback starts; the middleware removes the reader under its lock.
-  for (auto** reader : {&raw_reader_, &compressed_reader_}) {
-    if (*reader == nullptr) continue;
-    (*reader)->set_listener(nullptr);
-    const_cast<fdds::Subscriber*>((*reader)->get_subscriber())->delete_datareader(*reader);  // const getter
-    *reader = nullptr;
-  }
+  if (reader_ == nullptr) return;
+  reader_->set_listener(nullptr);
+  const_cast<fdds::Subscriber*>(reader_->get_subscriber())->delete_datareader(reader_);  // const getter
+  reader_ = nullptr;
 }
 
-void DdsImageSource::Deliver(Frame&& frame, int64_t stamp_ns) {
+void DdsImageSource::Deliver(Frame&& frame, int64_t stamp_ns, int64_t arrival_ns) {
   SourceCounters& c = stats_.at(source_);
   frame.source = source_;
-  frame.frame = NextFrame();
+  frame.frame = next_frame_++;
   frame.stamp_ns = stamp_ns;
   c.received++;
+  if (!rate_.Keep(stamp_ns, arrival_ns)) {
+    c.skipped++;
+    return;
+  }
   if (!queue_.TryPush(std::move(frame))) c.dropped++;
 }
 

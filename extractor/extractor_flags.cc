@@ -12,7 +12,8 @@ namespace vpr::extractor {
 namespace {
 
 // The flags of the ordered input groups.
-const std::vector<std::string> kInputFlagNames = {"images", "video", "camera-device", "dds-camera", "source", "role"};
+const std::vector<std::string> kInputFlagNames = {"images", "video",     "camera-device", "dds-camera", "dds-topic",
+                                                  "source", "role",      "transport",     "max-rate"};
 
 // A folder or video that is not there is a usage error, like a bad flag (also for config-file inputs,
 // which CLI11's checks do not see).
@@ -34,10 +35,16 @@ void AddExtractorFlags(CLI::App& app, ExtractorOptions* o) {
       "image folder, in file-name order (frame = index)",
       "video file (frame = frame index)",
       "local camera /dev/videoN (live: may drop frames, counted)",
-      "ROS 2 camera: rt/NAME/image_raw and rt/NAME/image_raw/compressed (live)",
-      "source id of the input just before (default: folder name, file stem, camera<N>, camera name)",
-      "reference (enrol the frames, default) or query (ask where they are), for the input just before"};
-  const char* type[] = {"DIR", "FILE", "N", "NAME", "ID", "reference|query"};
+      "ROS 2 camera NAME (e.g. /front): /NAME/image_raw, or /NAME/image_raw/compressed with --transport "
+      "compressed (live)",
+      "ROS 2 image topic, any name (e.g. /zed/left/image_rect_color): sensor_msgs/Image, or CompressedImage with "
+      "--transport compressed (live)",
+      "source id of the input just before (default: folder name, file stem, camera<N>, camera name or topic without "
+      "the leading '/')",
+      "reference (enrol the frames, default) or query (ask where they are), for the input just before",
+      "DDS input just before: read raw (sensor_msgs/Image, default) or compressed (CompressedImage) images",
+      "DDS input just before: keep at most HZ frames a second by header stamp, skip the rest undecoded (0 = all)"};
+  const char* type[] = {"DIR", "FILE", "N", "NAME", "TOPIC", "ID", "reference|query", "raw|compressed", "HZ"};
   for (size_t i = 0; i < kInputFlagNames.size(); ++i) {
     app.add_option("--" + kInputFlagNames[i], (*given)[i], help[i])
         ->type_name(type[i])

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "dds/topics.h"
 #include "util/check.h"
 
 namespace vpr::extractor {
@@ -14,6 +15,7 @@ std::string ToString(InputKind kind) {
     case InputKind::kVideoFile: return "video";
     case InputKind::kCameraDevice: return "camera device";
     case InputKind::kDdsCamera: return "dds camera";
+    case InputKind::kDdsTopic: return "dds topic";
   }
   return "?";
 }
@@ -24,6 +26,7 @@ std::string FlagName(InputKind kind) {
     case InputKind::kVideoFile: return "video";
     case InputKind::kCameraDevice: return "camera-device";
     case InputKind::kDdsCamera: return "dds-camera";
+    case InputKind::kDdsTopic: return "dds-topic";
   }
   return "?";
 }
@@ -36,6 +39,37 @@ Role ParseRole(const std::string& name) {
   Fail("--role must be 'reference' or 'query', got '", name, "'");
 }
 
+std::string ToString(Transport transport) { return transport == Transport::kCompressed ? "compressed" : "raw"; }
+
+Transport ParseTransport(const std::string& name) {
+  if (name == "raw") return Transport::kRaw;
+  if (name == "compressed") return Transport::kCompressed;
+  Fail("--transport must be 'raw' (sensor_msgs/Image) or 'compressed' (sensor_msgs/CompressedImage), got '", name,
+       "'");
+}
+
+double ParseMaxRate(const std::string& value) {
+  double hz = -1;
+  size_t used = 0;
+  try {
+    hz = std::stod(value, &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  VPR_CHECK(used > 0 && used == value.size() && hz >= 0 && hz <= 1e6,
+            "--max-rate takes frames per second, a number in [0, 1e6] (0 = every frame), got '", value, "'");
+  return hz;
+}
+
+std::string InputOptions::DdsTopic() const {
+  try {
+    if (kind == InputKind::kDdsTopic) return dds::RosTopic(location);
+    return transport == Transport::kCompressed ? dds::CompressedImageTopic(location) : dds::ImageTopic(location);
+  } catch (const Error& e) {
+    Fail("--", FlagName(kind), ": ", e.what());
+  }
+}
+
 std::string InputOptions::DefaultSourceId() const {
   switch (kind) {
     case InputKind::kImageFolder: {
@@ -45,7 +79,8 @@ std::string InputOptions::DefaultSourceId() const {
     }
     case InputKind::kVideoFile: return std::filesystem::path(location).stem().string();
     case InputKind::kCameraDevice: return "camera" + location;
-    case InputKind::kDdsCamera: return location;
+    case InputKind::kDdsCamera:
+    case InputKind::kDdsTopic: return location.substr(!location.empty() && location[0] == '/' ? 1 : 0);
   }
   return location;
 }
@@ -66,7 +101,8 @@ bool ExtractorOptions::HasLiveInputs() const {
 
 void ExtractorOptions::Check() const {
   VPR_CHECK(!vocab.empty(), "--vocab FILE is required (train one with `vpr vocab train`)");
-  VPR_CHECK(!inputs.empty(), "no input: give --images DIR, --video FILE, --camera-device N or --dds-camera NAME");
+  VPR_CHECK(!inputs.empty(),
+            "no input: give --images DIR, --video FILE, --camera-device N, --dds-camera NAME or --dds-topic TOPIC");
   vlad.Check();
   dds.Check();
   VPR_CHECK(workers >= 0, "--workers must be >= 0 (0 = number of cores), got ", workers);
@@ -84,6 +120,10 @@ void ExtractorOptions::Check() const {
   std::map<std::string, std::string> seen;
   for (const auto& in : inputs) {
     VPR_CHECK(!in.location.empty(), "--", FlagName(in.kind), " input with an empty argument");
+    if (in.dds()) in.DdsTopic();  // throws naming the flag and the rule
+    VPR_CHECK(in.max_rate_hz == 0 || in.dds(), "--max-rate applies to --dds-camera and --dds-topic inputs, not --",
+              FlagName(in.kind), " ", in.location);
+    VPR_CHECK(in.max_rate_hz >= 0, "--max-rate must be >= 0 (0 = every frame), got ", in.max_rate_hz);
     const std::string id = in.SourceId();
     VPR_CHECK(!id.empty(), "input '", in.location, "' has an empty source id; give --source ID after it");
     VPR_CHECK(!seen.count(id), "inputs '", seen[id], "' and '", in.location, "' both have source id '", id,
@@ -103,7 +143,8 @@ std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string,
   static const std::map<std::string, InputKind> kInputFlags = {{"images", InputKind::kImageFolder},
                                                                {"video", InputKind::kVideoFile},
                                                                {"camera-device", InputKind::kCameraDevice},
-                                                               {"dds-camera", InputKind::kDdsCamera}};
+                                                               {"dds-camera", InputKind::kDdsCamera},
+                                                               {"dds-topic", InputKind::kDdsTopic}};
   std::vector<InputOptions> inputs;
   std::map<size_t, std::set<std::string>> given;  // input index -> modifiers already given
   for (const auto& [name, value] : flags) {
@@ -113,15 +154,24 @@ std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string,
       in.kind = kind->second;
       in.location = value;
       inputs.push_back(in);
-    } else if (name == "source" || name == "role") {
+    } else if (name == "source" || name == "role" || name == "transport" || name == "max-rate") {
       VPR_CHECK(!inputs.empty(), "--", name, " ", value,
-                " comes before any input; put it after the --images/--video/--camera-device/--dds-camera it tags");
+                " comes before any input; put it after the --images/--video/--camera-device/--dds-camera/--dds-topic "
+                "it tags");
       VPR_CHECK(given[inputs.size() - 1].insert(name).second, "--", name, " given twice for input '",
                 inputs.back().location, "'");
+      const bool dds_only = name == "transport" || name == "max-rate";
+      VPR_CHECK(!dds_only || inputs.back().dds(), "--", name, " ", value,
+                " applies to --dds-camera and --dds-topic inputs, not to --", FlagName(inputs.back().kind), " ",
+                inputs.back().location);
       if (name == "source") {
         inputs.back().source = value;
-      } else {
+      } else if (name == "role") {
         inputs.back().role = ParseRole(value);
+      } else if (name == "transport") {
+        inputs.back().transport = ParseTransport(value);
+      } else {
+        inputs.back().max_rate_hz = ParseMaxRate(value);
       }
     } else {
       Fail("'--", name, "' is not an input flag");

@@ -15,7 +15,15 @@ enum class InputKind {
   kImageFolder,   // --images DIR: every image file, in file-name order
   kVideoFile,     // --video FILE: every frame, through cv::VideoCapture
   kCameraDevice,  // --camera-device N: a local camera through cv::VideoCapture (live)
-  kDdsCamera,     // --dds-camera NAME: ROS 2 images on rt/NAME/image_raw[/compressed] (live)
+  kDdsCamera,     // --dds-camera NAME: ROS 2 images on rt/NAME/image_raw, or .../image_raw/compressed (live)
+  kDdsTopic,      // --dds-topic TOPIC: ROS 2 images on rt/TOPIC, any name (live)
+};
+
+// What a DDS input reads (--transport): one type on one topic, so that a camera publishing through
+// image_transport (both at once) is encoded once.
+enum class Transport {
+  kRaw,         // sensor_msgs/Image (image_raw)
+  kCompressed,  // sensor_msgs/CompressedImage (image_raw/compressed)
 };
 
 enum class Role { kReference, kQuery };
@@ -25,10 +33,21 @@ struct InputOptions {
   std::string location;  // folder, video file, device number, or camera name
   std::string source;    // source id on the wire; empty = DefaultSourceId()
   Role role = Role::kReference;
+  Transport transport = Transport::kRaw;  // --transport: DDS inputs only
+  // --max-rate: keyframing, DDS inputs only: at most this many frames a second by capture time (the
+  // header stamp), the others skipped before decoding (counted as skipped); 0 = every frame.
+  double max_rate_hz = 0;
 
   // Live inputs cannot wait for the pipeline, so their frames may be dropped (and are counted).
-  bool live() const { return kind == InputKind::kCameraDevice || kind == InputKind::kDdsCamera; }
-  // Folder name, video file stem, "camera<N>", or the DDS camera name.
+  bool live() const {
+    return kind == InputKind::kCameraDevice || kind == InputKind::kDdsCamera || kind == InputKind::kDdsTopic;
+  }
+  bool dds() const { return kind == InputKind::kDdsCamera || kind == InputKind::kDdsTopic; }
+  // DDS inputs: the DDS topic read (rt/NAME/image_raw[/compressed], rt/TOPIC); throws vpr::Error
+  // naming the flag when the name breaks ROS 2's rules.
+  std::string DdsTopic() const;
+  // Folder name, video file stem, "camera<N>", the DDS camera name or the ROS 2 topic, without a
+  // leading slash ("/zed/left/image_rect_color" -> "zed/left/image_rect_color").
   std::string DefaultSourceId() const;
   std::string SourceId() const { return source.empty() ? DefaultSourceId() : source; }
   // "day_left (folder, reference)", for logs and the summary.
@@ -36,9 +55,12 @@ struct InputOptions {
 };
 
 std::string ToString(InputKind kind);
-std::string FlagName(InputKind kind);  // "images", "video", "camera-device", "dds-camera"
+std::string FlagName(InputKind kind);  // "images", "video", "camera-device", "dds-camera", "dds-topic"
 std::string ToString(Role role);
 Role ParseRole(const std::string& name);  // "reference" | "query"; throws otherwise
+std::string ToString(Transport transport);            // "raw" | "compressed"
+Transport ParseTransport(const std::string& name);    // "raw" | "compressed"; throws otherwise
+double ParseMaxRate(const std::string& value);        // a number >= 0 (Hz); throws naming --max-rate
 
 struct ExtractorOptions {
   std::string vocab;          // vocabulary file (required); the model, blob, N and q come from it
@@ -73,8 +95,9 @@ struct ExtractorOptions {
 };
 
 // The inputs from their flags in the order given, (name without "--", value) pairs: each images /
-// video / camera-device / dds-camera starts an input; source and role apply to the input just
-// before them (given before any input, or twice for one input, they are an error).
+// video / camera-device / dds-camera / dds-topic starts an input; source, role, transport and
+// max-rate apply to the input just before them (given before any input, or twice for one input, they
+// are an error; transport and max-rate only after a DDS input).
 std::vector<InputOptions> InputsInOrder(const std::vector<std::pair<std::string, std::string>>& flags);
 
 }  // namespace vpr::extractor

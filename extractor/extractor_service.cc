@@ -105,7 +105,8 @@ ExtractorService::ExtractorService(ExtractorOptions options)
                                                          queue_, stats_));
         break;
       case InputKind::kDdsCamera:
-        sources_.push_back(std::make_unique<DdsImageSource>(client_->participant(), in.location, s, queue_, stats_));
+      case InputKind::kDdsTopic:
+        sources_.push_back(std::make_unique<DdsImageSource>(client_->participant(), in, s, queue_, stats_));
         break;
     }
   }
@@ -299,6 +300,7 @@ std::string ExtractorService::Summary() const {
     total.dropped += c.dropped;
     total.lost += c.lost;
     total.failed += c.failed;
+    total.skipped += c.skipped;
     text += "  " + stats_.Line(s) + "\n";
   }
   char rate[64];

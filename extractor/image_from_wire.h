@@ -13,11 +13,16 @@
 
 namespace vpr::extractor {
 
-// Raw encodings accepted (ROS 2 names): bgr8, rgb8, mono8, bgra8, rgba8, and mono16 (scaled to 8
-// bits by 255/65535, honouring is_bigendian). Rejected with the reason: zero width or height, more
+// Raw encodings accepted (ROS 2 names, converted as cv_bridge converts them): bgr8, rgb8, mono8,
+// bgra8, rgba8, 8UC1 (grey), 8UC3 (BGR); yuv422 = uyvy (UYVY) and yuv422_yuy2 = yuyv (YUYV), BT.601
+// video range; bayer_rggb8, bayer_bggr8, bayer_gbrg8, bayer_grbg8 (bilinear demosaicing); and the
+// 16-bit mono16, 16UC1, bgr16, rgb16, bgra16, rgba16 (honouring is_bigendian), scaled to 8 bits by
+// the sensor's bit depth: 255 / (2^b - 1) for the smallest b of 8, 10, 12, 14, 16 that holds the
+// image's largest value (SensorBits), so a 12-bit sensor's full scale 4095 gives 255 rather than the
+// nearly black 15 a fixed 16-bit scale would. Rejected with the reason: zero width or height, more
 // than `max_pixels` pixels, an unknown encoding, step < width * bytes per pixel, data shorter than
-// step * height. Rows may be padded (step > width * bytes per pixel); the padding is skipped. The
-// result owns its pixels.
+// step * height, an odd width (yuv422), less than 2x2 (Bayer). Rows may be padded (step > width *
+// bytes per pixel); the padding is skipped. The result owns its pixels.
 Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image, uint64_t max_pixels = kDefaultMaxPixels);
 
 // JPEG, PNG, BMP, PNM or TIFF (io/image_decode.h; the format string is only used in messages).
@@ -26,7 +31,14 @@ Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::Image& image, uint64_t m
 Expected<cv::Mat> ImageFromWire(const sensor_msgs::msg::CompressedImage& image,
                                 uint64_t max_pixels = kDefaultMaxPixels);
 
-// Bytes per pixel of a raw encoding; 0 when the encoding is not supported.
+// Bytes per pixel of a raw encoding (yuv422: 2); 0 when the encoding is not supported.
 int BytesPerPixel(const std::string& encoding);
+
+// The bit depth a 16-bit image whose largest value is `max_value` is taken to have: the smallest of
+// 8, 10, 12, 14, 16 bits that holds it (4095 -> 12, 4096 -> 14). Chosen per image, from the pixels,
+// because ROS 2's encodings do not say the sensor's depth: a 10-, 12- or 14-bit sensor fills its own
+// range, and only a frame whose every pixel stays below a quarter of that range (a very dark one) is
+// brightened.
+int SensorBits(uint16_t max_value);
 
 }  // namespace vpr::extractor

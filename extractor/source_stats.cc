@@ -15,12 +15,13 @@ CountersSnapshot SourceStats::Snapshot(int source) const {
   s.failed = c.failed;
   s.encoded = c.encoded;
   s.published = c.published;
+  s.skipped = c.skipped;
   return s;
 }
 
 std::string SourceStats::Format(const CountersSnapshot& c) {
   return detail::Concat("received ", c.received, ", encoded ", c.encoded, ", published ", c.published, ", dropped ",
-                        c.dropped, ", lost ", c.lost, ", failed ", c.failed);
+                        c.dropped, ", lost ", c.lost, ", failed ", c.failed, ", skipped ", c.skipped);
 }
 
 std::string SourceStats::Line(int source) const { return labels_[source] + ": " + Format(Snapshot(source)); }

@@ -26,10 +26,18 @@ TopicNames Topics(const std::string& ns = "");
 // Throws as Topics does when `ns` is not a valid namespace.
 void CheckNamespace(const std::string& ns);
 
-// ROS 2 camera topics: ROS topic "/<camera>/image_raw" is DDS topic "rt/<camera>/image_raw".
-inline std::string ImageTopic(const std::string& camera) { return "rt/" + camera + "/image_raw"; }
-inline std::string CompressedImageTopic(const std::string& camera) {
-  return "rt/" + camera + "/image_raw/compressed";
-}
+// ROS 2 topic `topic` as its DDS topic: "/zed/left/image_rect_color" (or without the leading slash:
+// vpr runs in no node namespace, so a relative name is absolute) -> "rt/zed/left/image_rect_color".
+// ROS 2's name rules as for namespaces, and no trailing '/' (at most 230 bytes). Throws vpr::Error
+// naming the topic and the rule.
+std::string RosTopic(const std::string& topic);
+// The same name as ROS 2 tools print it, without the leading slash: "zed/left/image_rect_color".
+std::string RosName(const std::string& topic);
+
+// ROS 2 camera topics (image_transport's names): camera "front" or "/front" publishes ROS topic
+// "/front/image_raw" = DDS topic "rt/front/image_raw", and its compressed transport
+// "rt/front/image_raw/compressed". Throw as RosTopic.
+std::string ImageTopic(const std::string& camera);
+std::string CompressedImageTopic(const std::string& camera);
 
 }  // namespace vpr::dds

@@ -1,11 +1,12 @@
 # Tests of vpr-extractor (extractor/): unit tests of its parts, and integration tests that start the
 # real executable as a separate process and talk to it over loopback DDS.
 vpr_add_gtest(extractor_image_from_wire_test image_from_wire_test.cc LIBS vpr_extractor)
+vpr_add_gtest(extractor_image_encodings_test image_encodings_test.cc LIBS vpr_extractor)
 vpr_add_gtest(extractor_options_test extractor_options_test.cc LIBS vpr_extractor)
 vpr_add_gtest(extractor_status_wire_test extractor_status_wire_test.cc LIBS vpr_extractor)
 vpr_add_gtest(extractor_flags_test extractor_flags_test.cc LIBS vpr_extractor)
 
-foreach(name extractor_folder_test extractor_dds_camera_test)
+foreach(name extractor_folder_test extractor_dds_camera_test extractor_dds_topic_test)
   vpr_add_gtest(${name} ${name}.cc LIBS vpr_extractor)
   target_compile_definitions(${name} PRIVATE VPR_EXTRACTOR_EXE="$<TARGET_FILE:vpr-extractor>")
   add_dependencies(${name} vpr-extractor)
@@ -13,7 +14,7 @@ endforeach()
 
 # tests/common/testing/test_support.h (TempDir, EXPECT_VPR_ERROR).
 foreach(name extractor_image_from_wire_test extractor_options_test extractor_flags_test
-             extractor_folder_test extractor_dds_camera_test)
+             extractor_folder_test extractor_dds_camera_test extractor_dds_topic_test)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 endforeach()
 

@@ -1,7 +1,8 @@
-// vpr-extractor as a separate process fed by a ROS 2 camera over loopback DDS (sensor_msgs/Image and
-// CompressedImage on rt/<camera>/image_raw[/compressed]): each good image gives the library's
-// offline descriptor of the same pixels, with the camera counter as frame and the header stamp;
-// malformed samples are counted and skipped and the next good one still gets through.
+// vpr-extractor as a separate process fed by a ROS 2 camera over loopback DDS (sensor_msgs/Image on
+// rt/<camera>/image_raw and, with --transport compressed, CompressedImage on .../compressed): each
+// good image gives the library's offline descriptor of the same pixels, with the sample's index on
+// its topic as frame and the header stamp; malformed samples are counted and skipped and the next
+// good one still gets through.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -69,13 +70,17 @@ class ExtractorDdsCamera : public ::testing::Test {
   std::vector<cv::Mat> images_;
 };
 
+// One input per transport on the same camera (a leading slash on the second): raw frames 0 good,
+// 1 bad step, 2 unknown encoding, 3 good with padded rows; compressed frames 0 png, 1 corrupt jpeg,
+// 2 jpeg. Each input numbers its own topic's samples.
 TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreCountedAndSkipped) {
   const int domain = TestDomain();
   DescriptorSink sink(domain);
   CameraPublisher camera(domain, "test_cam");
   ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "test_cam", "--role", "query",
-                                             "--domain", std::to_string(domain), "--workers", "2",
-                                             "--stats-interval-ms", "0"});
+                                             "--dds-camera", "/test_cam", "--transport", "compressed", "--source",
+                                             "test_cam_c", "--role", "query", "--domain", std::to_string(domain),
+                                             "--workers", "2", "--stats-interval-ms", "0"});
   // Discovery both ways: our writers see its readers, and its readers report our writers matched
   // (a best-effort reader drops samples of a writer it has not matched yet).
   ASSERT_TRUE(camera.WaitDiscovery(kTimeout)) << extractor.Output();
@@ -87,28 +92,26 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
   std::vector<uint8_t> png, jpeg;
   ASSERT_TRUE(cv::imencode(".png", images_[1], png));
   ASSERT_TRUE(cv::imencode(".jpg", images_[3], jpeg));
-  // Frame numbers count samples over both topics: 0 raw, 1 png, 2 bad step, 3 unknown encoding,
-  // 4 raw (padded rows), 5 corrupt jpeg, 6 jpeg. Waiting for each good one's descriptor before the
-  // next topic keeps that order.
+  // Waiting for each good one's descriptor before the next topic keeps the order of arrival.
   auto raw0 = RawImage(images_[0], 100);
   ASSERT_TRUE(camera.Publish(raw0));
   ASSERT_TRUE(sink.BlockFor(1, kTimeout)) << extractor.Output();
-  auto png1 = CompressedImage(png, "png", 101);
-  ASSERT_TRUE(camera.Publish(png1));
+  auto png0 = CompressedImage(png, "png", 101);
+  ASSERT_TRUE(camera.Publish(png0));
   ASSERT_TRUE(sink.BlockFor(2, kTimeout)) << extractor.Output();
   auto bad_step = RawImage(images_[2], 102);
   bad_step.step(bad_step.width() * 3 - 1);
   ASSERT_TRUE(camera.Publish(bad_step));
   auto unknown = RawImage(images_[2], 103);
-  unknown.encoding("yuv422_yuy2");
+  unknown.encoding("32FC1");
   ASSERT_TRUE(camera.Publish(unknown));
-  auto padded4 = RawImage(images_[2], 104, 8);
-  ASSERT_TRUE(camera.Publish(padded4));
+  auto padded3 = RawImage(images_[2], 104, 8);
+  ASSERT_TRUE(camera.Publish(padded3));
   ASSERT_TRUE(sink.BlockFor(3, kTimeout)) << extractor.Output();
   auto corrupt = CompressedImage({0xff, 0xd8, 0xff, 0x00, 0x01, 0x02}, "jpeg", 105);
   ASSERT_TRUE(camera.Publish(corrupt));
-  auto jpeg6 = CompressedImage(jpeg, "jpeg", 106);
-  ASSERT_TRUE(camera.Publish(jpeg6));
+  auto jpeg2 = CompressedImage(jpeg, "jpeg", 106);
+  ASSERT_TRUE(camera.Publish(jpeg2));
   ASSERT_TRUE(sink.BlockFor(4, kTimeout)) << extractor.Output();
 
   EXPECT_EQ(extractor.Interrupt(), 0) << extractor.Output();
@@ -117,33 +120,48 @@ TEST_F(ExtractorDdsCamera, GoodSamplesGiveTheOfflineDescriptorsMalformedOnesAreC
   // Expected: the library on the very pixels the extractor got (PNG is lossless; the JPEG is decoded
   // here by OpenCV as it is there).
   const cv::Mat jpeg_decoded = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-  const std::vector<std::pair<int64_t, VladDescriptor>> expected = {{0, vocab_->Encode(images_[0])},
-                                                                    {1, vocab_->Encode(images_[1])},
-                                                                    {4, vocab_->Encode(images_[2])},
-                                                                    {6, vocab_->Encode(jpeg_decoded)}};
-  const int32_t stamps[] = {100, 101, 102, 103, 104, 105, 106};
+  struct Expected {
+    std::string source;
+    int64_t frame;
+    int32_t sec;
+    uint32_t nanosec;
+    VladDescriptor descriptor;
+  };
+  const std::vector<Expected> expected = {{"test_cam", 0, 100, 250, vocab_->Encode(images_[0])},
+                                          {"test_cam_c", 0, 101, 0, vocab_->Encode(images_[1])},
+                                          {"test_cam", 3, 104, 250, vocab_->Encode(images_[2])},
+                                          {"test_cam_c", 2, 106, 0, vocab_->Encode(jpeg_decoded)}};
   for (size_t i = 0; i < expected.size(); ++i) {
     const vpr_msgs::msg::Descriptor& d = got[i];
-    EXPECT_EQ(d.source(), "test_cam");
-    EXPECT_EQ(d.frame(), expected[i].first);
+    EXPECT_EQ(d.source(), expected[i].source);
+    EXPECT_EQ(d.frame(), expected[i].frame);
     EXPECT_EQ(d.kind(), vpr_msgs::msg::KIND_QUERY);
     EXPECT_EQ(d.vocabulary_id(), vocab_->vocabulary.id());
-    EXPECT_EQ(d.header().stamp().sec(), stamps[expected[i].first]);
-    EXPECT_EQ(d.header().stamp().nanosec(), d.frame() == 0 || d.frame() == 4 ? 250u : 0u);
+    EXPECT_EQ(d.header().stamp().sec(), expected[i].sec);
+    EXPECT_EQ(d.header().stamp().nanosec(), expected[i].nanosec);
     EXPECT_EQ(d.header().frame_id(), "test_camera_optical") << "the camera header's frame_id is carried";
-    ExpectSameDescriptor(d, expected[i].second, "frame " + std::to_string(expected[i].first));
+    ExpectSameDescriptor(d, expected[i].descriptor, expected[i].source + " frame " + std::to_string(expected[i].frame));
   }
   const std::string out = extractor.Output();
-  EXPECT_NE(out.find("source test_cam frame 2: skipped: step 1439 < width 480"), std::string::npos) << out;
-  EXPECT_NE(out.find("source test_cam frame 3: skipped: unsupported encoding 'yuv422_yuy2'"), std::string::npos) << out;
-  EXPECT_NE(out.find("source test_cam frame 5: skipped: compressed image (format 'jpeg', 6 bytes): JPEG header unreadable"),
+  EXPECT_NE(out.find("subscribed to rt/test_cam/image_raw (sensor_msgs/Image)"), std::string::npos) << out;
+  EXPECT_NE(out.find("subscribed to rt/test_cam/image_raw/compressed (sensor_msgs/CompressedImage)"),
             std::string::npos)
       << out;
-  EXPECT_NE(out.find("test_cam (dds camera, query): received 7, encoded 4, published 4, dropped 0, lost 0, failed 3"),
+  EXPECT_NE(out.find("source test_cam frame 1: skipped: step 1439 < width 480"), std::string::npos) << out;
+  EXPECT_NE(out.find("source test_cam frame 2: skipped: unsupported encoding '32FC1'"), std::string::npos) << out;
+  EXPECT_NE(
+      out.find("source test_cam_c frame 1: skipped: compressed image (format 'jpeg', 6 bytes): JPEG header unreadable"),
+      std::string::npos)
+      << out;
+  EXPECT_NE(out.find("test_cam (dds camera, query): received 4, encoded 2, published 2, dropped 0, lost 0, failed 2, "
+                     "skipped 0"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("test_cam_c (dds camera, query): received 3, encoded 2, published 2, dropped 0, lost 0, failed 1, "
+                     "skipped 0"),
             std::string::npos)
       << out;
 }
-
 
 TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
   const int domain = TestDomain();
@@ -153,7 +171,7 @@ TEST_F(ExtractorDdsCamera, OverloadDropsFramesAndCountsEveryDrop) {
   ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "burst_cam", "--domain",
                                              std::to_string(domain), "--workers", "1", "--queue", "1",
                                              "--stats-interval-ms", "200"});
-  ASSERT_TRUE(camera.WaitDiscovery(kTimeout)) << extractor.Output();
+  ASSERT_TRUE(camera.WaitDiscovery(kTimeout, 1, 0)) << extractor.Output();
   ASSERT_TRUE(sink.WaitDiscovery(kTimeout)) << extractor.Output();
   ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/burst_cam/image_raw ", kTimeout)) << extractor.Output();
 

@@ -99,14 +99,51 @@ TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
   EXPECT_EQ(Error({"--images", dir_.File("night")}), "missing required flag --vocab");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", "/nonexistent"}), "--images: folder '/nonexistent' not found");
   EXPECT_EQ(Error({"--vocab", vocab_, "--role", "query", "--images", dir_.File("night")}),
-            "--role query comes before any input; put it after the --images/--video/--camera-device/--dds-camera it "
-            "tags");
+            "--role query comes before any input; put it after the --images/--video/--camera-device/--dds-camera/"
+            "--dds-topic it tags");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--domain", "250"}),
             "--domain: 250 is outside 0..232");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--worker", "2"}),
             "unknown option --worker (did you mean --workers?)");
   EXPECT_EQ(Error({"--vocab", vocab_}),
-            "no input: give --images DIR, --video FILE, --camera-device N or --dds-camera NAME");
+            "no input: give --images DIR, --video FILE, --camera-device N, --dds-camera NAME or --dds-topic TOPIC");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "front", "--transport", "theora"}),
+            "--transport must be 'raw' (sensor_msgs/Image) or 'compressed' (sensor_msgs/CompressedImage), got 'theora'");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--transport", "compressed"}),
+            "--transport compressed applies to --dds-camera and --dds-topic inputs, not to --images " +
+                dir_.File("night"));
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-topic", "/zed/left/", "--role", "query"}),
+            "--dds-topic: topic '/zed/left/' ends with '/'");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "front-left"}),
+            "--dds-camera: camera 'front-left' has the character '-' (ROS 2 names are letters, digits and '_' "
+            "separated by '/')");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "front", "--max-rate", "-1"}),
+            "--max-rate takes frames per second, a number in [0, 1e6] (0 = every frame), got '-1'");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "front", "--max-rate", "1Hz"}),
+            "--max-rate takes frames per second, a number in [0, 1e6] (0 = every frame), got '1Hz'");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "a", "--dds-topic", "/a"}),
+            "inputs 'a' and '/a' both have source id 'a'; give one of them --source ID");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--namespace", "fleet-1"}),
+            "--namespace: namespace 'fleet-1' has the character '-' (ROS 2 names are letters, digits and '_' separated "
+            "by '/')");
+}
+
+// The ROS 2 input modifiers land in the input before them; --namespace in the DDS options.
+TEST_F(ExtractorFlags, TransportMaxRateAndNamespaceLandInTheirFields) {
+  const ExtractorOptions o =
+      Parse({"--vocab", vocab_, "--dds-topic", "/zed/left/image_rect_color", "--max-rate", "1.5", "--role", "query",
+             "--dds-camera", "/rear", "--transport", "compressed", "--namespace", "/fleet/robot1"});
+  ASSERT_EQ(o.inputs.size(), 2u);
+  EXPECT_EQ(o.inputs[0].kind, InputKind::kDdsTopic);
+  EXPECT_EQ(o.inputs[0].DdsTopic(), "rt/zed/left/image_rect_color");
+  EXPECT_EQ(o.inputs[0].transport, Transport::kRaw);
+  EXPECT_DOUBLE_EQ(o.inputs[0].max_rate_hz, 1.5);
+  EXPECT_EQ(o.inputs[0].Label(), "zed/left/image_rect_color (dds topic, query)");
+  EXPECT_EQ(o.inputs[1].DdsTopic(), "rt/rear/image_raw/compressed");
+  EXPECT_EQ(o.inputs[1].transport, Transport::kCompressed);
+  EXPECT_DOUBLE_EQ(o.inputs[1].max_rate_hz, 0);
+  EXPECT_EQ(o.inputs[1].SourceId(), "rear");
+  EXPECT_EQ(o.dds.topic_namespace, "/fleet/robot1");
 }
 
 TEST_F(ExtractorFlags, AConfigFileCarriesTheInputsInFileOrder) {

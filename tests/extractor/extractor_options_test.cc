@@ -38,9 +38,27 @@ TEST(ExtractorOptions, InputsKeepTheirOrderAndTags) {
 }
 
 TEST(ExtractorOptions, DefaultSourceIds) {
-  const auto in = Parse({"--video", "/v/walk.mkv", "--camera-device", "2"});
+  const auto in = Parse({"--video", "/v/walk.mkv", "--camera-device", "2", "--dds-camera", "/front", "--dds-topic",
+                         "/zed/left/image_rect_color"});
   EXPECT_EQ(in[0].SourceId(), "walk");
   EXPECT_EQ(in[1].SourceId(), "camera2");
+  EXPECT_EQ(in[2].SourceId(), "front") << "the camera without its leading slash";
+  EXPECT_EQ(in[3].SourceId(), "zed/left/image_rect_color") << "the topic as ROS 2 tools print it, less the slash";
+}
+
+// A camera's topic by transport; a topic is read as named, whatever the transport.
+TEST(ExtractorOptions, DdsTopicsFollowTheTransport) {
+  const auto in = Parse({"--dds-camera", "/front", "--dds-camera", "rear", "--transport", "compressed", "--dds-topic",
+                         "/zed/left/image_rect_color", "--dds-topic", "zed/left/image_rect_color/compressed",
+                         "--transport", "compressed"});
+  EXPECT_EQ(in[0].DdsTopic(), "rt/front/image_raw");
+  EXPECT_EQ(in[1].DdsTopic(), "rt/rear/image_raw/compressed");
+  EXPECT_EQ(in[2].DdsTopic(), "rt/zed/left/image_rect_color");
+  EXPECT_EQ(in[3].DdsTopic(), "rt/zed/left/image_rect_color/compressed");
+  EXPECT_EQ(in[3].transport, Transport::kCompressed);
+  for (const auto& i : in) EXPECT_TRUE(i.live() && i.dds());
+  EXPECT_VPR_ERROR(Parse({"--video", "v.mp4", "--max-rate", "1"}), "--max-rate 1 applies to --dds-camera and --dds-topic");
+  EXPECT_VPR_ERROR(Parse({"--dds-camera", "a", "--transport", "raw", "--transport", "raw"}), "--transport given twice");
 }
 
 TEST(ExtractorOptions, TagBeforeAnyInputOrTwiceIsRefused) {

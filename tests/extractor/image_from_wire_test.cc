@@ -73,7 +73,8 @@ TEST(ImageFromWire, Bgra8AndRgba8DropAlpha) {
 }
 
 TEST(ImageFromWire, Mono16ScalesFullRangeToEightBits) {
-  // 0 -> 0, 257 -> 1, 128*257 = 32896 -> 128, 65535 -> 255; little-endian bytes.
+  // Largest value 65535: a 16-bit image, 0 -> 0, 257 -> 1, 128*257 = 32896 -> 128, 65535 -> 255;
+  // little-endian bytes.
   const auto m = ImageFromWire(Raw(4, 1, "mono16", 8, {0, 0, 0x01, 0x01, 0x80, 0x80, 0xff, 0xff}));
   ExpectBgrShape(m, 1, 4);
   EXPECT_EQ(Px(m.value(), 0, 0)[0], 0);
@@ -83,7 +84,8 @@ TEST(ImageFromWire, Mono16ScalesFullRangeToEightBits) {
 }
 
 TEST(ImageFromWire, Mono16HonoursBigEndian) {
-  // Read big-endian, bytes ff 00 are 65280 -> 254 and 00 ff are 255 -> 1 (read little-endian it would be 1, 254).
+  // Read big-endian, bytes ff 00 are 65280 -> 254 and 00 ff are 255 -> 1 (read little-endian it would be 1, 254);
+  // 65280 > 2^14 - 1: scaled as 16 bits.
   sensor_msgs::msg::Image big = Raw(2, 1, "mono16", 4, {0xff, 0x00, 0x00, 0xff});
   big.is_bigendian(1);
   const auto m = ImageFromWire(big);
@@ -118,9 +120,9 @@ TEST(ImageFromWire, RejectsZeroSize) {
 }
 
 TEST(ImageFromWire, RejectsUnknownEncodingNamingIt) {
-  const auto m = ImageFromWire(Raw(1, 1, "yuv422", 2, {0, 0}));
+  const auto m = ImageFromWire(Raw(1, 1, "nv21", 2, {0, 0}));
   ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.error().find("'yuv422'"), std::string::npos) << m.error();
+  EXPECT_NE(m.error().find("'nv21'"), std::string::npos) << m.error();
   EXPECT_NE(m.error().find("bgr8"), std::string::npos) << m.error();  // lists what is supported
   EXPECT_FALSE(ImageFromWire(Raw(1, 1, "", 3, {0, 0, 0})).ok());
 }
@@ -152,7 +154,10 @@ TEST(ImageFromWire, BytesPerPixel) {
   EXPECT_EQ(BytesPerPixel("mono8"), 1);
   EXPECT_EQ(BytesPerPixel("rgba8"), 4);
   EXPECT_EQ(BytesPerPixel("mono16"), 2);
-  EXPECT_EQ(BytesPerPixel("bayer_rggb8"), 0);
+  EXPECT_EQ(BytesPerPixel("bayer_rggb8"), 1);
+  EXPECT_EQ(BytesPerPixel("yuv422"), 2);
+  EXPECT_EQ(BytesPerPixel("rgb16"), 6);
+  EXPECT_EQ(BytesPerPixel("32FC1"), 0);
 }
 
 cv::Mat Pattern() {

@@ -35,5 +35,29 @@ TEST(Topics, RefusesNamesRos2Refuses) {
   EXPECT_NO_THROW(Topics(std::string(200, 'n')));
 }
 
+// ROS topic /X is DDS topic rt/X; a camera's topics are image_transport's.
+TEST(Topics, RosTopicsAndCameraTopicsWithOrWithoutTheLeadingSlash) {
+  EXPECT_EQ(RosTopic("/zed/left/image_rect_color"), "rt/zed/left/image_rect_color");
+  EXPECT_EQ(RosTopic("zed/left/image_rect_color"), "rt/zed/left/image_rect_color");
+  EXPECT_EQ(RosName("/zed/left/image_rect_color"), "zed/left/image_rect_color");
+  EXPECT_EQ(ImageTopic("front"), "rt/front/image_raw");
+  EXPECT_EQ(ImageTopic("/front"), "rt/front/image_raw") << "not rt//front/image_raw, which no ROS 2 camera uses";
+  EXPECT_EQ(CompressedImageTopic("/robot1/front"), "rt/robot1/front/image_raw/compressed");
+}
+
+TEST(Topics, RefusesTopicAndCameraNamesRos2Refuses) {
+  EXPECT_VPR_ERROR(RosTopic(""), "topic '' is empty");
+  EXPECT_VPR_ERROR(RosTopic("/"), "topic '/' ends with '/'");
+  EXPECT_VPR_ERROR(RosTopic("/zed/left/"), "topic '/zed/left/' ends with '/'");
+  EXPECT_VPR_ERROR(RosTopic("//zed"), "topic '//zed' has an empty name token");
+  EXPECT_VPR_ERROR(RosTopic("~/image"), "topic '~/image' has the character '~'");
+  EXPECT_VPR_ERROR(RosTopic("/cam/{node}"), "the character '{'");
+  EXPECT_VPR_ERROR(RosTopic("/3d/points"), "must not start with a digit", "position 0");
+  EXPECT_VPR_ERROR(RosTopic(std::string(231, 't')), "231 bytes long (at most 230)");
+  EXPECT_NO_THROW(RosTopic(std::string(230, 't')));
+  EXPECT_VPR_ERROR(ImageTopic("front/"), "camera 'front/' ends with '/'");
+  EXPECT_VPR_ERROR(ImageTopic("front camera"), "camera 'front camera' has the character ' '");
+}
+
 }  // namespace
 }  // namespace vpr::dds

@@ -148,27 +148,29 @@ class DescriptorSink : public fdds::DataReaderListener {
 };
 
 // A ROS 2 camera: sensor_msgs/Image on rt/<camera>/image_raw and CompressedImage on
-// rt/<camera>/image_raw/compressed (reliable writers; the extractor reads best effort).
+// rt/<camera>/image_raw/compressed, as image_transport publishes both (reliable writers by default;
+// the extractor reads best effort), or on any two DDS topics.
 class CameraPublisher : public fdds::DataWriterListener {
  public:
   CameraPublisher(int domain, const std::string& camera)
+      : CameraPublisher(domain, dds::ImageTopic(camera), dds::CompressedImageTopic(camera)) {}
+  CameraPublisher(int domain, const std::string& raw_topic, const std::string& compressed_topic, bool reliable = true)
       : participant_(dds::DdsOptions{domain, "", "loopback"}, "extractor-test-camera") {
-    fdds::Topic* raw =
-        participant_.GetTopic(dds::ImageTopic(camera), dds::WriterType<sensor_msgs::msg::Image>());
-    fdds::Topic* compressed = participant_.GetTopic(dds::CompressedImageTopic(camera),
-                                                    dds::WriterType<sensor_msgs::msg::CompressedImage>());
-    raw_ = participant_.CreateWriter(raw, dds::ImageWriterQos(true), this);
-    compressed_ = participant_.CreateWriter(compressed, dds::ImageWriterQos(true), this);
+    fdds::Topic* raw = participant_.GetTopic(raw_topic, dds::WriterType<sensor_msgs::msg::Image>());
+    fdds::Topic* compressed =
+        participant_.GetTopic(compressed_topic, dds::WriterType<sensor_msgs::msg::CompressedImage>());
+    raw_ = participant_.CreateWriter(raw, dds::ImageWriterQos(reliable), this);
+    compressed_ = participant_.CreateWriter(compressed, dds::ImageWriterQos(reliable), this);
   }
   ~CameraPublisher() override {
     raw_->set_listener(nullptr);
     compressed_->set_listener(nullptr);
   }
 
-  // Waits until both writers matched a reader.
-  bool WaitDiscovery(Millis timeout) {
+  // Waits until the raw writer matched `raw` readers and the compressed one `compressed` readers.
+  bool WaitDiscovery(Millis timeout, int raw = 1, int compressed = 1) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] { return matched_[raw_] > 0 && matched_[compressed_] > 0; });
+    return cv_.wait_for(lock, timeout, [&] { return matched_[raw_] >= raw && matched_[compressed_] >= compressed; });
   }
   bool Publish(sensor_msgs::msg::Image& image) { return raw_->write(&image); }
   bool Publish(sensor_msgs::msg::CompressedImage& image) { return compressed_->write(&image); }
