@@ -16,3 +16,12 @@ set_tests_properties(integration.MatcherFaultsDuringEnrolment PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 400
   FIXTURES_REQUIRED matcher_dds)
+# Two machines simulated: the matcher and a robot in two network namespaces joined by a veth pair,
+# private /dev/shm each, over the shipped LAN profile (unicast) and a discovery server (issue 11,
+# section 5). Skipped (77) where namespaces cannot be created (not root, no ip netns).
+add_test(NAME integration.TwoMachinesOverAVethPair
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_machines_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(integration.TwoMachinesOverAVethPair PROPERTIES
+  ENVIRONMENT "VPR_SHARED_DIR=${VPR_SHARED_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)
