@@ -21,14 +21,8 @@ vocab=${VOCAB:-$build/demo/gp_default_d_d.vocab}
 [ -s "$vocab" ] || { echo "two_machines: no vocabulary $vocab (run scripts/demo.sh once, or set VOCAB)" >&2; exit 1; }
 work=$(mktemp -d)
 chmod 755 "$work"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2> /dev/null || true; done
-  netns_down
-  rm -rf "$work"
-}
-trap cleanup EXIT
+NETNS_WORK=$work
+trap netns_cleanup EXIT
 netns_up
 mkdir -p "$work/night_right" "$work/day_left"
 for t in night_right day_left; do
@@ -41,7 +35,7 @@ if [ "${DS:-0}" = 1 ]; then
   ds_profile "$ROBOT_IP" "$MATCHER_IP" "$work/robot.xml"
   start_on_machine "$NETNS_MATCHER" fast-discovery-server -i 0 -l "$MATCHER_IP" -p 11811 \
     -x "ds_server@$work/matcher.xml" > "$work/server.log" 2>&1
-  pids+=($STARTED_PID)
+  NETNS_PIDS+=($STARTED_PID)
 else
   profile=lan
   lan_profile "$MATCHER_IP" "$ROBOT_IP" "$work/matcher.xml"
@@ -53,7 +47,7 @@ echo "== matcher in $NETNS_MATCHER ($MATCHER_IP), robot in $NETNS_ROBOT ($ROBOT_
 start_on_machine "$NETNS_MATCHER" "$build/matcher/vpr-matcher" --vocab "$vocab" "${dds_m[@]}" --id veth-matcher \
   > "$work/matcher.log" 2>&1
 matcher=$STARTED_PID
-pids+=($matcher)
+NETNS_PIDS+=($matcher)
 bytes0=$(veth_bytes)
 echo "== robot: enrolling night_right ($n frames)"
 on_machine "$NETNS_ROBOT" "$build/extractor/vpr-extractor" --vocab "$vocab" "${dds_r[@]}" --images "$work/night_right" \

@@ -7,6 +7,7 @@
 # netns_available       -> 0 when namespaces can be made here (root, ip netns, unshare), else prints why
 # netns_up              -> creates them; sets NETNS_MATCHER NETNS_ROBOT MATCHER_IP ROBOT_IP VETH_ROBOT
 # netns_down            -> removes them (and with them the veth pair)
+# netns_cleanup         -> the EXIT trap: SIGTERM to NETNS_PIDS, wait for them, netns_down, rm NETNS_WORK
 # on_machine NS CMD...  -> runs CMD in namespace NS with a private /dev/shm
 # start_on_machine NS CMD... -> the same in the background; STARTED_PID is CMD's own pid (to signal)
 # lan_profile SELF PEER OUT            -> deploy/dds/lan.xml for unicast discovery of PEER
@@ -54,6 +55,14 @@ netns_down() {
   [ -n "${NETNS_MATCHER:-}" ] && ip netns del "$NETNS_MATCHER" 2> /dev/null
   [ -n "${NETNS_ROBOT:-}" ] && ip netns del "$NETNS_ROBOT" 2> /dev/null
   return 0
+}
+
+NETNS_PIDS=()
+netns_cleanup() {
+  for p in "${NETNS_PIDS[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
+  for p in "${NETNS_PIDS[@]}"; do wait "$p" 2> /dev/null || true; done
+  netns_down
+  if [ -n "${NETNS_WORK:-}" ]; then rm -rf "$NETNS_WORK"; fi
 }
 
 on_machine() {

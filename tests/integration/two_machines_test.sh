@@ -28,14 +28,8 @@ export VPR_SHARED_DIR=$shared
 vpr=$bin/cli/vpr
 work=$(mktemp -d)
 chmod 755 "$work"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2> /dev/null || true; done
-  netns_down
-  rm -rf "$work"
-}
-trap cleanup EXIT
+NETNS_WORK=$work
+trap netns_cleanup EXIT
 netns_up
 domain=17  # the namespaces are a network of their own: no other test can be on it
 
@@ -55,7 +49,7 @@ run() {
   start_on_machine "$NETNS_MATCHER" "$bin/matcher/vpr-matcher" --vocab "$work/v.vocab" "${dds_m[@]}" \
     --id "veth-$name" --status-period-ms 200 > "$work/$name.matcher.log" 2>&1
   local matcher=$STARTED_PID
-  pids+=($matcher)
+  NETNS_PIDS+=($matcher)
   if ! on_machine "$NETNS_ROBOT" "$bin/extractor/vpr-extractor" --vocab "$work/v.vocab" "${dds_r[@]}" --workers 1 \
     --images "$work/robot" --source night --exit-when-done --wait-matcher-ms 30000 --stats-interval-ms 0 \
     > "$work/$name.extractor.log" 2>&1; then
@@ -106,5 +100,5 @@ ds_profile "$MATCHER_IP" "$MATCHER_IP" "$work/ds_matcher.xml"
 ds_profile "$ROBOT_IP" "$MATCHER_IP" "$work/ds_robot.xml"
 start_on_machine "$NETNS_MATCHER" "$server" -i 0 -l "$MATCHER_IP" -p 11811 -x "ds_server@$work/ds_matcher.xml" \
   > "$work/ds.server.log" 2>&1
-pids+=($STARTED_PID)
+NETNS_PIDS+=($STARTED_PID)
 run ds "$work/ds_matcher.xml" "$work/ds_robot.xml" ds_client
