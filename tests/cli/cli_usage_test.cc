@@ -96,7 +96,7 @@ TEST_F(CommandLineUsage, BadUsageIsOneLineNamingTheProblemAndExitsTwo) {
        "vpr-extractor"},
       {VPR_EXTRACTOR_EXE,
        {"--vocab", vocab_, "--source", "s", "--images", images_},
-       "--source s comes before any input; put it after the --images/--video/--camera-device/--dds-camera it tags",
+       "--source s comes before any input; put it after the --images/--video/--camera-device/--dds-camera/--dds-topic it tags",
        "vpr-extractor"},
       {VPR_CLI_EXE, {}, "give a command: models, vocab, encode, eval, enrol, query, status, save, remove", "vpr"},
       {VPR_CLI_EXE, {"staus"}, "unknown command 'staus' (did you mean 'status'?)", "vpr"},
