@@ -77,5 +77,7 @@ EOF
 chmod +x "$work/matcher_across.sh"
 read -ra bench_args <<< "${BENCH_ARGS:-}"
 echo "== vpr_bench_service: client on the robot, matcher across the veth pair ($profile)"
+bytes0=$(veth_bytes)
 on_machine "$NETNS_ROBOT" "$build/bench/vpr_bench_service" --matcher "$work/matcher_across.sh" \
   --dds-profiles "$work/robot.xml" --dds-profile "$profile" "${bench_args[@]}"
+echo "== $(($(veth_bytes) - bytes0)) bytes crossed the veth pair during the benchmark"
