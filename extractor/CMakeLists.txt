@@ -13,6 +13,7 @@ add_library(vpr_extractor STATIC
   frame_order.cc
   image_folder_source.cc
   image_from_wire.cc
+  rate_gate.cc
   source_stats.cc
   status_publisher.cc
   video_source.cc

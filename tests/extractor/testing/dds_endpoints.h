@@ -148,16 +148,17 @@ class DescriptorSink : public fdds::DataReaderListener {
 };
 
 // A ROS 2 camera: sensor_msgs/Image on rt/<camera>/image_raw and CompressedImage on
-// rt/<camera>/image_raw/compressed (reliable writers, or best effort as most camera drivers publish;
-// the extractor reads best effort).
+// rt/<camera>/image_raw/compressed, as image_transport publishes both, or on any two DDS topics
+// (reliable writers, or best effort as most camera drivers publish; the extractor reads best effort).
 class CameraPublisher : public fdds::DataWriterListener {
  public:
   CameraPublisher(int domain, const std::string& camera, bool reliable = true)
+      : CameraPublisher(domain, dds::ImageTopic(camera), dds::CompressedImageTopic(camera), reliable) {}
+  CameraPublisher(int domain, const std::string& raw_topic, const std::string& compressed_topic, bool reliable = true)
       : participant_(dds::DdsOptions{domain, "", "loopback"}, "extractor-test-camera") {
-    fdds::Topic* raw =
-        participant_.GetTopic(dds::ImageTopic(camera), dds::WriterType<sensor_msgs::msg::Image>());
-    fdds::Topic* compressed = participant_.GetTopic(dds::CompressedImageTopic(camera),
-                                                    dds::WriterType<sensor_msgs::msg::CompressedImage>());
+    fdds::Topic* raw = participant_.GetTopic(raw_topic, dds::WriterType<sensor_msgs::msg::Image>());
+    fdds::Topic* compressed =
+        participant_.GetTopic(compressed_topic, dds::WriterType<sensor_msgs::msg::CompressedImage>());
     raw_ = participant_.CreateWriter(raw, dds::ImageWriterQos(reliable), this);
     compressed_ = participant_.CreateWriter(compressed, dds::ImageWriterQos(reliable), this);
   }
@@ -166,10 +167,10 @@ class CameraPublisher : public fdds::DataWriterListener {
     compressed_->set_listener(nullptr);
   }
 
-  // Waits until both writers matched a reader.
-  bool WaitDiscovery(Millis timeout) {
+  // Waits until the raw writer matched `raw` readers and the compressed one `compressed` readers.
+  bool WaitDiscovery(Millis timeout, int raw = 1, int compressed = 1) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] { return matched_[raw_] > 0 && matched_[compressed_] > 0; });
+    return cv_.wait_for(lock, timeout, [&] { return matched_[raw_] >= raw && matched_[compressed_] >= compressed; });
   }
   bool Publish(sensor_msgs::msg::Image& image) { return raw_->write(&image); }
   bool Publish(sensor_msgs::msg::CompressedImage& image) { return compressed_->write(&image); }
