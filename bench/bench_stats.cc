@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <numeric>
 
 #include "util/check.h"
@@ -63,6 +64,13 @@ void PrintStatsRow(const std::string& label, const Stats& stats, double scale, i
   std::printf("  %-*s %10.*f %10.*f %10.*f %10.*f%s%s\n", kLabelWidth, label.c_str(), decimals, stats.median * scale,
               decimals, stats.p90 * scale, decimals, stats.mean * scale, decimals, stats.min * scale,
               note.empty() ? "" : "  ", note.c_str());
+}
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
 }
 
 }  // namespace vpr::bench

@@ -50,4 +50,7 @@ void PrintStatsHeader(const std::string& unit);
 void PrintStatsRow(const std::string& label, const Stats& stats, double scale = 1.0, int decimals = 3,
                    const std::string& note = "");
 
+// /proc/loadavg's three averages: on a 2-core machine anything else running skews the numbers.
+std::string LoadAverage();
+
 }  // namespace vpr::bench

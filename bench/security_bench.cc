@@ -28,11 +28,11 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <random>
 
+#include "bench_credentials.h"
 #include "bench_domain.h"
 #include "bench_stats.h"
 #include "dds/decode_guard.h"
@@ -55,22 +55,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr Millis kTimeout{20000};
 
-struct Protection {
-  std::string name;
-  std::string rtps, metadata, data;  // governance kinds; empty: no DDS-Security
-};
-const std::vector<Protection> kProtections = {
-    {"unsecured", "", "", ""},
-    {"sign", "SIGN", "NONE", "NONE"},
-    {"rtps", "ENCRYPT", "NONE", "NONE"},
-    {"rtps-origin", "ENCRYPT_WITH_ORIGIN_AUTHENTICATION", "NONE", "NONE"},
-    {"submessage-origin", "NONE", "ENCRYPT_WITH_ORIGIN_AUTHENTICATION", "NONE"},
-    {"sign-origin+payload", "NONE", "SIGN_WITH_ORIGIN_AUTHENTICATION", "ENCRYPT"},
-    {"payload", "NONE", "NONE", "ENCRYPT"},
-    {"rtps+payload", "ENCRYPT", "NONE", "ENCRYPT"},
-    {"full", "ENCRYPT", "ENCRYPT", "ENCRYPT"},
-};
-
 // What the benchmark is told.
 struct SecurityBenchSettings {
   int rounds = 5;          // --rounds N: interleaved rounds
@@ -78,8 +62,8 @@ struct SecurityBenchSettings {
   int samples = 500;       // --samples N: descriptors per throughput run
   int words = 26;          // --words W: descriptor size W x K floats
   int dim = 384;           // --dim K
-  // --protections LIST: the governance choices timed (kProtections' names)
-  std::vector<std::string> protections = {"unsecured", "sign", "payload", "rtps", "rtps-origin", "full"};
+  // --protections LIST: the governance choices timed (bench_credentials.h's names)
+  std::vector<std::string> protections = {"unsecured", "sign", "payload", "rtps", "shipped", "full"};
   std::vector<std::string> transports = {"udp", "shm"};  // --transports LIST
 };
 
@@ -95,15 +79,12 @@ void Bind(CLI::App& app, SecurityBenchSettings* s) {
       ->type_name("W")
       ->check(InRange(1, 100000));
   app.add_option("--dim", s->dim, "K of the descriptor size")->type_name("K")->check(InRange(1, 100000));
-  std::vector<std::string> names;
+  const std::vector<std::string> names = KnownGovernanceNames();
   std::string listed;
-  for (const Protection& p : kProtections) {
-    names.push_back(p.name);
-    listed += (listed.empty() ? "" : ", ") + p.name;
-  }
+  for (const std::string& name : names) listed += (listed.empty() ? "" : ", ") + name;
   app.add_option("--protections", s->protections,
                  "comma list of: " + listed +
-                     " (make_credentials.sh's default: rtps-origin); must include unsecured, the ratios' baseline")
+                     " (shipped: make_credentials.sh's defaults); must include unsecured, the ratios' baseline")
       ->type_name("LIST")
       ->delimiter(',')
       ->check(OneOf(names));
@@ -115,15 +96,6 @@ void Bind(CLI::App& app, SecurityBenchSettings* s) {
     VPR_CHECK(std::find(s->protections.begin(), s->protections.end(), "unsecured") != s->protections.end(),
               "--protections must include 'unsecured' (the ratios' baseline)");
   });
-}
-
-// Runs the credentials script for one protection into `dir` (participants bench-matcher, bench-mapper).
-void MakeCredentials(const Protection& p, const std::string& dir) {
-  const std::string command = std::string("bash '") + VPR_MAKE_CREDENTIALS + "' --rtps-protection " + p.rtps +
-                              " --metadata-protection " + p.metadata + " --data-protection " + p.data + " '" + dir +
-                              "' bench-matcher:matcher bench-mapper:mapper > '" + dir + ".log' 2>&1";
-  VPR_CHECK(std::system(command.c_str()) == 0, "make_credentials.sh failed for protection ", p.name, ", see ", dir,
-            ".log");
 }
 
 // Waits for a count to reach a target; the listeners raise it from Fast DDS's threads.
@@ -220,7 +192,7 @@ double ProcessCpuUs() {
 
 class Pair {
  public:
-  Pair(const std::string& transport, const Protection& protection, const std::string& credentials, int words, int dim)
+  Pair(const std::string& transport, const Governance& protection, const std::string& credentials, int words, int dim)
       : transport_(transport), protection_(protection), responder_(&answer_writer_) {
     const int domain = ClaimDomain();
     auto options = [&](const std::string& who) {
@@ -228,7 +200,7 @@ class Pair {
       o.domain = domain;
       o.profiles_file = std::string(VPR_DEPLOY_DDS_DIR) + "/loopback_single_transport.xml";
       o.profile = "loopback_" + transport;
-      o.security_dir = protection.rtps.empty() ? "none" : credentials + "/participants/" + who;
+      o.security_dir = !protection.secured ? "none" : credentials + "/participants/" + who;
       return o;
     };
     Stopwatch setup;
@@ -311,7 +283,7 @@ class Pair {
 
   Results results;
   const std::string transport_;
-  const Protection protection_;
+  const Governance protection_;
 
  private:
   std::unique_ptr<dds::Participant> matcher_, mapper_;
@@ -328,22 +300,13 @@ class Pair {
 
 double Median(std::vector<double> v) { return Summarize(std::move(v)).median; }
 
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
 int Run(const SecurityBenchSettings& settings) {
   const int rounds = settings.rounds, round_trips = settings.round_trips;
   const int samples = settings.samples, words = settings.words, dim = settings.dim;
-  std::vector<Protection> protections;
-  for (const std::string& name : settings.protections)
-    protections.push_back(
-        *std::find_if(kProtections.begin(), kProtections.end(), [&](const auto& p) { return p.name == name; }));
+  std::vector<Governance> protections;
+  for (const std::string& name : settings.protections) protections.push_back(FindGovernance(name));
   const std::vector<std::string>& transports = settings.transports;
-  if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
+  if (!HaveOpenssl()) {
     std::printf("vpr_bench_security: skipped (openssl not found; Debian: openssl)\n");
     return 0;
   }
@@ -356,10 +319,10 @@ int Run(const SecurityBenchSettings& settings) {
   fs::create_directories(work);
   std::vector<std::unique_ptr<Pair>> pairs;
   try {
-    for (const Protection& p : protections)
-      if (!p.rtps.empty()) MakeCredentials(p, (work / p.name).string());
+    for (const Governance& p : protections)
+      if (p.secured) MakeCredentials(p, (work / p.name).string(), {"bench-matcher:matcher", "bench-mapper:mapper"});
     for (const std::string& t : transports)
-      for (const Protection& p : protections)
+      for (const Governance& p : protections)
         pairs.push_back(std::make_unique<Pair>(t, p, (work / p.name).string(), words, dim));
     std::printf("vpr_bench_security: %zu-byte descriptors (%d words x %d floats), RELIABLE KEEP_ALL, two participants in "
                 "one process per pair; %d rounds x (%d round trips + %d samples); loadavg %s\n",
@@ -382,18 +345,16 @@ int Run(const SecurityBenchSettings& settings) {
   for (const auto& pair : pairs) {
     const Pair* base = nullptr;
     for (const auto& p : pairs)
-      if (p->transport_ == pair->transport_ && p->protection_.rtps.empty()) base = p.get();
+      if (p->transport_ == pair->transport_ && !p->protection_.secured) base = p.get();
     const double rtt = Median(pair->results.round_trip_ms), thr = Median(pair->results.per_second);
     const double rtt_x = rtt / Median(base->results.round_trip_ms), thr_x = thr / Median(base->results.per_second);
     const double cpu = Median(pair->results.cpu_us_per_sample), cpu_x = cpu / Median(base->results.cpu_us_per_sample);
     const bool met = rtt_x <= 1.5 && thr_x >= 0.65;
-    const std::string kinds = pair->protection_.rtps.empty()
-                                  ? "-"
-                                  : pair->protection_.rtps + "/" + pair->protection_.metadata + "/" + pair->protection_.data;
+    const std::string kinds = pair->protection_.Describe();
     std::printf("%-9s %-19s %-48s %9.0f %12.3f %8.2f %11.0f %8.2f %8.1f %12.1f %8.2f%s\n", pair->transport_.c_str(),
                 pair->protection_.name.c_str(), kinds.c_str(), pair->results.setup_ms, rtt, rtt_x, thr, thr_x,
                 thr * static_cast<double>(pair->SampleBytes()) / 1e6, cpu, cpu_x,
-                pair->protection_.rtps.empty() ? "" : (met ? "  ok" : "  MISSED (target rtt <= 1.5x, thr >= 0.65x)"));
+                !pair->protection_.secured ? "" : (met ? "  ok" : "  MISSED (target rtt <= 1.5x, thr >= 0.65x)"));
   }
   std::printf("loadavg at the end %s\n", LoadAverage().c_str());
   pairs.clear();

@@ -16,30 +16,33 @@
 // Descriptors: synthetic (22-28 distinct words of V, values Gaussian, globally L2-normalised like
 // `vpr encode`'s), or the real ones of --descriptors FILE (from `vpr encode`), cycled; the benchmark's
 // vocabulary then takes the file's V and K and the messages carry its id.
+// --secured LIST: the cost of DDS-Security (issue 10). Credentials for the matcher and the client (a
+// mapper) are made per governance choice with deploy/security/make_credentials.sh ("shipped": its
+// defaults), and --rounds rounds each run everything above unsecured and then once per choice, each run
+// with a fresh matcher and client on the same domain, so a load change on the machine hits them alike;
+// the table gives per choice the median over rounds of each run's round trip p50, queries/s and
+// enrolments/s, and their ratios to the unsecured runs (targets: round trip <= 1.5x, throughput >= 0.65x).
 // The matcher is stopped with SIGTERM at the end (SIGKILL after 10 s), and gets SIGTERM should this
 // process die (PR_SET_PDEATHSIG): no process is left behind. /proc/loadavg is printed in the header:
 // on a 2-core machine anything else running skews the tail. Missed targets are printed as MISSED; the
 // exit code is 1 only when something failed (no matcher, a lost answer, the matcher's exit).
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
-#include <deque>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <random>
 #include <thread>
 
+#include "bench_credentials.h"
 #include "bench_domain.h"
 #include "bench_stats.h"
 #include "dds/dds_flags.h"
 #include "io/descriptor_file.h"
 #include "io/vocabulary_file.h"
-#include "matcher_client.h"
+#include "matcher_process.h"
+#include "service_run.h"
 #include "util/check.h"
 #include "util/command_line.h"
 #include "util/flag_checks.h"
@@ -47,137 +50,7 @@
 namespace vpr::bench {
 namespace {
 
-using client::Millis;
 namespace fs = std::filesystem;
-
-constexpr Millis kTimeout{15000};
-
-std::string DefaultMatcherPath() {
-#ifdef VPR_MATCHER_EXE
-  if (fs::exists(VPR_MATCHER_EXE)) return VPR_MATCHER_EXE;
-#endif
-  // Next to the benchmark in the build tree: build/bench/ -> build/matcher/vpr-matcher.
-  const fs::path self = fs::read_symlink("/proc/self/exe");
-  return (self.parent_path().parent_path() / "matcher" / "vpr-matcher").string();
-}
-
-// vpr-matcher as a child process, output to a log file; SIGTERM (then SIGKILL) on destruction.
-class MatcherProcess {
- public:
-  MatcherProcess(const std::string& exe, std::vector<std::string> args, const std::string& log) {
-    VPR_CHECK(::access(exe.c_str(), X_OK) == 0, "vpr-matcher not found at ", exe,
-              " (build it: ninja vpr-matcher, or pass --matcher PATH)");
-    args.insert(args.begin(), exe);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    VPR_CHECK(log_fd >= 0, "cannot create the matcher log ", log);
-    const pid_t parent = ::getpid();
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-      if (::getppid() != parent) ::_exit(126);
-      ::dup2(log_fd, 1);
-      ::dup2(log_fd, 2);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    ::close(log_fd);
-    VPR_CHECK(pid_ > 0, "cannot fork to start ", exe);
-  }
-  ~MatcherProcess() { Stop(); }
-  MatcherProcess(const MatcherProcess&) = delete;
-  MatcherProcess& operator=(const MatcherProcess&) = delete;
-
-  // Exit status once stopped (clean stop: 0).
-  int Stop() {
-    if (pid_ <= 0) return status_;
-    ::kill(pid_, SIGTERM);
-    if (!WaitExit(10000)) {
-      ::kill(pid_, SIGKILL);
-      WaitExit(10000);
-    }
-    pid_ = -1;
-    return status_;
-  }
-
- private:
-  bool WaitExit(int timeout_ms) {
-    for (int waited = 0; waited <= timeout_ms; waited += 5) {
-      int s = 0;
-      if (::waitpid(pid_, &s, WNOHANG) == pid_) {
-        status_ = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
-        return true;
-      }
-      std::this_thread::sleep_for(Millis(5));
-    }
-    return false;
-  }
-  pid_t pid_ = -1;
-  int status_ = -1;
-};
-
-// Synthetic descriptor: `words` distinct word ids of V (ascending), Gaussian values, unit L2 norm.
-VladDescriptor RandomDescriptor(int V, int K, std::mt19937& rng) {
-  std::uniform_int_distribution<int> count(22, 28);
-  std::vector<WordId> all(V);
-  for (int u = 0; u < V; ++u) all[u] = u;
-  std::shuffle(all.begin(), all.end(), rng);
-  VladDescriptor d;
-  d.V = V;
-  d.K = K;
-  d.words.assign(all.begin(), all.begin() + count(rng));
-  std::sort(d.words.begin(), d.words.end());
-  std::normal_distribution<float> value(0.f, 1.f);
-  d.values.resize(d.words.size() * K);
-  double sq = 0;
-  for (float& v : d.values) {
-    v = value(rng);
-    sq += double(v) * v;
-  }
-  const float inv = static_cast<float>(1.0 / std::sqrt(sq));
-  for (float& v : d.values) v *= inv;
-  return d;
-}
-
-struct Stream {
-  size_t acknowledged = 0, failed = 0;
-  double ms = 0;
-  double per_second() const { return ms > 0 ? 1000.0 * static_cast<double>(acknowledged) / ms : 0; }
-};
-
-// Enrols descriptors[first..first+n) (cycled), at most `window` unacknowledged at a time.
-Stream StreamEnrolments(client::MatcherClient& c, const std::vector<VladDescriptor>& pool, size_t n, size_t window,
-                        int64_t first_frame) {
-  Stream s;
-  std::deque<uint64_t> in_flight;
-  auto collect_oldest = [&] {
-    try {
-      c.WaitEnrolled(in_flight.front(), kTimeout);
-      ++s.acknowledged;
-    } catch (const Error& e) {
-      if (s.failed++ == 0) std::fprintf(stderr, "vpr_bench_service: enrolment failed: %s\n", e.what());
-    }
-    in_flight.pop_front();
-  };
-  Stopwatch clock;
-  for (size_t i = 0; i < n; ++i) {
-    if (in_flight.size() >= window) collect_oldest();
-    const int64_t frame = first_frame + static_cast<int64_t>(i);
-    in_flight.push_back(c.SendEnrol(pool[i % pool.size()], {"bench", frame, 0, ""}, kTimeout));
-  }
-  while (!in_flight.empty()) collect_oldest();
-  s.ms = clock.ElapsedMs();
-  return s;
-}
-
-std::string LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
 
 void Row(const char* label, const std::string& p50, const std::string& p90, const std::string& p99,
          const std::string& target = "", const std::string& verdict = "") {
@@ -203,6 +76,8 @@ struct ServiceBenchSettings {
   bool durable = false;                        // --durable: the matcher runs with --database
   std::string db_dir;                          // --db-dir DIR: folder of the durable database; empty = temp folder
   std::string matcher = DefaultMatcherPath();  // --matcher PATH: vpr-matcher executable
+  std::vector<std::string> secured;            // --secured LIST: governance choices compared with unsecured runs
+  int rounds = 3;                              // --rounds N: interleaved rounds of the --secured comparison
   dds::DdsOptions dds;                         // --domain (default: the first free one, by lock file), profiles
 };
 
@@ -231,38 +106,122 @@ void Bind(CLI::App& app, ServiceBenchSettings* s) {
       ->type_name("DIR")
       ->check(InputFolder());
   app.add_option("--matcher", s->matcher, "vpr-matcher executable")->type_name("PATH")->check(InputFile());
+  std::string known;
+  for (const std::string& name : KnownGovernanceNames())
+    if (name != "unsecured") known += (known.empty() ? "" : ", ") + name;
+  app.add_option("--secured", s->secured,
+                 "DDS-Security cost: compare unsecured runs with runs secured by these governance choices (" + known +
+                     "; shipped = make_credentials.sh's defaults), credentials made at start")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->check(OneOf(KnownGovernanceNames()));
+  app.add_option("--rounds", s->rounds, "interleaved rounds of the --secured comparison")
+      ->type_name("N")
+      ->check(InRange(1, 100));
   s->dds.domain = ClaimDomain();
   dds::AddDdsFlags(app, &s->dds);
+  app.final_callback([s] {
+    VPR_CHECK(s->secured.empty() || s->dds.security_dir.empty(),
+              "--secured makes its own credentials: leave out --security");
+  });
+}
+
+// The table of one run (without --secured).
+void PrintRun(const ServiceBenchSettings& settings, const ServiceMeasures& m, size_t pipelined) {
+  const double enrol_target = settings.durable ? 2000 : 500;
+  const double rt50 = Percentile(m.round_trip_ms, 0.5), m50 = Percentile(m.match_ms, 0.5);
+  std::printf("discovery + handshake %.0f ms; %zu references enrolled (window 64) at %.0f/s\n\n", m.discovery_ms,
+              settings.references, m.initial.per_second());
+  Row("measure", "p50|value", "p90", "p99", "target", "");
+  Row(detail::Concat("round trip, ms (", m.round_trip_ms.size(), " sequential queries)").c_str(), Fmt(rt50),
+      Fmt(Percentile(m.round_trip_ms, 0.9)), Fmt(Percentile(m.round_trip_ms, 0.99)));
+  Row("  matcher match_ms, ms (from the answers)", Fmt(m50), Fmt(Percentile(m.match_ms, 0.9)),
+      Fmt(Percentile(m.match_ms, 0.99)));
+  const bool rt_ok = rt50 - m50 <= 2.0;
+  Row("  round trip - match_ms, p50, ms", Fmt(rt50 - m50), "", "", "<= 2 ms", rt_ok ? "ok" : "MISSED");
+  Row(detail::Concat("queries/s, ", settings.query_window, " in flight (", pipelined, " queries)").c_str(),
+      Fmt(m.queries_per_s, 0), "", "");
+  for (size_t i = 0; i < settings.windows.size(); ++i) {
+    const Stream& s = m.streams[i];
+    const bool ok = s.per_second() >= enrol_target && s.failed == 0;
+    Row(detail::Concat("enrolments/s, window ", settings.windows[i], " (", s.acknowledged, " acked, ", s.failed,
+                       " failed)")
+            .c_str(),
+        Fmt(s.per_second(), 0), "", "", settings.durable ? ">= 2000/s" : ">= 500/s", ok ? "ok" : "MISSED");
+  }
+}
+
+// What the --secured table compares: per run, the values of its rows.
+struct RunValues {
+  double handshake_ms, round_trip_p50, match_p50, queries_per_s;
+  std::vector<double> enrolments_per_s;  // per window
+};
+RunValues ValuesOf(const ServiceMeasures& m) {
+  RunValues v{m.discovery_ms, Percentile(m.round_trip_ms, 0.5), Percentile(m.match_ms, 0.5), m.queries_per_s, {}};
+  for (const Stream& s : m.streams) v.enrolments_per_s.push_back(s.per_second());
+  return v;
+}
+
+double MedianOf(const std::vector<RunValues>& runs, const std::function<double(const RunValues&)>& value) {
+  std::vector<double> all;
+  for (const RunValues& r : runs) all.push_back(value(r));
+  return Summarize(std::move(all)).median;
+}
+
+// The --secured table: medians over rounds per governance choice, ratios to the unsecured runs.
+void PrintComparison(const ServiceBenchSettings& settings, const std::vector<Governance>& choices,
+                     const std::vector<std::vector<RunValues>>& runs) {
+  std::printf("\nDDS-Security cost: median over %d rounds of each run's value; x = ratio to unsecured (targets: round "
+              "trip <= 1.5x, queries/s and enrolments/s >= 0.65x)\n",
+              settings.rounds);
+  std::printf("%-20s %-52s %9s %8s %6s %9s %9s %6s", "governance", "protection (rtps/metadata/data)", "handshake",
+              "rtt p50", "x", "match p50", "queries/s", "x");
+  for (size_t w : settings.windows) std::printf(" %10s %6s", detail::Concat("enrol/s ", w).c_str(), "x");
+  std::printf("\n");
+  const std::vector<RunValues>& base = runs.front();
+  for (size_t g = 0; g < choices.size(); ++g) {
+    const auto& r = runs[g];
+    const double rtt = MedianOf(r, [](const RunValues& v) { return v.round_trip_p50; });
+    const double qps = MedianOf(r, [](const RunValues& v) { return v.queries_per_s; });
+    const double rtt_x = rtt / MedianOf(base, [](const RunValues& v) { return v.round_trip_p50; });
+    const double qps_x = qps / MedianOf(base, [](const RunValues& v) { return v.queries_per_s; });
+    bool met = rtt_x <= 1.5 && qps_x >= 0.65;
+    std::printf("%-20s %-52s %7.0fms %8.3f %6.2f %9.3f %9.0f %6.2f", choices[g].name.c_str(),
+                choices[g].Describe().c_str(), MedianOf(r, [](const RunValues& v) { return v.handshake_ms; }), rtt,
+                rtt_x, MedianOf(r, [](const RunValues& v) { return v.match_p50; }), qps, qps_x);
+    for (size_t i = 0; i < settings.windows.size(); ++i) {
+      const double e = MedianOf(r, [i](const RunValues& v) { return v.enrolments_per_s[i]; });
+      const double e_x = e / MedianOf(base, [i](const RunValues& v) { return v.enrolments_per_s[i]; });
+      met = met && e_x >= 0.65;
+      std::printf(" %10.0f %6.2f", e, e_x);
+    }
+    std::printf("%s\n", g == 0 ? "" : (met ? "  ok" : "  MISSED"));
+  }
 }
 
 int Run(const ServiceBenchSettings& settings) {
-  const size_t references = settings.references, queries = settings.queries;
-  const size_t warmup = settings.warmup, query_window = settings.query_window;
-  const size_t enrolments = settings.enrolments;
-  const std::vector<size_t>& windows = settings.windows;
-  const std::string& matcher_exe = settings.matcher;
   const int domain = settings.dds.domain;
 
   // Descriptors: a pool of references and one of queries (disjoint when synthetic).
   int V = 128, K = 384;
-  std::vector<VladDescriptor> ref_pool, query_pool;
+  ServiceWorkload w;
   std::string what;
   if (!settings.descriptors.empty()) {
     DescriptorSet set = ReadDescriptorSet(settings.descriptors);
     VPR_CHECK(!set.descriptors.empty(), "--descriptors ", settings.descriptors, " holds no descriptor");
     V = set.V;
     K = set.K;
-    ref_pool = set.descriptors;
-    query_pool = std::move(set.descriptors);
-    what = detail::Concat(ref_pool.size(), " real descriptors of ", settings.descriptors, ", cycled");
+    w.reference_pool = set.descriptors;
+    w.query_pool = std::move(set.descriptors);
+    what = detail::Concat(w.reference_pool.size(), " real descriptors of ", settings.descriptors, ", cycled");
   } else {
     std::mt19937 rng(20190401);
-    for (size_t i = 0; i < 1000; ++i) ref_pool.push_back(RandomDescriptor(V, K, rng));
-    for (size_t i = 0; i < 200; ++i) query_pool.push_back(RandomDescriptor(V, K, rng));
+    for (size_t i = 0; i < 1000; ++i) w.reference_pool.push_back(RandomDescriptor(V, K, rng));
+    for (size_t i = 0; i < 200; ++i) w.query_pool.push_back(RandomDescriptor(V, K, rng));
     what = "synthetic, 22-28 words, values normalised";
   }
   size_t words = 0;
-  for (const auto& d : query_pool) words += d.words.size();
+  for (const auto& d : w.query_pool) words += d.words.size();
 
   // The matcher's vocabulary: random centroids of the descriptors' V and K (only id, V, K are used).
   const fs::path tmp = fs::temp_directory_path() / ("vpr_bench_service_" + std::to_string(::getpid()));
@@ -272,127 +231,82 @@ int Run(const ServiceBenchSettings& settings) {
   std::vector<float> centroids(static_cast<size_t>(V) * K);
   for (float& c : centroids) c = centroid(rng);
   Vocabulary vocabulary(VocabularyInfo{"bench", "bench", 200, 1.f}, V, K, std::move(centroids));
-  WriteVocabulary((tmp / "bench.vocab").string(), vocabulary);
+  w.vocabulary_file = (tmp / "bench.vocab").string();
+  WriteVocabulary(w.vocabulary_file, vocabulary);
+  w.vocabulary_id = vocabulary.id();
 
   const std::string threads = std::to_string(settings.matcher_threads);
   std::printf("vpr_bench_service: vpr-matcher (--threads %s) over loopback DDS, domain %d, V=%d K=%d\n",
               threads.c_str(), domain, V, K);
   std::printf("descriptors: %s, mean %.1f words per query; %u cores; load average %s (start)\n", what.c_str(),
-              static_cast<double>(words) / static_cast<double>(query_pool.size()),
+              static_cast<double>(words) / static_cast<double>(w.query_pool.size()),
               std::thread::hardware_concurrency(), LoadAverage().c_str());
 
-  const bool durable = settings.durable;
   const fs::path db_dir = settings.db_dir.empty() ? tmp : fs::path(settings.db_dir);
   const std::string db = (db_dir / ("vpr_bench_service_" + std::to_string(::getpid()) + ".vprdb")).string();
-  std::vector<std::string> matcher_args{"--vocab",       (tmp / "bench.vocab").string(),
-                                        "--domain",      std::to_string(domain),
-                                        "--dds-profile", settings.dds.profile,
-                                        "--id",          "bench-matcher",
-                                        "--threads",     threads};
-  if (!settings.dds.profiles_file.empty())
-    matcher_args.insert(matcher_args.end(), {"--dds-profiles", settings.dds.profiles_file});
-  if (!settings.dds.security_dir.empty())
-    matcher_args.insert(matcher_args.end(), {"--security", settings.dds.security_dir});
-  if (durable) {
-    matcher_args.insert(matcher_args.end(), {"--database", db});
+  const std::vector<std::string> db_files{db, db + ".journal", db + ".journal.prev", db + ".tmp", db + ".journal.tmp"};
+  auto remove_db = [&] {
+    for (const std::string& file : db_files) fs::remove(file);
+  };
+  w.references = settings.references;
+  w.queries = settings.queries;
+  w.warmup = settings.warmup;
+  w.query_window = settings.query_window;
+  w.pipelined = std::max<size_t>(settings.queries, 1000);
+  w.enrolments = settings.enrolments;
+  w.windows = settings.windows;
+  w.matcher = settings.matcher;
+  w.matcher_args = {"--id", "bench-matcher", "--threads", threads};
+  if (settings.durable) {
+    w.matcher_args.insert(w.matcher_args.end(), {"--database", db});
     std::printf("durable: --database %s (journal %s.journal, fdatasync before every answer)\n", db.c_str(),
                 db.c_str());
   }
-  const double enrol_target = durable ? 2000 : 500;
-  {
-    MatcherProcess matcher(matcher_exe, matcher_args, (tmp / "matcher.log").string());
-    client::ClientOptions options;
-    options.dds = settings.dds;
-    options.vocabulary_id = vocabulary.id();
-    options.name = "vpr-bench-service";
-    client::MatcherClient c(options);
-    VPR_CHECK(c.UsesProfileTransportsOnly(), "the client participant did not load the loopback profile");
-    Stopwatch discovery;
-    VPR_CHECK(c.WaitForMatcher(kTimeout), "vpr-matcher was not discovered on domain ", domain, " within ",
-              kTimeout.count(), " ms; its log is ", (tmp / "matcher.log").string());
-    const double discovery_ms = discovery.ElapsedMs();
+  w.dds = settings.dds;
+  w.matcher_security_dir = settings.dds.security_dir;
+  w.log = (tmp / "matcher.log").string();
 
-    const Stream initial = StreamEnrolments(c, ref_pool, references, 64, 0);
-    VPR_CHECK(initial.acknowledged == references, "only ", initial.acknowledged, " of ", references,
-              " references were enrolled");
-
-    // 1. Sequential round trips.
-    std::vector<double> round_trip, match_ms;
-    for (size_t i = 0; i < warmup + queries; ++i) {
-      const VladDescriptor& q = query_pool[i % query_pool.size()];
-      Stopwatch clock;
-      const uint64_t seq = c.SendQuery(q, client::QueryOptions{}, kTimeout);
-      const client::QueryAnswer a = c.WaitQuery(seq, kTimeout);
-      const double ms = clock.ElapsedMs();
-      VPR_CHECK(a.database_size == references, "the matcher answered with ", a.database_size, " references, not ",
-                references);
-      if (i < warmup) continue;
-      round_trip.push_back(ms);
-      match_ms.push_back(a.match_ms);
-    }
-
-    // 2. Queries in flight.
-    std::deque<uint64_t> in_flight;
-    const size_t pipelined = std::max<size_t>(queries, 1000);
-    Stopwatch qclock;
-    for (size_t i = 0; i < pipelined; ++i) {
-      if (in_flight.size() >= query_window) {
-        c.WaitQuery(in_flight.front(), kTimeout);
-        in_flight.pop_front();
-      }
-      in_flight.push_back(c.SendQuery(query_pool[i % query_pool.size()], client::QueryOptions{}, kTimeout));
-    }
-    while (!in_flight.empty()) {
-      c.WaitQuery(in_flight.front(), kTimeout);
-      in_flight.pop_front();
-    }
-    const double queries_per_s = 1000.0 * static_cast<double>(pipelined) / qclock.ElapsedMs();
-
-    // 3. Enrolment streams.
-    std::vector<Stream> streams;
-    int64_t frame = static_cast<int64_t>(references);
-    for (size_t w : windows) {
-      streams.push_back(StreamEnrolments(c, ref_pool, enrolments, w, frame));
-      frame += static_cast<int64_t>(enrolments);
-    }
-
-    const double rt50 = Percentile(round_trip, 0.5), m50 = Percentile(match_ms, 0.5);
-    std::printf("discovery + handshake %.0f ms; %zu references enrolled (window 64) at %.0f/s\n\n", discovery_ms,
-                references, initial.per_second());
-    Row("measure", "p50|value", "p90", "p99", "target", "");
-    Row(detail::Concat("round trip, ms (", round_trip.size(), " sequential queries)").c_str(), Fmt(rt50),
-        Fmt(Percentile(round_trip, 0.9)), Fmt(Percentile(round_trip, 0.99)));
-    Row("  matcher match_ms, ms (from the answers)", Fmt(m50), Fmt(Percentile(match_ms, 0.9)),
-        Fmt(Percentile(match_ms, 0.99)));
-    const bool rt_ok = rt50 - m50 <= 2.0;
-    Row("  round trip - match_ms, p50, ms", Fmt(rt50 - m50), "", "", "<= 2 ms", rt_ok ? "ok" : "MISSED");
-    Row(detail::Concat("queries/s, ", query_window, " in flight (", pipelined, " queries)").c_str(),
-        Fmt(queries_per_s, 0), "", "");
-    for (size_t i = 0; i < windows.size(); ++i) {
-      const bool ok = streams[i].per_second() >= enrol_target && streams[i].failed == 0;
-      Row(detail::Concat("enrolments/s, window ", windows[i], " (", streams[i].acknowledged, " acked, ",
-                         streams[i].failed, " failed)")
-              .c_str(),
-          Fmt(streams[i].per_second(), 0), "", "", durable ? ">= 2000/s" : ">= 500/s", ok ? "ok" : "MISSED");
-    }
-    const int stopped = matcher.Stop();
-    if (stopped != 0) {
-      std::fprintf(stderr, "vpr_bench_service: vpr-matcher exited with %d; log in %s\n", stopped,
-                   (tmp / "matcher.log").string().c_str());
-      return 1;
-    }
-  }
-  // What the matcher's checkpoints cost (durable mode): its own log lines.
-  {
-    std::ifstream log(tmp / "matcher.log");
+  auto measure = [&](const ServiceWorkload& workload) {
+    const ServiceMeasures m = MeasureService(workload);
+    VPR_CHECK(m.matcher_exit == 0, "vpr-matcher exited with ", m.matcher_exit, "; log in ", workload.log);
+    if (settings.durable) remove_db();  // the next run starts from an empty database too
+    return m;
+  };
+  if (settings.secured.empty()) {
+    const ServiceMeasures m = measure(w);
+    PrintRun(settings, m, w.pipelined);
+    // What the matcher's checkpoints cost (durable mode): its own log lines.
+    std::ifstream log(w.log);
     for (std::string line; std::getline(log, line);)
       if (line.find("checkpoint") != std::string::npos) std::printf("matcher: %s\n", line.c_str());
+  } else {
+    VPR_CHECK(HaveOpenssl(), "--secured needs openssl (Debian: openssl) for make_credentials.sh");
+    std::vector<Governance> choices{FindGovernance("unsecured")};
+    for (const std::string& name : settings.secured)
+      if (name != "unsecured") choices.push_back(FindGovernance(name));
+    for (size_t g = 1; g < choices.size(); ++g)
+      MakeCredentials(choices[g], (tmp / choices[g].name).string(), {"bench-matcher:matcher", "bench-client:mapper"});
+    std::vector<std::vector<RunValues>> runs(choices.size());
+    for (int round = 1; round <= settings.rounds; ++round) {
+      for (size_t g = 0; g < choices.size(); ++g) {
+        ServiceWorkload secured = w;
+        // The matcher and the client: each its own participant folder of the same deployment.
+        const std::string folder = (tmp / choices[g].name / "participants").string();
+        secured.dds.security_dir = choices[g].secured ? folder + "/bench-client" : "none";
+        secured.matcher_security_dir = choices[g].secured ? folder + "/bench-matcher" : "none";
+        runs[g].push_back(ValuesOf(measure(secured)));
+        const RunValues& v = runs[g].back();
+        std::printf("round %d %-20s handshake %5.0f ms, round trip p50 %.3f ms, queries/s %.0f, enrolments/s", round,
+                    choices[g].name.c_str(), v.handshake_ms, v.round_trip_p50, v.queries_per_s);
+        for (double e : v.enrolments_per_s) std::printf(" %.0f", e);
+        std::printf("\n");
+        std::fflush(stdout);
+      }
+    }
+    PrintComparison(settings, choices, runs);
   }
   std::printf("load average %s (end)\n", LoadAverage().c_str());
-  if (durable && db_dir != tmp) {
-    for (const std::string& file : {db, db + ".journal", db + ".journal.prev", db + ".tmp", db + ".journal.tmp"})
-      fs::remove(file);
-  }
+  if (settings.durable && db_dir != tmp) remove_db();
   fs::remove_all(tmp);
   return 0;
 }
@@ -401,7 +315,8 @@ int Run(const ServiceBenchSettings& settings) {
 }  // namespace vpr::bench
 
 int main(int argc, char** argv) {
-  CLI::App app{"vpr-matcher over loopback DDS: query round trip, queries/s, enrolment throughput.",
+  CLI::App app{"vpr-matcher over loopback DDS: query round trip, queries/s, enrolment throughput; with --secured, "
+               "secured vs unsecured.",
                "vpr_bench_service"};
   vpr::SetUpCommandLine(app);
   vpr::bench::ServiceBenchSettings settings;
