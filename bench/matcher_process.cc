@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "util/check.h"
@@ -56,6 +58,22 @@ int MatcherProcess::Stop() {
   }
   pid_ = -1;
   return status_;
+}
+
+double MatcherProcess::CpuMs() const {
+  if (pid_ <= 0) return 0;
+  std::ifstream in("/proc/" + std::to_string(pid_) + "/stat");
+  std::string stat;
+  std::getline(in, stat);
+  // After "(comm)", which may hold blanks: field 3 is the state; utime and stime are fields 14 and 15.
+  const size_t close = stat.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(stat.substr(close + 2));
+  std::string field;
+  double ticks = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i)
+    if (i >= 14) ticks += std::stod(field);
+  return 1000.0 * ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
 bool MatcherProcess::WaitExit(int timeout_ms) {

@@ -22,6 +22,9 @@ class MatcherProcess {
 
   // Exit status once stopped (clean stop: 0).
   int Stop();
+  // CPU time the running matcher used so far (user + system, all threads; /proc/PID/stat, in ticks
+  // of 10 ms), in ms; 0 once stopped.
+  double CpuMs() const;
 
  private:
   bool WaitExit(int timeout_ms);

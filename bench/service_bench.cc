@@ -28,6 +28,7 @@
 // exit code is 1 only when something failed (no matcher, a lost answer, the matcher's exit).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -141,6 +142,7 @@ void PrintRun(const ServiceBenchSettings& settings, const ServiceMeasures& m, si
   Row("  round trip - match_ms, p50, ms", Fmt(rt50 - m50), "", "", "<= 2 ms", rt_ok ? "ok" : "MISSED");
   Row(detail::Concat("queries/s, ", settings.query_window, " in flight (", pipelined, " queries)").c_str(),
       Fmt(m.queries_per_s, 0), "", "");
+  Row("  CPU per query (matcher + client), us", Fmt(m.query_cpu_us, 0), "", "");
   for (size_t i = 0; i < settings.windows.size(); ++i) {
     const Stream& s = m.streams[i];
     const bool ok = s.per_second() >= enrol_target && s.failed == 0;
@@ -148,55 +150,123 @@ void PrintRun(const ServiceBenchSettings& settings, const ServiceMeasures& m, si
                        " failed)")
             .c_str(),
         Fmt(s.per_second(), 0), "", "", settings.durable ? ">= 2000/s" : ">= 500/s", ok ? "ok" : "MISSED");
+    Row("  CPU per enrolment (matcher + client), us", Fmt(s.cpu_us(), 0), "", "");
   }
 }
 
 // What the --secured table compares: per run, the values of its rows.
 struct RunValues {
-  double handshake_ms, round_trip_p50, match_p50, queries_per_s;
-  std::vector<double> enrolments_per_s;  // per window
+  bool failed = false;  // the run threw (a lost answer, the matcher's crash): `failure` says why
+  std::string failure;
+  double handshake_ms = 0, round_trip_p50 = 0, match_p50 = 0, queries_per_s = 0, query_cpu_us = 0;
+  std::vector<double> enrolments_per_s{}, enrolment_cpu_us{};  // per window
 };
 RunValues ValuesOf(const ServiceMeasures& m) {
-  RunValues v{m.discovery_ms, Percentile(m.round_trip_ms, 0.5), Percentile(m.match_ms, 0.5), m.queries_per_s, {}};
-  for (const Stream& s : m.streams) v.enrolments_per_s.push_back(s.per_second());
+  RunValues v{false, "", m.discovery_ms, Percentile(m.round_trip_ms, 0.5), Percentile(m.match_ms, 0.5),
+              m.queries_per_s, m.query_cpu_us, {}, {}};
+  for (const Stream& s : m.streams) {
+    v.enrolments_per_s.push_back(s.per_second());
+    v.enrolment_cpu_us.push_back(s.cpu_us());
+  }
   return v;
 }
 
+// Over the runs that did not fail; callers make sure there is one.
 double MedianOf(const std::vector<RunValues>& runs, const std::function<double(const RunValues&)>& value) {
   std::vector<double> all;
-  for (const RunValues& r : runs) all.push_back(value(r));
+  for (const RunValues& r : runs)
+    if (!r.failed) all.push_back(value(r));
   return Summarize(std::move(all)).median;
 }
 
-// The --secured table: medians over rounds per governance choice, ratios to the unsecured runs.
+// "k of N runs failed, the first: ..." ("" when none did).
+std::string Failures(const std::vector<RunValues>& runs) {
+  size_t failed = 0;
+  std::string first;
+  for (const RunValues& r : runs)
+    if (r.failed && failed++ == 0) first = r.failure;
+  return failed == 0 ? "" : detail::Concat(failed, " of ", runs.size(), " runs failed, the first: ", first);
+}
+
+// The --secured tables: medians over rounds per governance choice, ratios to the unsecured runs; first
+// the wall clock, then the CPU time (the matcher's and the client's) per request, which the machine's
+// load moves far less: on a machine the services keep busy, throughput follows it.
 void PrintComparison(const ServiceBenchSettings& settings, const std::vector<Governance>& choices,
                      const std::vector<std::vector<RunValues>>& runs) {
+  const std::vector<RunValues>& base = runs.front();
+  VPR_CHECK(std::any_of(base.begin(), base.end(), [](const RunValues& r) { return !r.failed; }),
+            "every unsecured run failed: ", Failures(base));
+  using Value = std::function<double(const RunValues&)>;
+  // The median of `value` over the choice's runs and its ratio to the unsecured runs' median.
+  auto of = [&](const std::vector<RunValues>& r, const Value& value) {
+    const double m = MedianOf(r, value);
+    return std::pair<double, double>{m, m / MedianOf(base, value)};
+  };
+  auto all_failed = [](const std::vector<RunValues>& r) {
+    return std::all_of(r.begin(), r.end(), [](const RunValues& v) { return v.failed; });
+  };
   std::printf("\nDDS-Security cost: median over %d rounds of each run's value; x = ratio to unsecured (targets: round "
               "trip <= 1.5x, queries/s and enrolments/s >= 0.65x)\n",
               settings.rounds);
-  std::printf("%-20s %-52s %9s %8s %6s %9s %9s %6s", "governance", "protection (rtps/metadata/data)", "handshake",
+  std::printf("%-18s %-50s %9s %8s %6s %9s %9s %6s", "governance", "protection (rtps/metadata/data)", "handshake",
               "rtt p50", "x", "match p50", "queries/s", "x");
   for (size_t w : settings.windows) std::printf(" %10s %6s", detail::Concat("enrol/s ", w).c_str(), "x");
   std::printf("\n");
-  const std::vector<RunValues>& base = runs.front();
+  std::vector<std::string> notes;
   for (size_t g = 0; g < choices.size(); ++g) {
     const auto& r = runs[g];
-    const double rtt = MedianOf(r, [](const RunValues& v) { return v.round_trip_p50; });
-    const double qps = MedianOf(r, [](const RunValues& v) { return v.queries_per_s; });
-    const double rtt_x = rtt / MedianOf(base, [](const RunValues& v) { return v.round_trip_p50; });
-    const double qps_x = qps / MedianOf(base, [](const RunValues& v) { return v.queries_per_s; });
-    bool met = rtt_x <= 1.5 && qps_x >= 0.65;
-    std::printf("%-20s %-52s %7.0fms %8.3f %6.2f %9.3f %9.0f %6.2f", choices[g].name.c_str(),
-                choices[g].Describe().c_str(), MedianOf(r, [](const RunValues& v) { return v.handshake_ms; }), rtt,
-                rtt_x, MedianOf(r, [](const RunValues& v) { return v.match_p50; }), qps, qps_x);
+    const std::string failures = Failures(r);
+    if (!failures.empty()) notes.push_back(choices[g].name + ": " + failures);
+    std::printf("%-18s %-50s", choices[g].name.c_str(), choices[g].Describe().c_str());
+    if (all_failed(r)) {
+      std::printf(" FAILED (every run; below)\n");
+      continue;
+    }
+    const auto rtt = of(r, [](const RunValues& v) { return v.round_trip_p50; });
+    const auto qps = of(r, [](const RunValues& v) { return v.queries_per_s; });
+    bool met = rtt.second <= 1.5 && qps.second >= 0.65;
+    std::printf(" %7.0fms %8.3f %6.2f %9.3f %9.0f %6.2f", MedianOf(r, [](const RunValues& v) { return v.handshake_ms; }),
+                rtt.first, rtt.second, MedianOf(r, [](const RunValues& v) { return v.match_p50; }), qps.first,
+                qps.second);
     for (size_t i = 0; i < settings.windows.size(); ++i) {
-      const double e = MedianOf(r, [i](const RunValues& v) { return v.enrolments_per_s[i]; });
-      const double e_x = e / MedianOf(base, [i](const RunValues& v) { return v.enrolments_per_s[i]; });
-      met = met && e_x >= 0.65;
-      std::printf(" %10.0f %6.2f", e, e_x);
+      const auto e = of(r, [i](const RunValues& v) { return v.enrolments_per_s[i]; });
+      met = met && e.second >= 0.65;
+      std::printf(" %10.0f %6.2f", e.first, e.second);
+    }
+    std::printf("%s%s\n", g == 0 ? "" : (met ? "  ok" : "  MISSED"), failures.empty() ? "" : "  (runs FAILED: below)");
+  }
+  std::printf("\nCPU time of the matcher and the client per request (us), median over rounds; x = the unsecured "
+              "runs' over this one's: the throughput the CPU allows, relative (target >= 0.65x)\n");
+  std::printf("%-18s %-50s %11s %6s", "governance", "protection (rtps/metadata/data)", "cpu/query", "x");
+  for (size_t w : settings.windows) std::printf(" %12s %6s", detail::Concat("cpu/enrol ", w).c_str(), "x");
+  std::printf("\n");
+  for (size_t g = 0; g < choices.size(); ++g) {
+    const auto& r = runs[g];
+    std::printf("%-18s %-50s", choices[g].name.c_str(), choices[g].Describe().c_str());
+    if (all_failed(r)) {
+      std::printf(" FAILED (every run)\n");
+      continue;
+    }
+    const auto q = of(r, [](const RunValues& v) { return v.query_cpu_us; });
+    bool met = 1 / q.second >= 0.65;
+    std::printf(" %11.0f %6.2f", q.first, 1 / q.second);
+    for (size_t i = 0; i < settings.windows.size(); ++i) {
+      const auto e = of(r, [i](const RunValues& v) { return v.enrolment_cpu_us[i]; });
+      met = met && 1 / e.second >= 0.65;
+      std::printf(" %12.0f %6.2f", e.first, 1 / e.second);
     }
     std::printf("%s\n", g == 0 ? "" : (met ? "  ok" : "  MISSED"));
   }
+  for (const std::string& note : notes) std::printf("FAILED %s\n", note.c_str());
+}
+
+// The last line the matcher wrote (after a crash: Fast DDS's assertion or the signal).
+std::string LastLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
 }
 
 int Run(const ServiceBenchSettings& settings) {
@@ -294,11 +364,23 @@ int Run(const ServiceBenchSettings& settings) {
         const std::string folder = (tmp / choices[g].name / "participants").string();
         secured.dds.security_dir = choices[g].secured ? folder + "/bench-client" : "none";
         secured.matcher_security_dir = choices[g].secured ? folder + "/bench-matcher" : "none";
-        runs[g].push_back(ValuesOf(measure(secured)));
+        try {
+          runs[g].push_back(ValuesOf(measure(secured)));
+        } catch (const Error& e) {
+          RunValues failed;
+          failed.failed = true;
+          failed.failure = std::string(e.what()) + "; the matcher's last line: " + LastLine(secured.log);
+          runs[g].push_back(failed);
+          std::printf("round %d %-18s FAILED: %s\n", round, choices[g].name.c_str(), failed.failure.c_str());
+          std::fflush(stdout);
+          continue;
+        }
         const RunValues& v = runs[g].back();
-        std::printf("round %d %-20s handshake %5.0f ms, round trip p50 %.3f ms, queries/s %.0f, enrolments/s", round,
-                    choices[g].name.c_str(), v.handshake_ms, v.round_trip_p50, v.queries_per_s);
-        for (double e : v.enrolments_per_s) std::printf(" %.0f", e);
+        std::printf("round %d %-18s handshake %5.0f ms, round trip p50 %.3f ms, queries/s %.0f (cpu %.0f us), "
+                    "enrolments/s",
+                    round, choices[g].name.c_str(), v.handshake_ms, v.round_trip_p50, v.queries_per_s, v.query_cpu_us);
+        for (size_t i = 0; i < v.enrolments_per_s.size(); ++i)
+          std::printf(" %.0f (cpu %.0f us)", v.enrolments_per_s[i], v.enrolment_cpu_us[i]);
         std::printf("\n");
         std::fflush(stdout);
       }

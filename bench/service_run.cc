@@ -1,5 +1,7 @@
 #include "service_run.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,10 +19,22 @@ namespace {
 using client::Millis;
 constexpr Millis kTimeout{15000};
 
+// CPU time of this process (every thread: the client's DDS threads too), in ms.
+double ProcessCpuMs() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) / 1e6;
+}
+
+// CPU time of the matcher and this process together, in ms: what an operation costs whatever else the
+// machine runs (the wall-clock rates move with the load).
+double CpuMs(const MatcherProcess& matcher) { return matcher.CpuMs() + ProcessCpuMs(); }
+
 // Enrols pool[0..n) (cycled) as frames first_frame.., at most `window` unacknowledged at a time.
-Stream StreamEnrolments(client::MatcherClient& c, const std::vector<VladDescriptor>& pool, size_t n, size_t window,
-                        int64_t first_frame) {
+Stream StreamEnrolments(client::MatcherClient& c, const MatcherProcess& matcher, const std::vector<VladDescriptor>& pool,
+                        size_t n, size_t window, int64_t first_frame) {
   Stream s;
+  const double cpu_start = CpuMs(matcher);
   std::deque<uint64_t> in_flight;
   auto collect_oldest = [&] {
     try {
@@ -39,6 +53,7 @@ Stream StreamEnrolments(client::MatcherClient& c, const std::vector<VladDescript
   }
   while (!in_flight.empty()) collect_oldest();
   s.ms = clock.ElapsedMs();
+  s.cpu_ms = CpuMs(matcher) - cpu_start;
   return s;
 }
 
@@ -87,7 +102,7 @@ ServiceMeasures MeasureService(const ServiceWorkload& w) {
             kTimeout.count(), " ms; its log is ", w.log);
   m.discovery_ms = discovery.ElapsedMs();
 
-  m.initial = StreamEnrolments(c, w.reference_pool, w.references, 64, 0);
+  m.initial = StreamEnrolments(c, matcher, w.reference_pool, w.references, 64, 0);
   VPR_CHECK(m.initial.acknowledged == w.references, "only ", m.initial.acknowledged, " of ", w.references,
             " references were enrolled");
 
@@ -107,6 +122,7 @@ ServiceMeasures MeasureService(const ServiceWorkload& w) {
 
   // 2. Queries in flight.
   std::deque<uint64_t> in_flight;
+  const double query_cpu_start = CpuMs(matcher);
   Stopwatch qclock;
   for (size_t i = 0; i < w.pipelined; ++i) {
     if (in_flight.size() >= w.query_window) {
@@ -120,11 +136,12 @@ ServiceMeasures MeasureService(const ServiceWorkload& w) {
     in_flight.pop_front();
   }
   m.queries_per_s = 1000.0 * static_cast<double>(w.pipelined) / qclock.ElapsedMs();
+  m.query_cpu_us = 1000.0 * (CpuMs(matcher) - query_cpu_start) / static_cast<double>(w.pipelined);
 
   // 3. Enrolment streams.
   int64_t frame = static_cast<int64_t>(w.references);
   for (size_t window : w.windows) {
-    m.streams.push_back(StreamEnrolments(c, w.reference_pool, w.enrolments, window, frame));
+    m.streams.push_back(StreamEnrolments(c, matcher, w.reference_pool, w.enrolments, window, frame));
     frame += static_cast<int64_t>(w.enrolments);
   }
   m.matcher_exit = matcher.Stop();

@@ -35,7 +35,9 @@ struct ServiceWorkload {
 struct Stream {
   size_t acknowledged = 0, failed = 0;
   double ms = 0;
+  double cpu_ms = 0;  // CPU time of the matcher and this process together meanwhile
   double per_second() const { return ms > 0 ? 1000.0 * static_cast<double>(acknowledged) / ms : 0; }
+  double cpu_us() const { return acknowledged > 0 ? 1000.0 * cpu_ms / static_cast<double>(acknowledged) : 0; }
 };
 
 struct ServiceMeasures {
@@ -44,6 +46,7 @@ struct ServiceMeasures {
   std::vector<double> round_trip_ms;  // per sequential query
   std::vector<double> match_ms;       // the answers' own match_ms
   double queries_per_s = 0;           // with `query_window` in flight
+  double query_cpu_us = 0;            // meanwhile, CPU time of the matcher and this process per query
   std::vector<Stream> streams;        // per window
   int matcher_exit = -1;              // after SIGTERM: 0 when it stopped cleanly
 };
