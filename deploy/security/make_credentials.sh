@@ -27,10 +27,12 @@ Options:
   --days N                    validity of certificates and permissions issued now (default 365)
   --ca-days N                 validity of CAs created now, and of the revocation list (default 3650)
   --org NAME                  O= of every subject (default vpr)
-  --rtps-protection KIND      every RTPS message: NONE, SIGN, ENCRYPT, SIGN_WITH_ORIGIN_AUTHENTICATION or
-                              ENCRYPT_WITH_ORIGIN_AUTHENTICATION (default)
-  --metadata-protection KIND  each topic's submessages, same kinds (default NONE)
-  --data-protection KIND      each topic's payload: NONE, SIGN or ENCRYPT (default NONE)
+  --rtps-protection KIND      every RTPS message: NONE (default), SIGN, ENCRYPT, SIGN_WITH_ORIGIN_AUTHENTICATION
+                              or ENCRYPT_WITH_ORIGIN_AUTHENTICATION (not with Debian's Fast DDS 2.9.1: docs/security.md)
+  --metadata-protection KIND  each topic's submessages, same kinds (default ENCRYPT_WITH_ORIGIN_AUTHENTICATION)
+  --request-protection KIND   the same for the request topics enrolments, queries, commands, which only
+                              matchers read (default ENCRYPT: docs/security.md, "Governance")
+  --data-protection KIND      each topic's payload: NONE (default), SIGN or ENCRYPT
   -h, --help
 EOF
 }
@@ -53,6 +55,7 @@ while [ $# -gt 0 ]; do
     --org) given[org]=${2?--org needs a value}; shift 2 ;;
     --rtps-protection) given[rtps_protection]=${2?--rtps-protection needs a value}; shift 2 ;;
     --metadata-protection) given[metadata_protection]=${2?--metadata-protection needs a value}; shift 2 ;;
+    --request-protection) given[request_protection]=${2?--request-protection needs a value}; shift 2 ;;
     --data-protection) given[data_protection]=${2?--data-protection needs a value}; shift 2 ;;
     --days) days=${2?--days needs a value}; shift 2 ;;
     --ca-days) ca_days=${2?--ca-days needs a value}; shift 2 ;;
@@ -70,27 +73,38 @@ specs=("${positional[@]:1}")
 declare -A saved=()
 if [ -f "$out/settings" ]; then
   while IFS='=' read -r key value; do
-    case "$key" in namespace|domains|org|rtps_protection|metadata_protection|data_protection) saved[$key]=$value ;; esac
+    case "$key" in namespace|domains|org|rtps_protection|metadata_protection|request_protection|data_protection) saved[$key]=$value ;; esac
   done <"$out/settings"
 fi
 setting() {  # setting NAME DEFAULT
   if [ -n "${given[$1]+x}" ]; then echo "${given[$1]}"; elif [ -n "${saved[$1]+x}" ]; then echo "${saved[$1]}"; else echo "$2"; fi
 }
 namespace=$(setting namespace "") domains=$(setting domains 0-232) org=$(setting org vpr)
-# The measured choice (docs/security.md, "Governance"): every RTPS message encrypted once, with a MAC per
-# receiver so that no participant can forge another's messages; no second pass per submessage or payload.
-rtps_protection=$(setting rtps_protection ENCRYPT_WITH_ORIGIN_AUTHENTICATION)
-metadata_protection=$(setting metadata_protection NONE) data_protection=$(setting data_protection NONE)
+# The measured choice (docs/security.md, "Governance"): every submessage of every topic's writers and
+# readers (data, heartbeats, acknowledgements) encrypted once with its endpoint's key, which only the
+# endpoints permitted to match it receive; no second pass over the payload. A MAC per receiver (origin
+# authentication) where several clients receive one writer (answers, status), so that none can forge
+# the matcher's messages towards the others; not on the request topics, whose writers' keys reach the
+# matchers only, where it cost a third of the security's CPU. Not RTPS-message protection: Debian's
+# Fast DDS 2.9.1 packs messages without room for its encryption and aborts on a full one (#2379).
+rtps_protection=$(setting rtps_protection NONE)
+metadata_protection=$(setting metadata_protection ENCRYPT_WITH_ORIGIN_AUTHENTICATION)
+request_protection=$(setting request_protection ENCRYPT)
+data_protection=$(setting data_protection NONE)
 
 # ---- validation of every argument before anything is written ----------------------------------------
 [[ "$days" =~ ^[1-9][0-9]{0,4}$ ]] || usage_error "--days '$days' is not a whole number of days >= 1"
 [[ "$ca_days" =~ ^[1-9][0-9]{0,4}$ ]] || usage_error "--ca-days '$ca_days' is not a whole number of days >= 1"
 [[ "$org" =~ ^[A-Za-z0-9][A-Za-z0-9_.-]*$ ]] || usage_error "--org '$org': use letters, digits, '_', '.', '-'"
-for kind in "$rtps_protection" "$metadata_protection"; do
+for kind in "$rtps_protection" "$metadata_protection" "$request_protection"; do
   [[ "$kind" =~ ^(NONE|SIGN|ENCRYPT)(_WITH_ORIGIN_AUTHENTICATION)?$ ]] ||
     usage_error "protection kind '$kind' is not NONE, SIGN, ENCRYPT, SIGN_WITH_ORIGIN_AUTHENTICATION or ENCRYPT_WITH_ORIGIN_AUTHENTICATION"
 done
 [[ "$data_protection" =~ ^(NONE|SIGN|ENCRYPT)$ ]] || usage_error "data protection kind '$data_protection' is not NONE, SIGN or ENCRYPT"
+[ "$rtps_protection" = NONE ] || echo "make_credentials.sh: warning: rtps protection $rtps_protection: Debian's Fast DDS" \
+  "2.9.1 aborts (an assertion) or drops messages when a full RTPS message is encrypted (Fast DDS issue #2379);" \
+  "the shipped choice is --rtps-protection NONE --metadata-protection ENCRYPT_WITH_ORIGIN_AUTHENTICATION" \
+  "(docs/security.md, \"Governance\")" >&2
 # Topic names are fnmatch patterns in the documents: no wildcard may reach them through the namespace.
 # The rule of the services' Topics(ns) (idl/dds/topics.cc): one leading and one trailing '/' dropped,
 # then ROS 2 name tokens (letters, digits, '_'; not starting with a digit) separated by single '/',
@@ -212,7 +226,25 @@ sign_document() {  # sign_document XML P7S: S/MIME signed by the permissions CA,
 # ---- governance: one document for the whole deployment -----------------------------------------------
 # Authentication is always required (no unauthenticated participant joins); discovery and liveliness
 # of every topic are encrypted; the RTPS / metadata / payload protection kinds are the measured choice
-# (docs/security.md, "Governance").
+# (docs/security.md, "Governance"). The first topic rule that matches a topic applies: the request
+# topics', then '*'.
+prefix="rt/vpr"; [ -z "$namespace" ] || prefix="rt/$namespace/vpr"
+topic_rule() {  # topic_rule EXPRESSION METADATA_KIND
+  cat <<EOF
+        <topic_rule>
+          <topic_expression>$1</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>$2</metadata_protection_kind>
+          <data_protection_kind>$data_protection</data_protection_kind>
+        </topic_rule>
+EOF
+}
+topic_rules=""
+for t in enrolments queries commands; do topic_rules+=$(topic_rule "$prefix/$t" "$request_protection")$'\n'; done
+topic_rules+=$(topic_rule "*" "$metadata_protection")
 cat >"$out/governance.xml" <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -226,15 +258,7 @@ cat >"$out/governance.xml" <<EOF
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>$rtps_protection</rtps_protection_kind>
       <topic_access_rules>
-        <topic_rule>
-          <topic_expression>*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>$metadata_protection</metadata_protection_kind>
-          <data_protection_kind>$data_protection</data_protection_kind>
-        </topic_rule>
+$topic_rules
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>
@@ -243,7 +267,6 @@ EOF
 sign_document "$out/governance.xml" "$out/governance.p7s"
 
 # ---- roles: the topics each may publish and subscribe (wire-v2 topic table) ----------------------------
-prefix="rt/vpr"; [ -z "$namespace" ] || prefix="rt/$namespace/vpr"
 publish_of() {
   case "$1" in
     matcher) echo "$prefix/answers $prefix/matcher_status" ;;
@@ -352,11 +375,13 @@ for dir in "$out"/participants/*/; do
   cp "$ca/identity_crl.pem" "$dir/identity_crl.pem"
 done
 changed=""
-for key in domains rtps_protection metadata_protection data_protection; do
+for key in domains rtps_protection metadata_protection request_protection data_protection; do
   [ -z "${saved[$key]+x}" ] || [ "${saved[$key]}" = "${!key}" ] || changed+=" $key ${saved[$key]} -> ${!key};"
 done
 [ -z "$changed" ] || echo "governance changed:$changed deploy governance.p7s to every host and restart them all"
 printf '%s\n' "namespace=$namespace" "domains=$domains" "org=$org" "rtps_protection=$rtps_protection" \
-  "metadata_protection=$metadata_protection" "data_protection=$data_protection" >"$out/settings"
+  "metadata_protection=$metadata_protection" "request_protection=$request_protection" \
+  "data_protection=$data_protection" >"$out/settings"
 echo "credentials in $out/participants/ (governance: rtps $rtps_protection, metadata $metadata_protection," \
+  "requests $request_protection," \
   "data $data_protection; domains $domains${namespace:+; namespace $namespace})"

@@ -59,6 +59,31 @@ grep -q "<publish>" "$out/participants/o1/permissions.xml" && fail "an observer 
 for doc in "$out/governance.p7s" "$out/participants/o1/permissions.p7s"; do
   openssl smime -verify -in "$doc" -CAfile "$out/ca/permissions_ca.pem" -out /dev/null 2>/dev/null || fail "$doc does not verify"
 done
+# The shipped governance (docs/security.md, "Governance"): nobody unauthenticated joins, every topic needs
+# a grant, discovery and liveliness encrypted, every topic's submessages encrypted (with origin
+# authentication but on the request topics, namespaced), and no RTPS-message protection (which Debian's
+# Fast DDS 2.9.1 aborts on).
+for rule in "<allow_unauthenticated_participants>false<" "<enable_join_access_control>true<" \
+    "<discovery_protection_kind>ENCRYPT<" "<liveliness_protection_kind>ENCRYPT<" "<rtps_protection_kind>NONE<" \
+    "<enable_read_access_control>true<" "<enable_write_access_control>true<" \
+    "<metadata_protection_kind>ENCRYPT_WITH_ORIGIN_AUTHENTICATION<" "<data_protection_kind>NONE<"; do
+  grep -q "$rule" "$out/governance.xml" || fail "the shipped governance lacks $rule"
+done
+[ "$(grep -c "<topic_rule>" "$out/governance.xml")" -eq 4 ] || fail "the governance has not 4 topic rules"
+for t in enrolments queries commands; do
+  grep -A6 "<topic_expression>rt/fleet1/vpr/$t</topic_expression>" "$out/governance.xml" |
+    grep -q "<metadata_protection_kind>ENCRYPT</metadata_protection_kind>" || fail "no ENCRYPT rule for rt/fleet1/vpr/$t"
+done
+grep -A6 "<topic_expression>\*</topic_expression>" "$out/governance.xml" |
+  grep -q "<metadata_protection_kind>ENCRYPT_WITH_ORIGIN_AUTHENTICATION<" || fail "the '*' rule lacks origin authentication"
+# The last rule is '*' (the first rule that matches applies).
+[ "$(grep -o "<topic_expression>[^<]*" "$out/governance.xml" | tail -n 1)" = "<topic_expression>*" ] ||
+  fail "'*' is not the last topic rule"
+# Another choice is kept by a re-run, and one with RTPS-message protection is warned about.
+out_text=$(bash "$script" --rtps-protection ENCRYPT "$tmp/rtps" x:mapper 2>&1) || fail "--rtps-protection ENCRYPT failed"
+[[ "$out_text" == *"warning: rtps protection ENCRYPT"*"#2379"* ]] || fail "no warning for RTPS-message protection: $out_text"
+grep -q "<rtps_protection_kind>ENCRYPT<" "$tmp/rtps/governance.xml" || fail "--rtps-protection ENCRYPT was not written"
+
 # Revocation of a name that does not exist, then of one that does.
 out_text=$(bash "$script" --revoke nobody "$out" 2>&1) && fail "--revoke nobody succeeded"
 [[ "$out_text" == *"no participant 'nobody'"* ]] || fail "--revoke nobody said: $out_text"

@@ -44,6 +44,11 @@ class PacketCapture {
       fd_ = -1;
       return;
     }
+    // A large receive buffer, and the kernel's count of packets dropped for want of room (drops()):
+    // "not in the capture" means something only when nothing was dropped.
+    const int size = 16 << 20;
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+    Statistics();  // resets the kernel's counters
     thread_ = std::thread([this] { Read(); });
   }
   ~PacketCapture() {
@@ -63,6 +68,16 @@ class PacketCapture {
     bytes_.clear();
     kept_ = 0;
     packets_ = 0;
+    drops_ = 0;
+    not_kept_ = 0;
+    Statistics();
+  }
+  // Packets the kernel dropped since the last Clear (its buffer full), plus those not kept (kMaxBytes).
+  size_t drops() {
+    const size_t kernel = Statistics();
+    std::lock_guard<std::mutex> lock(mutex_);
+    drops_ += kernel;
+    return drops_ + not_kept_;
   }
   // Whether `needle` occurs in any packet captured since the last Clear (packets are searched one by
   // one, so a match never spans two).
@@ -96,8 +111,18 @@ class PacketCapture {
       if (kept_ + static_cast<size_t>(n) <= kMaxBytes) {
         bytes_.emplace_back(buffer.data(), static_cast<size_t>(n));
         kept_ += static_cast<size_t>(n);
+      } else {
+        ++not_kept_;
       }
     }
+  }
+
+  // The kernel's drop count since the previous call (reading resets it).
+  size_t Statistics() {
+    tpacket_stats stats{};
+    socklen_t length = sizeof stats;
+    if (fd_ < 0 || ::getsockopt(fd_, SOL_PACKET, PACKET_STATISTICS, &stats, &length) != 0) return 0;
+    return stats.tp_drops;
   }
 
   int fd_ = -1;
@@ -107,6 +132,8 @@ class PacketCapture {
   std::vector<std::string> bytes_;
   size_t kept_ = 0;
   size_t packets_ = 0;
+  size_t drops_ = 0;     // by the kernel, since Clear
+  size_t not_kept_ = 0;  // beyond kMaxBytes, since Clear
   std::thread thread_;
 };
 

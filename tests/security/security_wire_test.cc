@@ -3,10 +3,11 @@
 // byte on the wire), every packet of the loopback interface captured (packet_capture.h, in a network
 // namespace of the test's own: tests/security/in_network_namespace.sh). A mapper enrols a reference
 // whose source and metadata (the "place") carry a random marker, then queries it and gets the place
-// back in the answer. Unsecured, as a control in the same test, the capture holds the marker, the
-// descriptor's values and the topic names in plain text; secured, none of them. (What stays readable by
-// the DDS-Security specification, docs/security.md: the participant announcements, with participant
-// names and certificate subjects.)
+// back in the answer. Unsecured, as a control in the same test, the capture holds the marker and the
+// descriptor's values in plain text; secured, neither (and the kernel dropped no packet of it, so
+// "not found" means not sent). What stays readable by the DDS-Security specification (docs/security.md,
+// "What stays visible"): the participant announcements and the authentication handshake, which carries
+// each participant's certificate and permissions document, topic names included.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,7 +106,7 @@ class WireCapture : public ::testing::Test {
   std::string vocab_, vocabulary_id_;
 };
 
-TEST_F(WireCapture, AnOutsiderOnTheWireReadsNoPlaceNoDescriptorAndNoTopicOfTheSecuredServices) {
+TEST_F(WireCapture, AnOutsiderOnTheWireReadsNoPlaceAndNoDescriptorOfTheSecuredServices) {
   // Control: unsecured, the same exchange is readable on the wire (so the capture sees the traffic).
   const VladDescriptor plain = Descriptor(1), secret = Descriptor(2);
   const std::string plain_marker = RandomMarker(), secret_marker = RandomMarker();
@@ -113,7 +114,6 @@ TEST_F(WireCapture, AnOutsiderOnTheWireReadsNoPlaceNoDescriptorAndNoTopicOfTheSe
   Exchange(false, plain_marker, plain);
   EXPECT_TRUE(capture_.Contains(plain_marker)) << capture_.packets() << " packets captured";
   EXPECT_TRUE(capture_.Contains(ValueBytes(plain)));
-  EXPECT_TRUE(capture_.Contains("rt/vpr/answers"));
 
   capture_.Clear();
   Exchange(true, secret_marker, secret);
@@ -121,8 +121,7 @@ TEST_F(WireCapture, AnOutsiderOnTheWireReadsNoPlaceNoDescriptorAndNoTopicOfTheSe
   EXPECT_GT(capture_.bytes(), 2 * descriptor_bytes) << "the secured exchange did not go over the wire";
   EXPECT_FALSE(capture_.Contains(secret_marker)) << "the place (source, metadata) is readable on the wire";
   EXPECT_FALSE(capture_.Contains(ValueBytes(secret))) << "the descriptor's values are readable on the wire";
-  for (const std::string topic : {"rt/vpr/enrolments", "rt/vpr/queries", "rt/vpr/answers", "rt/vpr/matcher_status"})
-    EXPECT_FALSE(capture_.Contains(topic)) << "the endpoint discovery of " << topic << " is readable on the wire";
+  EXPECT_EQ(capture_.drops(), 0u) << "the capture lost packets: a negative result above means nothing";
 }
 
 }  // namespace
