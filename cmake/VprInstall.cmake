@@ -119,7 +119,7 @@ install(FILES ${PROJECT_BINARY_DIR}/vprConfig.cmake ${PROJECT_BINARY_DIR}/vprCon
 # Public headers, in the folders the code includes them from: "util/check.h" (common/),
 # "dds/participant.h" (idl/), "Answer.h" and "vpr_msgs/msg/Answer.h" (generated), "matcher_client.h".
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/common/ DESTINATION ${VPR_INSTALL_INCLUDE_DIR} COMPONENT dev
-        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "metrics" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/idl/dds DESTINATION ${VPR_INSTALL_INCLUDE_DIR} COMPONENT dev
         FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY ${vpr_msgs_gen}/ DESTINATION ${VPR_INSTALL_INCLUDE_DIR}/msgs COMPONENT dev

@@ -88,3 +88,13 @@ set_source_files_properties(vlad/vlad_encoder.cc PROPERTIES COMPILE_OPTIONS "-fn
 set_source_files_properties(db/word_block.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 # The same inside Eigen's AVX-512 kernels of the region-code projection.
 set_source_files_properties(rerank/region_code.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+
+# The services' Prometheus endpoint (--metrics-port; Debian prometheus-cpp-dev), apart from vpr_common
+# so that the library, and every program linking vpr::core, does not depend on prometheus-cpp.
+find_package(prometheus-cpp CONFIG REQUIRED)
+add_library(vpr_metrics STATIC
+  metrics/metrics_endpoint.cc
+  metrics/metrics_flags.cc
+  metrics/scraped_values.cc
+)
+target_link_libraries(vpr_metrics PUBLIC vpr_common prometheus-cpp::pull PRIVATE vpr_warnings)

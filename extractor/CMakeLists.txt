@@ -8,6 +8,7 @@ add_library(vpr_extractor STATIC
   extraction_pipeline.cc
   extractor_status_wire.cc
   extractor_flags.cc
+  extractor_metrics.cc
   extractor_options.cc
   extractor_service.cc
   frame.cc
@@ -19,8 +20,9 @@ add_library(vpr_extractor STATIC
 )
 # Included as "extractor/<file>.h".
 target_include_directories(vpr_extractor PUBLIC ${PROJECT_SOURCE_DIR})
-# vpr_matcher_client: every enrolment and query goes through it, and its answer comes back.
-target_link_libraries(vpr_extractor PUBLIC vpr_idl vpr_common vpr_matcher_client PRIVATE vpr_warnings)
+# vpr_matcher_client: every enrolment and query goes through it, and its answer comes back;
+# vpr_metrics: --metrics-port (common/metrics/).
+target_link_libraries(vpr_extractor PUBLIC vpr_idl vpr_common vpr_matcher_client vpr_metrics PRIVATE vpr_warnings)
 
 add_executable(vpr-extractor main.cc)
 target_link_libraries(vpr-extractor PRIVATE vpr_extractor vpr_warnings)

@@ -33,6 +33,7 @@ struct FrameOutcome {
   Outcome outcome = Outcome::kUnconfirmed;
   std::string reason;  // rejected, unconfirmed, failed: why
   int attempts = 0;    // times sent
+  double seconds_to_answer = 0;  // from the first send to the matcher's answer that resolved it; 0: no answer
 };
 
 // Thread-safe: workers add failures, the delivery window adds answers, the service reads at the end.

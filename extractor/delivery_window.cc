@@ -175,6 +175,7 @@ void DeliveryWindow::SendQueued() {
     ++sent_;
     entry.sequence_numbers.push_back(sequence_number);
     entry.last_sent = Clock::now();
+    if (entry.sequence_numbers.size() == 1) entry.first_sent = entry.last_sent;
     entry.queued = false;
     by_sequence_[sequence_number] = id;
   }
@@ -271,6 +272,7 @@ void DeliveryWindow::Resolve(uint64_t id, const vpr_msgs::msg::Answer* answer, u
   FrameOutcome o;
   if (answer) {
     o = OutcomeOf(e.info, e.sequence_numbers, sequence_number, *answer);
+    o.seconds_to_answer = std::chrono::duration<double>(Clock::now() - e.first_sent).count();
   } else {
     o.frame = e.info;
     o.outcome = Outcome::kUnconfirmed;

@@ -74,6 +74,7 @@ class DeliveryWindow {
     FrameInfo info;
     vpr_msgs::msg::Descriptor message;
     std::vector<uint64_t> sequence_numbers;  // one per send, the first first
+    Clock::time_point first_sent{};  // the answer's latency is counted from here
     Clock::time_point last_sent{};
     bool queued = true;  // waiting in unsent_ to be sent (again)
   };

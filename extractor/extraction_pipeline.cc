@@ -1,5 +1,6 @@
 #include "extractor/extraction_pipeline.h"
 
+#include <chrono>
 #include <exception>
 
 #include "util/log.h"
@@ -55,6 +56,7 @@ void LogSkipped(const std::string& source, int64_t frame, const std::string& why
 
 void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
   SourceCounters& c = stats_.at(frame.source);
+  const auto start = std::chrono::steady_clock::now();
   const Expected<cv::Mat> image = DecodeFrame(frame, max_pixels_);
   if (!image) {
     c.failed++;
@@ -71,6 +73,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, const Frame& frame) {
     return;
   }
   c.encoded++;
+  if (encoded_) encoded_(frame, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::string error;
   bool published = false;
   try {

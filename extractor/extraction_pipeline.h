@@ -33,6 +33,11 @@ class ExtractionPipeline {
                      Failed failed = nullptr, uint64_t max_pixels = kDefaultMaxPixels);
   ~ExtractionPipeline();
 
+  // Called on a worker thread with the seconds each encoded frame took (decode, network, regions
+  // and VLAD; not its wait in the queue): the metrics. Set before Start(); must be thread-safe.
+  using Encoded = std::function<void(const Frame& frame, double seconds)>;
+  void OnEncoded(Encoded encoded) { encoded_ = std::move(encoded); }
+
   void Start();
   // Returns once the queue is closed and drained and every worker has finished its last frame.
   void Join();
@@ -50,6 +55,7 @@ class ExtractionPipeline {
   std::vector<std::string> names_;
   Sink sink_;
   Failed failed_;
+  Encoded encoded_;
   const uint64_t max_pixels_;
   std::vector<std::thread> threads_;
 };

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "dds/dds_flags.h"
+#include "metrics/metrics_flags.h"
 #include "pipeline/encoder_flags.h"
 #include "util/command_line.h"
 #include "util/flag_checks.h"
@@ -102,6 +103,8 @@ void AddExtractorFlags(CLI::App& app, ExtractorOptions* o) {
       ->type_name("FILE")
       ->check(OutputFile())
       ->group(delivery);
+
+  AddMetricsFlags(app, &o->metrics);
 
   // `given` lives as long as this callback: the input options write into it.
   app.final_callback([&app, o, given] {

@@ -81,6 +81,7 @@ void ExtractorOptions::Check() const {
   VPR_CHECK(max_in_flight >= 1, "--max-in-flight must be >= 1, got ", max_in_flight);
   VPR_CHECK(resend_after_ms >= 1, "--resend-after-ms must be >= 1, got ", resend_after_ms);
   VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);
+  metrics.Check();
   std::map<std::string, std::string> seen;
   for (const auto& in : inputs) {
     VPR_CHECK(!in.location.empty(), "--", FlagName(in.kind), " input with an empty argument");

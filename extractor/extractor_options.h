@@ -7,6 +7,7 @@
 
 #include "dds/participant.h"
 #include "io/image_decode.h"
+#include "metrics/metrics_endpoint.h"
 #include "vlad/vlad_encoder.h"
 
 namespace vpr::extractor {
@@ -65,6 +66,7 @@ struct ExtractorOptions {
   int resend_after_ms = 2000;     // unanswered this long (and a probe answered): sent again
   bool allow_duplicates = false;  // store frames even when an earlier run stored the same source and frame
   std::string not_stored_file;    // write the frames not stored (or not answered) here as CSV
+  MetricsOptions metrics;         // --metrics-port, --metrics-bind: the Prometheus endpoint (off by default)
 
   // Throws vpr::Error naming the flag that is wrong.
   void Check() const;

@@ -52,7 +52,9 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 ExtractorService::ExtractorService(ExtractorOptions options)
     : options_(std::move(options)),
-      vocabulary_(ReadVocabulary(Checked(options_).vocab)),
+      metrics_(Checked(options_).metrics.enabled() ? std::make_unique<ExtractorMetrics>(options_.metrics, InputInfos(options_))
+                                                   : nullptr),
+      vocabulary_(ReadVocabulary(options_.vocab)),
       spec_(FindModelSpec(options_.model.empty() ? vocabulary_.info().model_id : options_.model)),
       inputs_(InputInfos(options_)),
       stats_(Labels(options_)),
@@ -115,22 +117,29 @@ ExtractorService::ExtractorService(ExtractorOptions options)
       [this](const Frame& f, const std::string& reason) {
         // A folder's or video's frame is owed to the matcher; a live camera's malformed sample is
         // counted (like a dropped one) but does not fail the run.
-        if (options_.inputs[f.source].live()) return;
         FrameOutcome o;
         o.frame = InfoOf(f);
         o.outcome = Outcome::kFailed;
         o.reason = reason;
+        if (metrics_) metrics_->CountOutcome(o);
+        if (options_.inputs[f.source].live()) return;
         report_.Add(o);
       },
       static_cast<uint64_t>(options_.max_pixels));
+  if (metrics_) {
+    pipeline_->OnEncoded([m = metrics_.get()](const Frame& f, double seconds) { m->ObserveEncoded(f.source, seconds); });
+    metrics_->Serve(stats_, *window_, options_.max_in_flight, queue_);
+  }
   LogInfo("client ", client_id(), ": model ", spec_.name, " blob ", info.blob, ", vocabulary ", vocabulary_.id(), " (V=",
       vocabulary_.V(), " K=", vocabulary_.K(), " N=", info.top_n, " q=", info.step, "), ",
       ToString(options_.vlad.normalization), " normalisation, workers ", pipeline_->workers(), ", queue ",
       options_.queue, ", in flight at most ", options_.max_in_flight, ", DDS domain ", options_.dds.domain,
       " profile ", options_.dds.profile);
+  if (metrics_) LogInfo("metrics on http://", metrics_->address(), "/metrics");
 }
 
 ExtractorService::~ExtractorService() {
+  if (metrics_) metrics_->Close();  // no scrape reads the parts destroyed below
   // Inputs first (no new frames), then the workers (drain), then the window and the client.
   StopInputs();
   if (window_) window_->FinishBy(Clock::now());  // workers waiting for room give up
@@ -155,6 +164,7 @@ bool ExtractorService::Publish(const Frame& frame, const PlaceEncoding& encoding
 }
 
 void ExtractorService::OnResolved(const FrameOutcome& outcome, const vpr_msgs::msg::Answer* answer) {
+  if (metrics_) metrics_->CountOutcome(outcome);
   report_.Add(outcome);
   if (outcome.frame.role == Role::kQuery)
     answers_.Add(answer ? ToAnswerRecord(outcome.frame, *answer) : UnansweredRecord(outcome.frame, outcome.reason));

@@ -15,6 +15,7 @@
 #include "extractor/delivery_report.h"
 #include "extractor/delivery_window.h"
 #include "extractor/extraction_pipeline.h"
+#include "extractor/extractor_metrics.h"
 #include "extractor/extractor_options.h"
 #include "extractor/frame_message.h"
 #include "extractor/frame_source.h"
@@ -59,6 +60,9 @@ class ExtractorService {
   void LogStats();
 
   ExtractorOptions options_;
+  // With --metrics-port: made first (a port in use fails the start at once) and destroyed last (the
+  // workers and the window report to it); its endpoint is closed first thing in the destructor.
+  std::unique_ptr<ExtractorMetrics> metrics_;
   Vocabulary vocabulary_;
   ModelSpec spec_;
   std::unique_ptr<PlaceEncoder> encoder_;

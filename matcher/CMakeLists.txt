@@ -18,9 +18,8 @@ add_library(vpr_matcher_core STATIC
   status_wire.cc
 )
 target_include_directories(vpr_matcher_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Prometheus metrics (--metrics-port): Debian prometheus-cpp-dev.
-find_package(prometheus-cpp CONFIG REQUIRED)
-target_link_libraries(vpr_matcher_core PUBLIC vpr_idl vpr_common PRIVATE prometheus-cpp::pull vpr_warnings)
+# Prometheus metrics (--metrics-port): common/metrics/ (vpr_metrics, prometheus-cpp).
+target_link_libraries(vpr_matcher_core PUBLIC vpr_idl vpr_common vpr_metrics PRIVATE vpr_warnings)
 
 add_executable(vpr-matcher main.cc matcher_service.cc)
 target_link_libraries(vpr-matcher PRIVATE vpr_matcher_core vpr_warnings)

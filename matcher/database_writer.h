@@ -60,6 +60,8 @@ class DatabaseWriter {
   std::string snapshot_path() const { return store_.snapshot_path(); }
   // Bytes of the journal now (0 for a store without one: in memory).
   uint64_t journal_bytes() const { return store_.journal_bytes(); }
+  // Records in the journal now, since the last checkpoint (0 in memory).
+  uint64_t journal_records() const { return store_.journal_records(); }
 
  private:
   std::unique_ptr<MemoryStore> owned_;  // the second constructor's store

@@ -4,6 +4,7 @@
 
 #include "decision_flags.h"
 #include "dds/dds_flags.h"
+#include "metrics/metrics_flags.h"
 #include "request_validation.h"
 #include "util/flag_checks.h"
 
@@ -45,13 +46,7 @@ void AddMatcherFlags(CLI::App& app, MatcherOptions* o) {
       ->type_name("I")
       ->check(InRange(0, kMaxShards - 1))
       ->group("Sharding");
-  app.add_option("--metrics-port", o->metrics.port, "serve Prometheus metrics on http://BIND:P/metrics; 0 = off")
-      ->type_name("P")
-      ->check(InRange(0, 65535))
-      ->group("Metrics");
-  app.add_option("--metrics-bind", o->metrics.bind, "address the metrics listen on (0.0.0.0 = every interface)")
-      ->type_name("ADDR")
-      ->group("Metrics");
+  AddMetricsFlags(app, &o->metrics);
   dds::AddDdsFlags(app, &o->dds);
   // The decision flags resolve against --shards once everything is parsed.
   auto decision = std::make_shared<DecisionFlags>();

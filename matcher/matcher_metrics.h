@@ -1,7 +1,7 @@
-// The matcher's Prometheus metrics (vpr-matcher --metrics-port P; docs/deployment.md, "Metrics"):
-// answers by outcome, rejections by reason, the answer latency as a histogram, and the database
-// size, served at http://ADDRESS:P/metrics by prometheus-cpp (Debian prometheus-cpp-dev: a
-// maintained exposer and text format instead of a hand-written HTTP server).
+// The matcher's Prometheus metrics (vpr-matcher --metrics-port P; every metric, with its labels:
+// docs/deployment.md, "Metrics"): answers by outcome, rejections by reason, answer latency, the
+// database (references, bytes), the journal (bytes, records), checkpoints (duration, changes held
+// back, failures), and the request counters the status carries. The endpoint is common/metrics/.
 #pragma once
 
 #include <cstdint>
@@ -9,49 +9,72 @@
 #include <memory>
 #include <string>
 
+#include "db/durable_database.h"
+#include "db/reference_database.h"
+#include "metrics/metrics_endpoint.h"
+#include "request_handler.h"
+#include "shard_identity.h"
+
 namespace prometheus {
 class Counter;
-class Exposer;
+class Gauge;
 class Histogram;
-class Registry;
 template <typename T>
 class Family;
 }  // namespace prometheus
 
 namespace vpr::matcher {
 
-struct MetricsOptions {
-  int port = 0;                      // --metrics-port: TCP port of the /metrics endpoint; 0 = off
-  std::string bind = "127.0.0.1";    // --metrics-bind: address it listens on (0.0.0.0: every interface)
-  void Check() const;
+// What the metrics read at each scrape. Every function must be callable from the exposer's thread.
+struct MatcherScrapeSources {
+  VocabularyIdentity vocabulary;
+  ShardIdentity shard;
+  std::function<const ReferenceDatabase&()> database;  // references and memory
+  std::function<RequestCounters()> counters;
+  std::function<uint64_t()> refused_samples;       // undecodable or over a wire bound, Fast DDS's drops included
+  std::function<uint64_t()> refused_participants;  // DDS-Security authentication
+  // Journal bytes (header included) and records; empty functions without --database.
+  std::function<uint64_t()> journal_bytes, journal_records;
 };
 
 // Thread-safety: every method may be called from any thread (prometheus-cpp's metrics are atomic).
 class MatcherMetrics {
  public:
-  // Starts listening; throws vpr::Error naming the address when it cannot (port in use, bad address).
-  // `database_size` is read at each scrape (references held now).
-  MatcherMetrics(const MetricsOptions& options, const std::string& matcher_id, std::function<uint64_t()> database_size);
+  // Starts listening at once, before the database is loaded (a port in use fails the start early;
+  // until Serve the endpoint has only the answer and checkpoint families); throws vpr::Error naming
+  // the address when it cannot (port in use, bad address).
+  MatcherMetrics(const MetricsOptions& options, const std::string& matcher_id);
   ~MatcherMetrics();
   MatcherMetrics(const MatcherMetrics&) = delete;
   MatcherMetrics& operator=(const MatcherMetrics&) = delete;
+
+  // Adds what is read at scrape time, once the database is open. Once only.
+  void Serve(MatcherScrapeSources sources);
 
   // One answer written: its Answer kind (ANSWER_ENROLLED, _MATCHES, _ERROR, _DONE, _MAPPED) and the time from
   // receipt to the write.
   void ObserveAnswer(uint8_t answer_kind, double seconds);
   // One refusal, by RequestStatus::kind.
   void CountRejection(const std::string& reason);
+  // One checkpoint, finished or failed (DurableDatabaseOptions::on_checkpoint).
+  void ObserveCheckpoint(const CheckpointReport& report);
 
-  const std::string& address() const { return address_; }
+  // Stops serving (what Serve reads may be destroyed after); the Observe/Count methods go on working.
+  void Close() { endpoint_.Close(); }
+
+  const std::string& address() const { return endpoint_.address(); }
 
  private:
-  std::string address_;
-  std::shared_ptr<prometheus::Registry> registry_;
-  std::shared_ptr<class DatabaseSizeCollectable> database_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
+  const std::string matcher_id_;
+  MetricsEndpoint endpoint_;
   prometheus::Family<prometheus::Counter>* answers_ = nullptr;
   prometheus::Family<prometheus::Counter>* rejections_ = nullptr;
   prometheus::Family<prometheus::Histogram>* latency_ = nullptr;
+  prometheus::Family<prometheus::Histogram>* checkpoint_seconds_ = nullptr;
+  prometheus::Family<prometheus::Histogram>* checkpoint_held_ = nullptr;
+  prometheus::Family<prometheus::Counter>* checkpoint_failures_ = nullptr;
+  prometheus::Gauge* last_checkpoint_failure_ = nullptr;
+  prometheus::Gauge* last_checkpoint_ = nullptr;
 };
 
 }  // namespace vpr::matcher

@@ -6,7 +6,7 @@
 
 #include "dds/participant.h"
 #include "decision/query_decider.h"
-#include "matcher_metrics.h"
+#include "metrics/metrics_endpoint.h"
 #include "shard_identity.h"
 
 namespace vpr::matcher {

@@ -36,7 +36,10 @@ constexpr size_t kMaxEnrolmentBatch = 128;
 // (FILE.lock) and opened (snapshot loaded, journal replayed, a torn tail cut and logged) by
 // DurableDatabase, which refuses (naming both ids) files of another vocabulary, and any damage it
 // cannot prove harmless unless --salvage.
-std::unique_ptr<ReferenceStore> OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v, std::string* origin) {
+// `on_checkpoint`: every checkpoint's report (the metrics), or empty.
+std::unique_ptr<ReferenceStore> OpenDatabase(const MatcherOptions& o, const VocabularyIdentity& v,
+                                             std::function<void(const CheckpointReport&)> on_checkpoint,
+                                             std::string* origin) {
   DatabaseOptions d;
   d.vocabulary_id = v.id;
   d.V = v.V;
@@ -60,6 +63,7 @@ std::unique_ptr<ReferenceStore> OpenDatabase(const MatcherOptions& o, const Voca
   options.lock_file = LockPathOf(o.database_path);
   options.salvage = o.salvage;
   options.database = d;
+  options.on_checkpoint = std::move(on_checkpoint);
   auto durable = std::make_unique<DurableDatabase>(options);
   const RecoveryReport& r = durable->recovery();
   // A shard's snapshot holds only its references: refuse one saved by another shard (shard_record.h).
@@ -84,8 +88,12 @@ MatcherService::MatcherService(const MatcherOptions& options)
     const Vocabulary vocabulary = ReadVocabulary(options_.vocabulary_path);
     vocabulary_ = {vocabulary.id(), vocabulary.V(), vocabulary.K()};
   }
+  // Listening before the database loads: a port in use fails the start at once.
+  if (options_.metrics.enabled()) metrics_ = std::make_unique<MatcherMetrics>(options_.metrics, options_.matcher_id);
+  std::function<void(const CheckpointReport&)> on_checkpoint;
+  if (metrics_) on_checkpoint = [metrics = metrics_.get()](const CheckpointReport& r) { metrics->ObserveCheckpoint(r); };
   std::string origin;
-  store_ = OpenDatabase(options_, vocabulary_, &origin);
+  store_ = OpenDatabase(options_, vocabulary_, std::move(on_checkpoint), &origin);
   // Recorded before any snapshot of this shard is written, so every one of them has its record.
   if (options_.shard.sharded() && !options_.database_path.empty()) WriteShardRecord(options_.database_path, options_.shard);
   writer_ = std::make_unique<DatabaseWriter>(*store_);
@@ -94,12 +102,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
   h.default_top_k = options_.top_k;
   h.decision = options_.decision;
   h.shard = options_.shard;
-  if (options_.metrics.port > 0) {
-    const DatabaseWriter* writer = writer_.get();
-    metrics_ = std::make_unique<MatcherMetrics>(options_.metrics, options_.matcher_id,
-                                                [writer] { return static_cast<uint64_t>(writer->database().size()); });
-    h.on_rejected = [metrics = metrics_.get()](const std::string& kind) { metrics->CountRejection(kind); };
-  }
+  if (metrics_) h.on_rejected = [metrics = metrics_.get()](const std::string& kind) { metrics->CountRejection(kind); };
   handler_ = std::make_unique<RequestHandler>(vocabulary_, writer_->database(), *writer_, h);
 
   dds::RouteMiddlewareLog();  // counts the samples Fast DDS drops for exceeding their type's maximum
@@ -123,6 +126,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
   query_reader_ = participant_->CreateReader(queries, dds::ReliableReaderQos(dds::kQueryReaderSamples), &signal_);
   command_reader_ =
       participant_->CreateReader(commands, dds::ReliableReaderQos(dds::kCommandReaderSamples), &signal_);
+  if (metrics_) ServeMetrics();
 
   LogInfo("serving vocabulary " + vocabulary_.id + " (V=" + std::to_string(vocabulary_.V) +
           ", K=" + std::to_string(vocabulary_.K) + "), " + origin + ", DDS domain " +
@@ -135,6 +139,7 @@ MatcherService::MatcherService(const MatcherOptions& options)
 }
 
 MatcherService::~MatcherService() {
+  if (metrics_) metrics_->Close();  // no scrape reads the handler or participant being destroyed
   // run() normally joined them; a service destroyed without run() returning still stops cleanly.
   {
     std::lock_guard<std::mutex> lock(run_mutex_);
@@ -331,6 +336,25 @@ void MatcherService::StatusLoop() {
   } catch (const std::exception& e) {
     LogError("status publisher failed: ", e.what());
   }
+}
+
+void MatcherService::ServeMetrics() {
+  MatcherScrapeSources s;
+  s.vocabulary = vocabulary_;
+  s.shard = options_.shard;
+  const DatabaseWriter* writer = writer_.get();
+  const RequestHandler* handler = handler_.get();
+  const dds::Participant* participant = participant_.get();
+  s.database = [writer]() -> const ReferenceDatabase& { return writer->database(); };
+  s.counters = [handler] { return handler->counters(); };
+  // As the status counts them (status_wire.h): the handler's refusals and Fast DDS's drops.
+  s.refused_samples = [handler] { return handler->counters().refused_samples + dds::OversizedSamplesDropped(); };
+  s.refused_participants = [participant] { return participant->refused_participants(); };
+  if (!options_.database_path.empty()) {
+    s.journal_bytes = [writer] { return writer->journal_bytes(); };
+    s.journal_records = [writer] { return writer->journal_records(); };
+  }
+  metrics_->Serve(std::move(s));
 }
 
 void MatcherService::PublishStatus() {

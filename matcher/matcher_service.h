@@ -57,14 +57,17 @@ class MatcherService {
   std::vector<ReceivedDescriptor> TakeQueries();
   void WriteAnswer(vpr_msgs::msg::Answer& answer, Clock::time_point received, bool record_latency);
   void PublishStatus();
+  void ServeMetrics();  // the values read at scrape time, once every part exists
 
   const MatcherOptions options_;
   const Clock::time_point started_;
   VocabularyIdentity vocabulary_;
+  // With --metrics-port. Declared before the store, whose checkpoints it observes until the store is
+  // gone; its endpoint is closed first thing in the destructor, since a scrape reads the parts below.
+  std::unique_ptr<MatcherMetrics> metrics_;
   // In memory without --database (db/memory_store.h), else snapshot + journal (db/durable_database.h).
   std::unique_ptr<ReferenceStore> store_;
   std::unique_ptr<DatabaseWriter> writer_;  // the one way to change it
-  std::unique_ptr<MatcherMetrics> metrics_;    // with --metrics-port
   std::unique_ptr<RequestHandler> handler_;
   LatencyStats latency_;
   BoundedQueue<ReceivedDescriptor> queries_;

@@ -62,7 +62,7 @@ DurableDatabase::DurableDatabase(DurableDatabaseOptions options) : options_(std:
   if (recovery_.journal_found && !recovery_.replay.stale && recovery_.replay.header.version < kJournalVersion) {
     Log("journal '" + journal_path() + "' is format version " + std::to_string(recovery_.replay.header.version) +
         ": converting it to version " + std::to_string(kJournalVersion) + " with a checkpoint");
-    Checkpoint();
+    Checkpoint(CheckpointTrigger::kFormatUpgrade);
   }
   due_records_ = options_.checkpoint_every_records;
   due_bytes_ = options_.checkpoint_every_bytes;
@@ -347,14 +347,44 @@ void DurableDatabase::ResetCheckpointPolicy() {
   due_bytes_ = options_.checkpoint_every_bytes;
 }
 
-void DurableDatabase::Checkpoint() {
+const char* ToString(CheckpointTrigger trigger) {
+  switch (trigger) {
+    case CheckpointTrigger::kRequested: return "requested";
+    case CheckpointTrigger::kAutomatic: return "automatic";
+    case CheckpointTrigger::kFormatUpgrade: return "format_upgrade";
+  }
+  return "requested";
+}
+
+void DurableDatabase::Checkpoint(CheckpointTrigger trigger) {
   std::lock_guard<std::mutex> one(checkpoint_mutex_);
+  CheckpointReport report;
+  report.trigger = trigger;
+  const auto start = std::chrono::steady_clock::now();
+  auto finish = [&] {
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options_.on_checkpoint) options_.on_checkpoint(report);
+  };
+  try {
+    WriteCheckpoint(&report);
+  } catch (const std::exception& e) {
+    report.error = e.what();
+    finish();
+    throw;
+  }
+  report.ok = true;
+  finish();
+}
+
+void DurableDatabase::WriteCheckpoint(CheckpointReport* report) {
   const std::string journal = journal_path(), previous = previous_journal_path();
   std::unique_ptr<AtomicFileWriter> snapshot;
   const auto start = std::chrono::steady_clock::now();
-  auto ms_since = [](std::chrono::steady_clock::time_point t) {
-    return std::to_string(
-        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t).count());
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  auto ms_since = [&](std::chrono::steady_clock::time_point t) {
+    return std::to_string(static_cast<long long>(seconds_since(t) * 1000));
   };
   std::string held;
   size_t references = 0;
@@ -367,8 +397,11 @@ void DurableDatabase::Checkpoint() {
     snapshot = std::make_unique<AtomicFileWriter>(snapshot_path());
     StreamDatabase(*database_, *snapshot);
     references = database_->size();
+    report->references = references;
     if (previous_pending_ || !journal_) {
       BlockingCheckpoint(*snapshot, next);
+      report->held_seconds = seconds_since(start);
+      report->snapshot_bytes = snapshot->size();
       Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot->size() >> 20) +
           " MiB) written to '" + snapshot_path() + "' in " + ms_since(start) +
           " ms, changes held back throughout (a journal.prev to cover)");
@@ -394,6 +427,7 @@ void DurableDatabase::Checkpoint() {
     StartJournal(next);
     refusal_.clear();
     ResetCheckpointPolicy();
+    report->held_seconds = seconds_since(start);
     held = ms_since(start);
   }
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kJournalRotated);
@@ -409,6 +443,7 @@ void DurableDatabase::Checkpoint() {
   previous_pending_ = false;
   SyncDirectory(ParentOf(previous));
   if (options_.on_checkpoint_step) options_.on_checkpoint_step(CheckpointStep::kPreviousJournalRemoved);
+  report->snapshot_bytes = snapshot->size();
   Log("checkpoint: " + std::to_string(references) + " references (" + std::to_string(snapshot->size() >> 20) +
       " MiB) written to '" + snapshot_path() + "' in " + ms_since(start) + " ms; changes held back for " + held +
       " ms (the view and the journal rotation)");
@@ -475,7 +510,7 @@ void DurableDatabase::CheckpointLoop() {
     lock.unlock();
     std::string error;
     try {
-      if (CheckpointDue()) Checkpoint();
+      if (CheckpointDue()) Checkpoint(CheckpointTrigger::kAutomatic);
     } catch (const std::exception& e) {
       error = e.what();
       // Try again only after as much journal again, not at every change (a full disk stays full).

@@ -33,6 +33,25 @@ enum class CheckpointStep {
   kJournalStarting,         // about to create a new journal (a checkpoint's, or the retry of one that failed)
 };
 
+// What started a checkpoint.
+enum class CheckpointTrigger {
+  kRequested,      // Checkpoint() or Save() called (a matcher's "save" command, its clean stop)
+  kAutomatic,      // the journal reached checkpoint_every_records or _bytes (the background thread)
+  kFormatUpgrade,  // opening a journal of an older format version
+};
+const char* ToString(CheckpointTrigger trigger);  // "requested", "automatic", "format_upgrade"
+
+// One checkpoint, finished or failed (DurableDatabaseOptions::on_checkpoint).
+struct CheckpointReport {
+  CheckpointTrigger trigger = CheckpointTrigger::kRequested;
+  bool ok = false;
+  std::string error;          // why it failed (!ok)
+  double seconds = 0;         // from its start (waiting for a checkpoint in progress excluded) to its end
+  double held_seconds = 0;    // of which changes were held back (the view and the journal rotation)
+  size_t references = 0;      // in the snapshot (ok)
+  uint64_t snapshot_bytes = 0;  // its size (ok)
+};
+
 struct DurableDatabaseOptions {
   std::string directory;      // holds snapshot.vdb and journal.log; created if missing
   std::string snapshot_file;  // instead of <directory>/snapshot.vdb (e.g. a matcher's --database FILE)
@@ -58,6 +77,9 @@ struct DurableDatabaseOptions {
   // Test seam: called after each step of Checkpoint (changes flow meanwhile in a rotating checkpoint,
   // are held back in a blocking one); may throw to stop it there.
   std::function<void(CheckpointStep step)> on_checkpoint_step;
+  // Called at the end of every checkpoint, successful or not, on the thread that ran it (metrics);
+  // must not throw.
+  std::function<void(const CheckpointReport& report)> on_checkpoint;
   // Throws vpr::Error unless the files are named (a directory, or both files) and the rest is valid.
   void Check() const;
 };
@@ -121,8 +143,9 @@ class DurableDatabase : public ReferenceStore {
   // the new journal while the snapshot is written and synced, after which <journal>.prev is deleted.
   // When a previous checkpoint left <journal>.prev behind, this one holds changes back throughout
   // (its snapshot must cover both journals). Throws vpr::Error naming the file on failure; if no
-  // journal could be started, changes are refused until a later Checkpoint succeeds.
-  void Checkpoint();
+  // journal could be started, changes are refused until a later Checkpoint succeeds. Reported to
+  // options.on_checkpoint either way.
+  void Checkpoint(CheckpointTrigger trigger = CheckpointTrigger::kRequested);
   // Whether the journal has reached the checkpoint policy's size.
   bool CheckpointDue() const;
 
@@ -131,7 +154,7 @@ class DurableDatabase : public ReferenceStore {
   std::string journal_path() const;
   std::string lock_path() const;
   std::string previous_journal_path() const { return journal_path() + ".prev"; }
-  uint64_t journal_records() const { return journal_records_.load(); }  // since the last checkpoint
+  uint64_t journal_records() const override { return journal_records_.load(); }  // since the last checkpoint
   uint64_t journal_bytes() const override;                              // header included
   // The last background checkpoint failure ("" when the last one succeeded or none ran).
   std::string last_checkpoint_error() const;
@@ -148,6 +171,8 @@ class DurableDatabase : public ReferenceStore {
   void RestartJournalIfMissing();
   // After a refused append (nothing of it in the journal): the ids it took are handed out again.
   void GiveBackRefusedIds();
+  // Checkpoint's work (checkpoint_mutex_ held), filling `report`'s counts and held_seconds.
+  void WriteCheckpoint(CheckpointReport* report);
   // The parts of Checkpoint (gate_ held exclusively by the caller where noted).
   void StartJournal(ReferenceId base_next_id);  // a new empty journal in place, writer open (gate_)
   void MarkJournalMissing(ReferenceId base_next_id);  // journal_ is null: changes retry StartJournal (gate_)

@@ -73,6 +73,7 @@ void InvertedWordStore::Insert(ReferenceInfo info, const VladDescriptor& d) {
   for (size_t i = 0; i < d.words.size(); ++i) blocks_[d.words[i]].Append(index, &d.values[i * K()]);
   slots_.push_back(std::move(slot));
   slot_keys_.push_back(SlotKey{id, slots_.back().info.frame, source});
+  signature_bytes_ += slots_.back().info.regions.bytes();
 }
 
 ReferenceId InvertedWordStore::Add(const ReferenceInfo& info, const VladDescriptor& descriptor) {
@@ -112,6 +113,7 @@ void InvertedWordStore::MarkDead(SlotIndex slot) {
     }
   }
   slot_of_id_.erase(info.id);
+  signature_bytes_ -= info.regions.bytes();
   slots_[slot] = Slot{};  // free its strings now; its rows go at the next compaction
   slot_keys_[slot].source = kDeadSource;
   ++dead_;
@@ -231,6 +233,19 @@ ReferenceId InvertedWordStore::VisitAll(const Visitor& visit) const {
 
 size_t InvertedWordStore::memory_bytes() const {
   std::shared_lock<WriterPriorityMutex> lock(mutex_);
+  return MemoryBytesLocked();
+}
+
+DatabaseMemory InvertedWordStore::Memory() const {
+  std::shared_lock<WriterPriorityMutex> lock(mutex_);
+  DatabaseMemory m;
+  for (const WordBlock& block : blocks_) m.value_bytes += block.rows() * block.row_bytes();
+  m.signature_bytes = signature_bytes_;
+  m.total_bytes = MemoryBytesLocked();
+  return m;
+}
+
+size_t InvertedWordStore::MemoryBytesLocked() const {
   size_t bytes = sizeof(*this) + blocks_.capacity() * sizeof(WordBlock);
   for (const WordBlock& block : blocks_) bytes += block.memory_bytes();
   bytes += slots_.capacity() * sizeof(Slot) + slot_keys_.capacity() * sizeof(SlotKey);

@@ -43,6 +43,7 @@ class InvertedWordStore final : public ReferenceDatabase {
   size_t RemoveSource(const std::string& source) override;
 
   size_t size() const override;
+  DatabaseMemory Memory() const override;
   bool GetInfo(ReferenceId id, ReferenceInfo* info) const override;
   ReferenceId FindKey(const std::string& key) const override;
   bool GetDescriptor(ReferenceId id, VladDescriptor* descriptor) const override;
@@ -52,7 +53,7 @@ class InvertedWordStore final : public ReferenceDatabase {
   void RaiseNextId(ReferenceId id) override;
   ReferenceId VisitAll(const Visitor& visit) const override;
 
-  // Bytes held for descriptors and bookkeeping (allocated capacity, strings included).
+  // Bytes held for descriptors and bookkeeping (allocated capacity, strings included): Memory().total_bytes.
   size_t memory_bytes() const;
   // Removed references whose rows still wait for compaction.
   size_t dead_slots() const;
@@ -69,6 +70,7 @@ class InvertedWordStore final : public ReferenceDatabase {
   void Insert(ReferenceInfo info, const VladDescriptor& descriptor);
   void MarkDead(SlotIndex slot);
   void CompactIfNeeded();
+  size_t MemoryBytesLocked() const;  // shared lock held
   void DescriptorOf(SlotIndex slot, VladDescriptor* into) const;  // reusing `into`'s memory
   // Adds the query's dot product with every slot in [first, last) (dead ones too) to scores[slot].
   void ScoreSlots(const VladDescriptor& query, SlotIndex first, SlotIndex last, float* scores) const;
@@ -96,6 +98,7 @@ class InvertedWordStore final : public ReferenceDatabase {
   std::unordered_multimap<std::string, ReferenceId> ids_of_key_;  // live references only
   SourceTable sources_;
   size_t dead_ = 0;
+  uint64_t signature_bytes_ = 0;  // of the live slots' infos (a dead slot's info is freed at once)
   ReferenceId next_id_ = 1;
 
   static constexpr SourceIndex kDeadSource = -1;

@@ -73,6 +73,16 @@ struct SearchParams {
   void Check() const;
 };
 
+// The memory a database holds for its references (ReferenceDatabase::Memory).
+struct DatabaseMemory {
+  // Descriptor values: rows x K x 4 bytes (2 in half precision), the rows of removed references that
+  // wait for compaction included.
+  uint64_t value_bytes = 0;
+  uint64_t signature_bytes = 0;  // region signatures (boxes + codes) of the references held
+  // Everything allocated for the references (capacity, strings, indexes), both of the above included.
+  uint64_t total_bytes = 0;
+};
+
 // Thread-safety: every implementation allows concurrent Search calls with each other and with
 // Add/Remove (readers-writer lock inside).
 class ReferenceDatabase {
@@ -102,6 +112,9 @@ class ReferenceDatabase {
   virtual size_t RemoveSource(const std::string& source) = 0;
 
   virtual size_t size() const = 0;
+  // Walks every reference's bookkeeping for total_bytes (about what one search costs, under the
+  // same read lock).
+  virtual DatabaseMemory Memory() const = 0;
   // Info of a reference (its region signature included); false when absent.
   virtual bool GetInfo(ReferenceId id, ReferenceInfo* info) const = 0;
   // The live reference stored under idempotency key `key` (the lowest id when duplicates were

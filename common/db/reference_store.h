@@ -38,6 +38,8 @@ class ReferenceStore {
   virtual std::string snapshot_path() const = 0;
   // Bytes of the journal now, header included; 0 for a store without one (in memory).
   virtual uint64_t journal_bytes() const { return 0; }
+  // Records in the journal now (since the last checkpoint); 0 for a store without one.
+  virtual uint64_t journal_records() const { return 0; }
 };
 
 }  // namespace vpr

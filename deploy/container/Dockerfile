@@ -7,8 +7,8 @@
 FROM debian:bookworm AS build
 RUN apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
       build-essential cmake ninja-build pkg-config dpkg-dev file \
-      libopencv-dev libeigen3-dev zlib1g-dev libfastrtps-dev fastddsgen libssl-dev libtinyxml2-dev \
-      prometheus-cpp-dev \
+      libopencv-dev libeigen3-dev zlib1g-dev libjpeg-dev libtiff-dev libcli11-dev \
+      libfastrtps-dev fastddsgen libssl-dev libtinyxml2-dev prometheus-cpp-dev \
     && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \

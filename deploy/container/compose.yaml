@@ -41,6 +41,8 @@ services:
       - --domain=${VPR_DOMAIN:-0}
       - --dds-profile=${VPR_DDS_PROFILE:-loopback}
       - --id=${VPR_MATCHER_ID:-container-matcher}
+      # Prometheus metrics on the host's port (network_mode: host); 0 = off (docs/deployment.md, "Metrics").
+      - --metrics-port=${VPR_MATCHER_METRICS_PORT:-0}
     volumes:
       - ${VPR_CONFIG_DIR:-./config}:/etc/vpr:ro
       - ${VPR_MODELS_DIR:-./models}:/usr/local/share/vpr/models:ro
@@ -60,6 +62,7 @@ services:
       - --source=${VPR_SOURCE:-container-camera}
       - --role=query
       - --stats-interval-ms=60000
+      - --metrics-port=${VPR_EXTRACTOR_METRICS_PORT:-0}
 
 volumes:
   vpr-data:

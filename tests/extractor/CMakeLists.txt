@@ -11,6 +11,14 @@ foreach(name extractor_folder_test extractor_dds_camera_test)
   add_dependencies(${name} vpr-extractor)
 endforeach()
 
+# Both services' metrics endpoints, scraped while the real extractor enrols a folder into the real
+# matcher (tests/extractor/extractor_metrics_test.cc).
+vpr_add_gtest(extractor_metrics_test extractor_metrics_test.cc LIBS vpr_extractor)
+target_compile_definitions(extractor_metrics_test PRIVATE VPR_EXTRACTOR_EXE="$<TARGET_FILE:vpr-extractor>"
+                                                          VPR_MATCHER_EXE="$<TARGET_FILE:vpr-matcher>")
+add_dependencies(extractor_metrics_test vpr-extractor vpr-matcher)
+target_include_directories(extractor_metrics_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+
 # tests/common/testing/test_support.h (TempDir, EXPECT_VPR_ERROR).
 foreach(name extractor_image_from_wire_test extractor_options_test extractor_flags_test
              extractor_folder_test extractor_dds_camera_test)

@@ -95,6 +95,21 @@ TEST_F(ExtractorFlags, DeliveryFlagsLandInTheirFields) {
             "--not-stored: folder '/nonexistent/dir' does not exist");
 }
 
+TEST_F(ExtractorFlags, MetricsAreOffByDefaultAndTheirFlagsAreChecked) {
+  const std::string night = dir_.File("night");
+  const ExtractorOptions d = Parse({"--vocab", vocab_, "--images", night});
+  EXPECT_EQ(d.metrics.port, 0);
+  EXPECT_EQ(d.metrics.bind, "127.0.0.1");
+  const ExtractorOptions o =
+      Parse({"--vocab", vocab_, "--images", night, "--metrics-port", "9465", "--metrics-bind", "0.0.0.0"});
+  EXPECT_EQ(o.metrics.port, 9465);
+  EXPECT_EQ(o.metrics.bind, "0.0.0.0");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", night, "--metrics-port", "70000"}),
+            "--metrics-port: 70000 is outside 0..65535");
+  EXPECT_EQ(Error({"--vocab", vocab_, "--images", night, "--metrics-bind", ""}),
+            "--metrics-bind is empty (an address such as 127.0.0.1 or 0.0.0.0)");
+}
+
 TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
   EXPECT_EQ(Error({"--images", dir_.File("night")}), "missing required flag --vocab");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", "/nonexistent"}), "--images: folder '/nonexistent' not found");

@@ -1,79 +1,30 @@
 // vpr-matcher --metrics-port: the real executable, scraped over HTTP after a known sequence of
-// requests; every value asserted is the count of what the test itself sent.
-#include <arpa/inet.h>
+// requests; every value asserted is the count of what the test itself sent, or read from the
+// database's files on disk.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
+#include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <map>
 #include <random>
-#include <set>
-#include <sstream>
 
 #include "matcher_fixture.h"
+#include "testing/hand_signature.h"
+#include "testing/metrics_scrape.h"
+#include "util/build_info.h"
+
+#ifndef VPR_CLI_EXE
+#error "VPR_CLI_EXE (the path of vpr) must be defined by the build"
+#endif
 
 namespace vpr::matcher_testing {
 namespace {
 
-// A TCP port nothing listens on now (bound to port 0, then released).
-int FreePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof(a);
-  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)), 0);
-  EXPECT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len), 0);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
-// GET http://127.0.0.1:PORT/metrics; "" when nothing answers.
-std::string Scrape(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  timeval timeout{5, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string response;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0) {
-    const std::string request = "GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-    if (::send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
-      char buffer[4096];
-      for (ssize_t n; (n = ::recv(fd, buffer, sizeof(buffer), 0)) > 0;) response.append(buffer, static_cast<size_t>(n));
-    }
-  }
-  ::close(fd);
-  return response;
-}
-
-// Sample lines of the text format, keyed "name{label=value,...}" with the labels sorted.
-std::map<std::string, double> ParseSamples(const std::string& text) {
-  std::map<std::string, double> samples;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("vpr_", 0) != 0) continue;
-    const size_t brace = line.find('{');
-    const size_t space = line.rfind(' ');
-    std::string name = line.substr(0, std::min(brace, space));
-    std::set<std::string> labels;
-    if (brace != std::string::npos) {
-      std::string body = line.substr(brace + 1, line.find('}') - brace - 1);
-      std::istringstream parts(body);
-      for (std::string part; std::getline(parts, part, ',');) {
-        part.erase(std::remove(part.begin(), part.end(), '"'), part.end());
-        labels.insert(part);
-      }
-    }
-    std::string key = name + "{";
-    for (const auto& l : labels) key += (key.back() == '{' ? "" : ",") + l;
-    samples[key + "}"] = std::stod(line.substr(space + 1));
-  }
-  return samples;
-}
+using vpr::testing::FreePort;
+using vpr::testing::ParseSamples;
+using vpr::testing::Scrape;
+using vpr::testing::Scraped;
 
 class MatcherMetricsTest : public MatcherFixture {};
 
@@ -113,6 +64,96 @@ TEST_F(MatcherMetricsTest, CountsWhatItWasSent) {
   // Every answer took under 10 s (the largest finite bucket), and some time at all.
   EXPECT_EQ(at("vpr_matcher_answer_latency_seconds_bucket{le=10," + m + ",outcome=matches}"), 1);
   EXPECT_GT(at("vpr_matcher_answer_latency_seconds_sum{" + m + ",outcome=matches}"), 0);
+  EXPECT_EQ(matcher_->Terminate(), 0) << MatcherLog();
+}
+
+TEST_F(MatcherMetricsTest, DatabaseJournalAndCheckpointMatchWhatWasStoredAndTheFiles) {
+  const int port = FreePort();
+  const std::string database = dir_.File("refs.vprdb");
+  const std::string journal = database + ".journal";
+  StartMatcher({"--metrics-port", std::to_string(port), "--database", database});
+  auto client = Connect();
+  std::mt19937 rng(5);
+  // Three references of 3, 5 and 7 words; the second with a region signature of 5 regions, each a
+  // 4-byte box and a 64-byte code (512 bits): 5 * (4 + 64) = 340 bytes.
+  std::vector<VladDescriptor> sent;
+  for (int i = 0; i < 3; ++i) {
+    sent.push_back(RandomDescriptor(vocabulary_.V, vocabulary_.K, 3 + 2 * i, rng));
+    client::ReferenceFields fields;
+    fields.source = "cam";
+    fields.frame = i;
+    if (i == 1) fields.regions = vpr::testing::HandReference();
+    client->Enrol(sent.back(), fields, kTimeout);
+  }
+  // A retry of frame 0: answered with the stored id, nothing journalled or added.
+  client->Enrol(sent[0], "cam", 0, 0, "", kTimeout);
+
+  const std::string m = "matcher=" + matcher_id_;
+  const Scraped before(port);
+  ASSERT_TRUE(before.ok()) << before.text() << "\nmatcher log:\n" << MatcherLog();
+  EXPECT_EQ(before.at("vpr_matcher_database_references{" + m + "}"), 3);
+  // (3 + 5 + 7) words of K float32 values.
+  EXPECT_EQ(before.at("vpr_matcher_database_bytes{" + m + ",part=values}"), 15.0 * vocabulary_.K * 4);
+  EXPECT_EQ(before.at("vpr_matcher_database_bytes{" + m + ",part=signatures}"), 340);
+  EXPECT_GT(before.at("vpr_matcher_database_bytes{" + m + ",part=total}"), 15.0 * vocabulary_.K * 4 + 340);
+  EXPECT_EQ(before.at("vpr_matcher_references_added_total{" + m + "}"), 3);
+  EXPECT_EQ(before.at("vpr_matcher_enrolment_duplicates_total{" + m + "}"), 1);
+  EXPECT_EQ(before.at("vpr_matcher_answers_total{" + m + ",outcome=enrolled}"), 4);
+  EXPECT_EQ(before.at("vpr_matcher_journal_records{" + m + "}"), 3);
+  EXPECT_EQ(before.at("vpr_matcher_journal_bytes{" + m + "}"), std::filesystem::file_size(journal));
+  EXPECT_EQ(before.at("vpr_matcher_checkpoint_duration_seconds_count{" + m + ",trigger=requested}"), 0);
+  EXPECT_EQ(before.at("vpr_matcher_checkpoint_failures_total{" + m + ",trigger=requested}"), 0);
+  EXPECT_EQ(before.at("vpr_matcher_checkpoint_last_success_timestamp_seconds{" + m + "}"), 0);
+  EXPECT_EQ(before.at("vpr_matcher_info{K=" + std::to_string(vocabulary_.K) + ",V=" + std::to_string(vocabulary_.V) +
+                      "," + m + ",shard=0,shards=1,version=" + GetBuildInfo().version +
+                      ",vocabulary=" + vocabulary_.id + "}"),
+            1);
+
+  // `vpr save`: one requested checkpoint; the journal starts again, holding only its header.
+  const double asked = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  ChildProcess save(VPR_CLI_EXE, {"save", "--domain", std::to_string(domain_)}, dir_.File("vpr_save.log"));
+  ASSERT_EQ(save.WaitExit(kTimeout * 2), std::optional<int>(0)) << save.Output();
+  const Scraped after(port);
+  EXPECT_EQ(after.at("vpr_matcher_checkpoint_duration_seconds_count{" + m + ",trigger=requested}"), 1);
+  EXPECT_EQ(after.at("vpr_matcher_checkpoint_hold_seconds_count{" + m + ",trigger=requested}"), 1);
+  EXPECT_EQ(after.at("vpr_matcher_checkpoint_duration_seconds_count{" + m + ",trigger=automatic}"), 0);
+  EXPECT_LE(after.at("vpr_matcher_checkpoint_hold_seconds_sum{" + m + ",trigger=requested}"),
+            after.at("vpr_matcher_checkpoint_duration_seconds_sum{" + m + ",trigger=requested}"));
+  EXPECT_EQ(after.at("vpr_matcher_checkpoint_failures_total{" + m + ",trigger=requested}"), 0);
+  EXPECT_EQ(after.at("vpr_matcher_checkpoint_last_failure_timestamp_seconds{" + m + "}"), 0);
+  EXPECT_GE(after.at("vpr_matcher_checkpoint_last_success_timestamp_seconds{" + m + "}"), std::floor(asked));
+  EXPECT_EQ(after.at("vpr_matcher_journal_records{" + m + "}"), 0);
+  EXPECT_EQ(after.at("vpr_matcher_journal_bytes{" + m + "}"), std::filesystem::file_size(journal));
+  EXPECT_LT(after.at("vpr_matcher_journal_bytes{" + m + "}"), before.at("vpr_matcher_journal_bytes{" + m + "}"));
+  EXPECT_EQ(after.at("vpr_matcher_database_references{" + m + "}"), 3);
+  EXPECT_EQ(matcher_->Terminate(), 0) << MatcherLog();
+}
+
+TEST_F(MatcherMetricsTest, InMemoryHasNoJournalMetrics) {
+  const int port = FreePort();
+  StartMatcher({"--metrics-port", std::to_string(port)});
+  auto client = Connect();
+  const Scraped s(port);
+  ASSERT_TRUE(s.ok()) << s.text();
+  EXPECT_EQ(s.at("vpr_matcher_database_references{matcher=" + matcher_id_ + "}"), 0);
+  EXPECT_FALSE(s.has("vpr_matcher_journal_bytes{matcher=" + matcher_id_ + "}")) << s.text();
+  EXPECT_EQ(matcher_->Terminate(), 0) << MatcherLog();
+}
+
+TEST_F(MatcherMetricsTest, APortInUseFailsTheStartNamingTheAddress) {
+  const int port = FreePort();
+  StartMatcher({"--metrics-port", std::to_string(port)});
+  auto client = Connect();
+  ChildProcess second(VPR_MATCHER_EXE,
+                      {"--vocab", vocabulary_.path, "--domain", std::to_string(domain_), "--id", "second",
+                       "--metrics-port", std::to_string(port)},
+                      dir_.File("second.log"));
+  EXPECT_EQ(second.WaitExit(kTimeout), std::optional<int>(1)) << second.Output();
+  EXPECT_NE(second.Output().find("cannot serve metrics on 127.0.0.1:" + std::to_string(port) +
+                                 " (--metrics-port, --metrics-bind)"),
+            std::string::npos)
+      << second.Output();
+  EXPECT_TRUE(Scraped(port).ok());  // the first one still serves
   EXPECT_EQ(matcher_->Terminate(), 0) << MatcherLog();
 }
 

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <condition_variable>
 #include <filesystem>
 #include <future>
 #include <map>
+#include <mutex>
 
 #include "db/durable_test_support.h"
 #include "testing/test_support.h"
@@ -316,6 +318,59 @@ TEST(DurableDatabase, BackgroundCheckpointRunsOnceDue) {
   DurableDatabase db(Options(dir.path()));
   EXPECT_EQ(db.recovery().snapshot_references, 3u);
   ExpectExactly(db.database(), enrolled);
+}
+
+TEST(DurableDatabase, EveryCheckpointIsReportedWithItsTriggerAndResult) {
+  TempDir dir;
+  Enrolled enrolled;
+  std::mutex mutex;
+  std::condition_variable reported;
+  std::vector<CheckpointReport> reports;
+  DurableDatabaseOptions o = Options(dir.path());
+  o.background_checkpoints = true;
+  o.checkpoint_every_records = 3;
+  o.on_checkpoint = [&](const CheckpointReport& r) {
+    std::lock_guard<std::mutex> lock(mutex);
+    reports.push_back(r);
+    reported.notify_all();
+  };
+  bool fail = false;
+  o.on_checkpoint_step = [&](CheckpointStep step) {
+    if (fail && step == CheckpointStep::kJournalRotated) Fail("disk on fire");
+  };
+  DurableDatabase db(o);
+  AddSeeded(db, 0, &enrolled);
+  AddSeeded(db, 1, &enrolled);
+  db.Checkpoint();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    ASSERT_EQ(reports.size(), 1u);
+    const CheckpointReport& r = reports[0];
+    EXPECT_EQ(r.trigger, CheckpointTrigger::kRequested);
+    EXPECT_TRUE(r.ok);
+    EXPECT_EQ(r.error, "");
+    EXPECT_EQ(r.references, 2u);
+    EXPECT_EQ(r.snapshot_bytes, fs::file_size(db.snapshot_path()));
+    EXPECT_GT(r.seconds, 0);
+    EXPECT_LE(r.held_seconds, r.seconds);
+  }
+  // The third record since that checkpoint makes the background one due.
+  for (uint64_t seed = 2; seed < 5; ++seed) AddSeeded(db, seed, &enrolled);
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    ASSERT_TRUE(reported.wait_for(lock, std::chrono::seconds(10), [&] { return reports.size() == 2; }));
+    EXPECT_EQ(reports[1].trigger, CheckpointTrigger::kAutomatic);
+    EXPECT_TRUE(reports[1].ok);
+    EXPECT_EQ(reports[1].references, 5u);
+  }
+  fail = true;
+  EXPECT_VPR_ERROR(db.Checkpoint(), "disk on fire");
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_FALSE(reports[2].ok);
+  EXPECT_EQ(reports[2].trigger, CheckpointTrigger::kRequested);
+  EXPECT_NE(reports[2].error.find("disk on fire"), std::string::npos) << reports[2].error;
+  EXPECT_STREQ(ToString(CheckpointTrigger::kFormatUpgrade), "format_upgrade");
 }
 
 }  // namespace

@@ -149,5 +149,47 @@ TEST(ReferenceDatabaseRemoval, TombstonesAndCompactionAnswerLikeAFreshDatabase) 
   EXPECT_EQ(f.db->Add(Info("s0", 1), f.descriptors[0]), id + 1);
 }
 
+// Memory(): the values are rows x K x 4 bytes (2 in half precision), counted by hand; a removed
+// reference's rows stay until compaction, its signature goes at once.
+TEST(ReferenceDatabaseMemory, CountsValuesAndSignaturesExactly) {
+  RegionSignature signature;  // 3 regions: 3 x 4 box bytes + 3 x 2 code bytes = 18 bytes
+  signature.count = 3;
+  signature.code_bytes = 2;
+  signature.boxes = {0, 1, 0, 1, 1, 2, 1, 2, 2, 3, 2, 3};
+  signature.codes = {1, 2, 3, 4, 5, 6};
+  for (bool half : {false, true}) {
+    SCOPED_TRACE(half ? "half precision" : "float32");
+    DatabaseOptions options = Options();
+    options.half_precision = half;
+    InvertedWordStore db(options);
+    std::mt19937 rng(21);
+    const uint64_t value = half ? 2 : 4;
+    EXPECT_EQ(db.Memory().value_bytes, 0u);
+    for (int i = 0; i < 8; ++i) {
+      ReferenceInfo info = Info("s", i);
+      if (i == 6 || i == 7) info.regions = signature;
+      db.Add(info, RandomDescriptor(rng, kV, kK, kWords));
+    }
+    DatabaseMemory m = db.Memory();
+    EXPECT_EQ(m.value_bytes, 8 * kWords * kK * value);
+    EXPECT_EQ(m.signature_bytes, 36u);
+    EXPECT_GT(m.total_bytes, m.value_bytes + m.signature_bytes);
+    EXPECT_EQ(m.total_bytes, db.memory_bytes());
+    // 1 dead of 8 slots: no compaction yet (a quarter dead triggers it), its rows still held.
+    ASSERT_TRUE(db.Remove(1));
+    m = db.Memory();
+    EXPECT_EQ(m.value_bytes, 8 * kWords * kK * value);
+    EXPECT_EQ(m.signature_bytes, 36u);
+    // 2 dead of 8: compacted, 6 references' rows left; one signature left.
+    ASSERT_TRUE(db.Remove(8));
+    EXPECT_EQ(db.dead_slots(), 0u);
+    m = db.Memory();
+    EXPECT_EQ(m.value_bytes, 6 * kWords * kK * value);
+    EXPECT_EQ(m.signature_bytes, 18u);
+    EXPECT_EQ(db.RemoveSource("s"), 6u);
+    EXPECT_EQ(db.Memory().signature_bytes, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace vpr
