@@ -117,10 +117,11 @@ void ExtractorMetrics::CountOutcome(const FrameOutcome& outcome) {
   const auto it = input_of_source_.find(outcome.frame.source);
   if (it == input_of_source_.end()) return;  // not one of this run's inputs: cannot happen
   const prometheus::Labels labels = LabelsOf(inputs_[it->second]);
+  // The latency first: a scrape that sees the outcome counted sees its latency too.
+  if (outcome.seconds_to_answer > 0) answer_->Add(labels, AnswerBuckets()).Observe(outcome.seconds_to_answer);
   prometheus::Labels with = labels;
   with["outcome"] = ToString(outcome.outcome);
   outcomes_->Add(with).Increment();
-  if (outcome.seconds_to_answer > 0) answer_->Add(labels, AnswerBuckets()).Observe(outcome.seconds_to_answer);
 }
 
 }  // namespace vpr::extractor

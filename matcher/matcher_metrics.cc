@@ -157,13 +157,14 @@ void MatcherMetrics::Serve(MatcherScrapeSources s) {
 
 void MatcherMetrics::ObserveAnswer(uint8_t answer_kind, double seconds) {
   const prometheus::Labels outcome{{"outcome", OutcomeLabel(answer_kind)}};
-  answers_->Add(outcome).Increment();
   // 0.1 ms .. 10 s: a query of a small database answers in well under a millisecond, a durable
   // enrolment waits for a sync, a checkpoint may hold changes back for seconds.
   static const prometheus::Histogram::BucketBoundaries kBuckets{0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005,
                                                                 0.01,   0.025,   0.05,   0.1,   0.25,   0.5,
                                                                 1,      2.5,     5,      10};
+  // The latency first: a scrape that sees the answer counted sees its latency too.
   latency_->Add(outcome, kBuckets).Observe(seconds);
+  answers_->Add(outcome).Increment();
 }
 
 void MatcherMetrics::CountRejection(const std::string& reason) {

@@ -52,7 +52,8 @@ class MatcherMetrics {
   void Serve(MatcherScrapeSources sources);
 
   // One answer written: its Answer kind (ANSWER_ENROLLED, _MATCHES, _ERROR, _DONE, _MAPPED) and the time from
-  // receipt to the write.
+  // receipt to the write. Counted once written, so a client may hold its answer a moment before the
+  // count shows it (tests wait for the count).
   void ObserveAnswer(uint8_t answer_kind, double seconds);
   // One refusal, by RequestStatus::kind.
   void CountRejection(const std::string& reason);

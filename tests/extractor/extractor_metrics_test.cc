@@ -64,15 +64,23 @@ TEST_F(ExtractorMetricsTest, BothEndpointsCountTheFramesOfAFolder) {
                           std::to_string(extractor_port)},
                          tmp_.File("extractor.log"));
 
-  // Every frame's fate known: the outcome counters add up to the folder's 4 files.
+  // Every frame's fate known: the outcome counters add up to the folder's 4 files, and every file has
+  // left the pipeline (a worker counts its frame published just after handing it over).
   const std::string in = "role=reference,source=refs";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
-  while (Scraped(extractor_port).Sum("vpr_extractor_frame_outcomes_total") < 4 &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(Millis(100));
-  const Scraped e(extractor_port);
+  const Scraped e = vpr::testing::ScrapeWhen(
+      extractor_port,
+      [](const Scraped& now) {
+        return now.Sum("vpr_extractor_frame_outcomes_total") >= 4 &&
+               now.Sum("vpr_extractor_frames_total", {"stage=published"}) +
+                       now.Sum("vpr_extractor_frames_total", {"stage=failed"}) >=
+                   4;
+      },
+      Millis(90000));
   ASSERT_TRUE(e.ok()) << e.text() << "\nextractor log:\n" << extractor.Output();
-  const Scraped m(matcher_port);
+  // The matcher counts an answer just after writing it: wait for the 3 the extractor got.
+  const Scraped m = vpr::testing::ScrapeWhen(matcher_port, [](const Scraped& now) {
+    return now.Sum("vpr_matcher_answers_total", {"outcome=enrolled"}) >= 3;
+  });
   ASSERT_TRUE(m.ok()) << m.text() << "\nmatcher log:\n" << matcher.Output();
 
   // The extractor: 4 files read, the corrupt one failed, 3 encoded, handed over, stored.

@@ -23,7 +23,6 @@ namespace {
 
 using vpr::testing::FreePort;
 using vpr::testing::ParseSamples;
-using vpr::testing::Scrape;
 using vpr::testing::Scraped;
 
 class MatcherMetricsTest : public MatcherFixture {};
@@ -44,10 +43,16 @@ TEST_F(MatcherMetricsTest, CountsWhatItWasSent) {
   EXPECT_THROW(other.Enrol(a, "cam", 2, 0, "", kTimeout), Error);
   EXPECT_THROW(client->Command("no_such_command", kTimeout), Error);
 
-  const std::string response = Scrape(port);
+  const std::string m = "matcher=" + matcher_id_;
+  // The five answers the client got are counted once written: wait for the total, then check the split.
+  const std::string response = vpr::testing::ScrapeWhen(port, [&](const Scraped& now) {
+                                 return now.Sum("vpr_matcher_answers_total", {"outcome=enrolled"}) +
+                                            now.Sum("vpr_matcher_answers_total", {"outcome=matches"}) +
+                                            now.Sum("vpr_matcher_answers_total", {"outcome=error"}) >=
+                                        5;
+                               }).text();
   ASSERT_NE(response.find("200 OK"), std::string::npos) << response << "\nmatcher log:\n" << MatcherLog();
   const std::map<std::string, double> s = ParseSamples(response);
-  const std::string m = "matcher=" + matcher_id_;
   auto at = [&](const std::string& key) {
     const auto it = s.find(key);
     EXPECT_NE(it, s.end()) << key << " not in\n" << response;
@@ -89,7 +94,8 @@ TEST_F(MatcherMetricsTest, DatabaseJournalAndCheckpointMatchWhatWasStoredAndTheF
   client->Enrol(sent[0], "cam", 0, 0, "", kTimeout);
 
   const std::string m = "matcher=" + matcher_id_;
-  const Scraped before(port);
+  const Scraped before = vpr::testing::ScrapeWhen(
+      port, [&](const Scraped& now) { return now.Sum("vpr_matcher_answers_total", {"outcome=enrolled"}) >= 4; });
   ASSERT_TRUE(before.ok()) << before.text() << "\nmatcher log:\n" << MatcherLog();
   EXPECT_EQ(before.at("vpr_matcher_database_references{" + m + "}"), 3);
   // (3 + 5 + 7) words of K float32 values.

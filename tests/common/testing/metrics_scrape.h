@@ -10,10 +10,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace vpr::testing {
 
@@ -105,5 +108,18 @@ class Scraped {
   std::string text_;
   std::map<std::string, double> samples_;
 };
+
+// Scrapes until `ready` holds of a scrape, or `timeout` passes; returns the last scrape. A service
+// counts an answer just after writing it, so a client that has its answer may scrape a moment too
+// early: wait for a total the test knows, then assert how it splits.
+inline Scraped ScrapeWhen(int port, const std::function<bool(const Scraped&)>& ready,
+                          std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    Scraped s(port);
+    if (ready(s) || std::chrono::steady_clock::now() >= deadline) return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 }  // namespace vpr::testing
