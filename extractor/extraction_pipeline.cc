@@ -1,5 +1,6 @@
 #include "extractor/extraction_pipeline.h"
 
+#include <chrono>
 #include <exception>
 #include <memory>
 
@@ -68,6 +69,7 @@ void LogSkipped(const std::string& source, int64_t frame, const std::string& why
 
 void ExtractionPipeline::Process(FeatureNetwork& network, Frame frame, uint64_t place) {
   SourceCounters& c = stats_.at(frame.source);
+  const auto start = std::chrono::steady_clock::now();
   const Expected<cv::Mat> image = DecodeFrame(frame, max_pixels_);
   if (!image) {
     c.failed++;
@@ -86,6 +88,7 @@ void ExtractionPipeline::Process(FeatureNetwork& network, Frame frame, uint64_t 
     return;
   }
   c.encoded++;
+  if (encoded_) encoded_(frame, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   // Parked until the input's earlier frames are handed over, so that this worker can take the next
   // one; without its payload (decoded, no longer needed: a camera's sample is the image itself).
   frame.payload = std::string();

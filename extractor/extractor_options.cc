@@ -120,6 +120,7 @@ void ExtractorOptions::Check() const {
   VPR_CHECK(stats_interval_ms >= 0, "--stats-interval-ms must be >= 0, got ", stats_interval_ms);
   VPR_CHECK(status_period_ms >= 0 && status_period_ms <= 3600 * 1000,
             "--status-period-ms must be in [0, 3600000] (0 = no status), got ", status_period_ms);
+  metrics.Check();
   std::map<std::string, std::string> seen;
   for (const auto& in : inputs) {
     VPR_CHECK(!in.location.empty(), "--", FlagName(in.kind), " input with an empty argument");

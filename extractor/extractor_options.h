@@ -8,6 +8,7 @@
 #include "dds/participant.h"
 #include "delivery_request.h"
 #include "io/image_decode.h"
+#include "metrics/metrics_endpoint.h"
 #include "vlad/vlad_encoder.h"
 
 namespace vpr::extractor {
@@ -91,6 +92,7 @@ struct ExtractorOptions {
   bool allow_duplicates = false;  // store frames even when an earlier run stored the same source and frame
   std::string not_stored_file;    // write the frames not stored (or not answered) here as CSV
   bool enrol_new_only = false;    // --enrol new-only: a map input's frame is enrolled only at a new place
+  MetricsOptions metrics;         // --metrics-port, --metrics-bind: the Prometheus endpoint (off by default)
 
   // Throws vpr::Error naming the flag that is wrong.
   void Check() const;
