@@ -15,9 +15,10 @@ prometheus::Labels LabelsOf(const FrameInfo& input) {
   return {{"source", input.source}, {"role", ToString(input.role)}};
 }
 
-// The outcomes a frame of this role can have (Outcome in delivery_report.h).
+// The outcomes a frame of this role can have (Outcome in delivery_report.h); a map request is
+// answered (whether it was also enrolled is in the answer).
 std::vector<Outcome> OutcomesOf(Role role) {
-  if (role == Role::kQuery) return {Outcome::kAnswered, Outcome::kRejected, Outcome::kUnconfirmed, Outcome::kFailed};
+  if (role == Role::kQuery || role == Role::kMap) return {Outcome::kAnswered, Outcome::kRejected, Outcome::kUnconfirmed, Outcome::kFailed};
   return {Outcome::kStored, Outcome::kDuplicate, Outcome::kRejected, Outcome::kUnconfirmed, Outcome::kFailed};
 }
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "extractor/delivery_report.h"
-#include "extractor/delivery_window.h"
+#include "delivery_report.h"
+#include "delivery_window.h"
 #include "extractor/frame_message.h"
 #include "extractor/frame_source.h"
 #include "extractor/source_stats.h"
@@ -24,6 +24,11 @@ class Family;
 }  // namespace prometheus
 
 namespace vpr::extractor {
+
+using client::DeliveryWindow;
+using client::FrameInfo;
+using client::FrameOutcome;
+using client::Outcome;
 
 // Thread-safety: every method may be called from any thread (prometheus-cpp's metrics are atomic).
 class ExtractorMetrics {
