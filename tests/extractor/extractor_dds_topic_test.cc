@@ -88,8 +88,8 @@ TEST_F(ExtractorDdsTopic, AnImageTransportCameraIsEncodedOncePerCapture) {
   const int domain = TestDomain();
   DescriptorSink sink(domain);
   CameraPublisher camera(domain, "front");
-  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "/front", "--domain",
-                                             std::to_string(domain), "--workers", "2", "--stats-interval-ms", "0"});
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, {"--vocab", vocab_->path, "--dds-camera", "/front", "--role",
+                                             "reference", "--domain", std::to_string(domain), "--workers", "2", "--stats-interval-ms", "0"});
   ASSERT_TRUE(camera.WaitDiscovery(kTimeout, 1, 0)) << extractor.Output();
   ASSERT_TRUE(sink.WaitDiscovery(kTimeout)) << extractor.Output();
   ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/front/image_raw ", kTimeout)) << extractor.Output();

@@ -156,7 +156,7 @@ TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
             "--max-rate takes frames per second, a number in [0, 1e6] (0 = every frame), got '-1'");
   EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "front", "--max-rate", "1Hz"}),
             "--max-rate takes frames per second, a number in [0, 1e6] (0 = every frame), got '1Hz'");
-  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "a", "--dds-topic", "/a"}),
+  EXPECT_EQ(Error({"--vocab", vocab_, "--dds-camera", "a", "--role", "query", "--dds-topic", "/a", "--role", "query"}),
             "inputs 'a' and '/a' both have source id 'a'; give one of them --source ID");
   EXPECT_EQ(Error({"--vocab", vocab_, "--images", dir_.File("night"), "--namespace", "fleet-1"}),
             "--namespace: namespace 'fleet-1' has the character '-' (ROS 2 names are letters, digits and '_' separated "
@@ -167,7 +167,8 @@ TEST_F(ExtractorFlags, UsageErrorsNameTheFlag) {
 TEST_F(ExtractorFlags, TransportMaxRateAndNamespaceLandInTheirFields) {
   const ExtractorOptions o =
       Parse({"--vocab", vocab_, "--dds-topic", "/zed/left/image_rect_color", "--max-rate", "1.5", "--role", "query",
-             "--dds-camera", "/rear", "--transport", "compressed", "--namespace", "/fleet/robot1"});
+             "--dds-camera", "/rear", "--transport", "compressed", "--role", "reference", "--namespace",
+             "/fleet/robot1"});
   ASSERT_EQ(o.inputs.size(), 2u);
   EXPECT_EQ(o.inputs[0].kind, InputKind::kDdsTopic);
   EXPECT_EQ(o.inputs[0].DdsTopic(), "rt/zed/left/image_rect_color");

@@ -120,30 +120,47 @@ run_fault() {  # $1 = case
   extractor robot_a "$work/v.vocab" "$dir" --finish-timeout-ms $timeout & local a=$!
   extractor robot_b "$work/v.vocab" "$dir" --finish-timeout-ms $timeout & local b=$!
   pids+=($a $b)
-  # The fault comes once both extractors are sending.
-  for _ in $(seq 1 600); do
-    grep -q "matcher found" "$dir/robot_a.log" && grep -q "matcher found" "$dir/robot_b.log" && break
-    sleep 0.05
+  # The fault comes during enrolment, on any machine speed: each extractor is stopped (SIGSTOP) as
+  # soon as it has found the matcher, both go on together, and once the journal has grown by a few
+  # records (about 25 kB each) both are stopped again, before either can finish; the fault is set
+  # up and they go on (SIGCONT) while the matcher is paused or away.
+  local journal=$db.journal robots="--not-stored $dir/robot_[ab].not_stored.csv"
+  local -A stopped=()
+  for _ in $(seq 1 1500); do
+    for r in robot_a robot_b; do
+      if [ -z "${stopped[$r]:-}" ] && grep -q "matcher found" "$dir/$r.log"; then
+        pkill -STOP -f -- "--not-stored $dir/$r.not_stored.csv" || true
+        stopped[$r]=1
+      fi
+    done
+    [ ${#stopped[@]} -eq 2 ] && break
+    sleep 0.02
   done
-  sleep 0.5
-  # The fault must come during enrolment: neither extractor has finished (its summary) yet.
+  local base
+  base=$(stat -c %s "$journal" 2>/dev/null || echo 0)
+  pkill -CONT -f -- "$robots" || true
+  for _ in $(seq 1 1500); do
+    [ "$(stat -c %s "$journal" 2>/dev/null || echo 0)" -ge $((base + 100000)) ] && break
+    sleep 0.02
+  done
+  pkill -STOP -f -- "$robots" || true
   if grep -q "requests sent" "$dir/robot_a.log" || grep -q "requests sent" "$dir/robot_b.log"; then
-    echo "$c: an extractor had finished before the fault"; return 1
+    pkill -CONT -f -- "$robots" || true
+    echo "$c: an extractor had finished before the fault (journal $(stat -c %s "$journal" 2>/dev/null) bytes)"; return 1
   fi
   case $c in
-    pause) kill -STOP "$matcher"; sleep 3; kill -CONT "$matcher" ;;
-    kill9) kill -KILL "$matcher"; wait "$matcher" || true; sleep 1; start_matcher "$db" "$dir/matcher.log" ;;
-    term) kill -TERM "$matcher"; wait "$matcher" || true; sleep 1; start_matcher "$db" "$dir/matcher.log" ;;
-    gone) kill -KILL "$matcher"; wait "$matcher" || true ;;
+    pause) kill -STOP "$matcher"; pkill -CONT -f -- "$robots"; sleep 3; kill -CONT "$matcher" ;;
+    kill9) kill -KILL "$matcher"; wait "$matcher" || true; pkill -CONT -f -- "$robots"; sleep 1
+           start_matcher "$db" "$dir/matcher.log" ;;
+    term) kill -TERM "$matcher"; wait "$matcher" || true; pkill -CONT -f -- "$robots"; sleep 1
+          start_matcher "$db" "$dir/matcher.log" ;;
+    gone) kill -KILL "$matcher"; wait "$matcher" || true; pkill -CONT -f -- "$robots" ;;
   esac
   local ca=0 cb=0
   wait $a || ca=$?
   wait $b || cb=$?
-  # It must have come during enrolment: some frames were sent again, or never confirmed.
-  # A killed matcher loses what it had not answered, so something was re-sent; a clean SIGTERM may
-  # answer all it received first (then the rest simply waits for the restart), a pause loses nothing.
-  grep -q "requests sent $n (re-sent 0)" "$dir/robot_a.log" && grep -q "requests sent $n (re-sent 0)" "$dir/robot_b.log" &&
-    [ "$c" = kill9 ] && { echo "$c: nothing was re-sent: the fault came after enrolment"; return 1; }
+  echo "$c: re-sent $(sed -n 's/.*requests sent [0-9]* (re-sent \([0-9]*\)).*/\1/p' "$dir/robot_a.log") (robot_a)," \
+    "$(sed -n 's/.*requests sent [0-9]* (re-sent \([0-9]*\)).*/\1/p' "$dir/robot_b.log") (robot_b)"
   if [ "$c" != gone ]; then
     [ $ca -eq 0 ] && [ $cb -eq 0 ] || { echo "$c: extractors exited $ca/$cb"; cat "$dir"/robot_*.log; return 1; }
     kill -TERM "$matcher"; wait "$matcher" || true

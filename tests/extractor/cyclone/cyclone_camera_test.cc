@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "io/answers_csv.h"
 #include "io/image_folder.h"
 #include "testing/child_process.h"
 #include "testing/dds_endpoints.h"
@@ -140,6 +141,40 @@ TEST_F(ExtractorCycloneCamera, ReliableCameraStartedFirstGivesTheOfflineReferenc
             << " ms, the cyclone camera matched it at " << camera_ms << " ms, it matched the camera at "
             << MsSince(start) << " ms" << std::endl;
   PublishAndCheck(camera, extractor, sink, "cyc_rear", "reference", vpr_msgs::msg::KIND_ENROL);
+}
+
+// Issue 11's live camera from the other vendor: 40 frames at 5 Hz, best effort, as a ROS 2 driver
+// sends them; every one answered (the first included), each answer with the header stamp and the
+// frame_id the camera wrote (vpr_cyclone_camera: stamp {i + 1, 0}, frame_id "<camera>_optical").
+TEST_F(ExtractorCycloneCamera, FortyBestEffortFramesAt5HzAreEachAnsweredWithTheirStampAndFrameId) {
+  constexpr int kFrames = 40;
+  const int domain = TestDomain();
+  DescriptorSink matcher(domain);  // answers like vpr-matcher
+  const std::string answers = dir_.File("answers.csv");
+  std::vector<std::string> args = ExtractorArgs(vocab_->path, "cyc_live", "query", domain);
+  args.insert(args.end(), {"--answers-csv", answers});
+  ChildProcess extractor(VPR_EXTRACTOR_EXE, args);
+  ASSERT_TRUE(matcher.WaitDiscovery(kTimeout)) << extractor.Output();
+  ChildProcess camera(VPR_CYCLONE_CAMERA_EXE,
+                      {"--camera", "cyc_live", "--domain", std::to_string(domain), "--rate-hz", "5", "--synthetic",
+                       std::to_string(kFrames), "--size", "320x180", "--start-file", start_file_, "--wait-ms", "60000"});
+  ASSERT_TRUE(extractor.WaitForOutput("matched a publisher on rt/cyc_live/image_raw (", kTimeout))
+      << camera.Output() << extractor.Output();
+  ASSERT_TRUE(std::ofstream(start_file_).good());
+  const bool all = matcher.BlockFor(kFrames, kTimeout);
+  EXPECT_EQ(camera.Interrupt(), 0) << camera.Output();
+  EXPECT_EQ(extractor.Interrupt(), 0) << extractor.Output();
+  const std::string out = extractor.Output();
+  ASSERT_TRUE(all) << "only " << matcher.Received().size() << " of " << kFrames << " frames\n" << camera.Output() << out;
+  EXPECT_NE(out.find("cyc_live queries: answered 40, rejected 0, unconfirmed 0, failed 0"), std::string::npos) << out;
+  const std::vector<AnswerRecord> rows = ReadAnswersCsv(answers);
+  ASSERT_EQ(rows.size(), static_cast<size_t>(kFrames)) << out;
+  for (int i = 0; i < kFrames; ++i) {
+    EXPECT_EQ(rows[i].frame, i);
+    EXPECT_TRUE(rows[i].answered) << "frame " << i << ": " << rows[i].error;
+    EXPECT_EQ(rows[i].stamp_ns, (i + 1) * 1000000000LL) << "frame " << i;
+    EXPECT_EQ(rows[i].frame_id, "cyc_live_optical") << "frame " << i;
+  }
 }
 
 }  // namespace
