@@ -44,6 +44,8 @@ AnswerRecord ToAnswerRecord(const FrameInfo& query, const vpr_msgs::msg::Answer&
   r.threshold = answer.threshold();
   r.margin = answer.margin();
   r.reranked = answer.reranked();
+  r.map_request = answer.kind() == vpr_msgs::msg::ANSWER_MAPPED;
+  r.enrolled = r.map_request && answer.enrolled();
   r.sequence_valid = answer.sequence_valid();
   r.sequence_reference_id = answer.sequence_reference_id();
   r.sequence_reference_source = answer.sequence_reference_source();

@@ -19,10 +19,17 @@ constexpr const char* kWireV1Header =
     "reference_frame_id,score,known_place,decided_on,decision_value,margin,sequence_valid,sequence_reference_id,"
     "sequence_reference_source,sequence_reference_frame,sequence_score,sequence_margin,sequence_length,error";
 
+// The format before map requests (vpr-extractor --role map) said whether they enrolled.
+constexpr const char* kDecisionsHeader =
+    "source,frame,stamp_ns,frame_id,rank,reference_id,reference_source,reference_frame,reference_stamp_ns,"
+    "reference_frame_id,score,cosine,inliers,known_place,decided_on,decision_value,threshold,margin,reranked,"
+    "sequence_valid,sequence_reference_id,sequence_reference_source,sequence_reference_frame,sequence_score,"
+    "sequence_margin,sequence_length,error";
+
 enum Column {
   kSource, kFrame, kStampNs, kFrameId, kRank, kReferenceId, kReferenceSource, kReferenceFrame, kReferenceStampNs,
   kReferenceFrameId, kScore, kCosine, kInliers, kKnownPlace, kDecidedOn, kDecisionValue, kThreshold, kMargin,
-  kReranked, kSequenceValid, kSequenceReferenceId,
+  kReranked, kEnrolled, kSequenceValid, kSequenceReferenceId,
   kSequenceReferenceSource, kSequenceReferenceFrame, kSequenceScore, kSequenceMargin, kSequenceLength, kError,
   kColumns
 };
@@ -77,6 +84,7 @@ void AppendLine(std::string& text, const AnswerRecord& r, const AnswerMatchRecor
     f[kThreshold] = Number(r.threshold);
     f[kMargin] = Number(r.margin);
     f[kReranked] = r.reranked ? "1" : "0";
+    if (r.map_request) f[kEnrolled] = r.enrolled ? "1" : "0";
     f[kSequenceValid] = r.sequence_valid ? "1" : "0";
   }
   if (r.sequence_valid) {
@@ -99,6 +107,9 @@ void CheckHeaderLine(std::string line, const std::string& path) {
   VPR_CHECK(line != kWireV1Header, path,
             ":1: this answers file has no cosine and inliers columns (written before re-ranking in the "
             "services); write it again with this vpr-extractor --answers-csv");
+  VPR_CHECK(line != kDecisionsHeader, path,
+            ":1: this answers file has no enrolled column (written before --role map); write it again with this "
+            "vpr-extractor --answers-csv");
   VPR_CHECK(line == AnswersCsvHeader(), path, ":1: expected the header '", AnswersCsvHeader(),
             "' (a file written by vpr-extractor --answers-csv)");
 }
@@ -109,7 +120,7 @@ const std::string& AnswersCsvHeader() {
   static const std::string h =
       "source,frame,stamp_ns,frame_id,rank,reference_id,reference_source,reference_frame,reference_stamp_ns,"
       "reference_frame_id,score,cosine,inliers,known_place,decided_on,decision_value,threshold,margin,reranked,"
-      "sequence_valid,sequence_reference_id,sequence_reference_source,sequence_reference_frame,sequence_score,"
+      "enrolled,sequence_valid,sequence_reference_id,sequence_reference_source,sequence_reference_frame,sequence_score,"
       "sequence_margin,sequence_length,error";
   return h;
 }
@@ -215,6 +226,8 @@ std::vector<AnswerRecord> ParseAnswersCsv(const std::string& text, const std::st
       r.threshold = ParseField<double>(f[kThreshold], where, "threshold");
       r.margin = ParseField<double>(f[kMargin], where, "margin");
       r.reranked = ParseFlag(f[kReranked], where, "reranked");
+      r.map_request = !f[kEnrolled].empty();
+      if (r.map_request) r.enrolled = ParseFlag(f[kEnrolled], where, "enrolled");
       r.sequence_valid = ParseFlag(f[kSequenceValid], where, "sequence_valid");
     }
     if (r.sequence_valid) {

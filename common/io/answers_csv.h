@@ -38,6 +38,9 @@ struct AnswerRecord {
   double threshold = 0.0;
   double margin = 0.0;
   bool reranked = false;     // the scores are re-ranked
+  // A map request (vpr-extractor --role map): the matcher also decided whether to enrol the frame.
+  bool map_request = false;
+  bool enrolled = false;     // with map_request: the frame was enrolled (not a known place, or --enrol all)
   // Sequence matching; the columns are empty unless sequence_valid.
   bool sequence_valid = false;
   uint64_t sequence_reference_id = 0;

@@ -269,11 +269,11 @@ TEST_F(ExtractorFolder, AnswersCsvHoldsEveryMatchOfEveryQuery) {
   // match and decision columns empty.
   EXPECT_EQ(text.str(),
             AnswersCsvHeader() + "\n" +
-                "qs,0,0,q0.png,1,1000,refs,0,100000000000,r0.png,0.5,0.25,40,1,cosine,0.5,0.125,0.0625,1,0,,,,,,,\n"  // %.9g: floats round-trip
-                "qs,0,0,q0.png,2,1,other,0,0,,0.00999999978,0.00999999978,0,1,cosine,0.5,0.125,0.0625,1,0,,,,,,,\n"
-                "qs,1,0,q1.jpg,1,1001,refs,10,101000000000,r10.png,0.600000024,0.25,41,0,cosine,0.600000024,0.125,0.0625,1,0,,,,,,,\n"
-                "qs,1,0,q1.jpg,2,1,other,0,0,,0.00999999978,0.00999999978,0,0,cosine,0.600000024,0.125,0.0625,1,0,,,,,,,\n"
-                "qs,3,0,q3.png,,,,,,,,,,,,,,,,,,,,,,,\"database busy, try again\"\n")
+                "qs,0,0,q0.png,1,1000,refs,0,100000000000,r0.png,0.5,0.25,40,1,cosine,0.5,0.125,0.0625,1,,0,,,,,,,\n"  // %.9g: floats round-trip
+                "qs,0,0,q0.png,2,1,other,0,0,,0.00999999978,0.00999999978,0,1,cosine,0.5,0.125,0.0625,1,,0,,,,,,,\n"
+                "qs,1,0,q1.jpg,1,1001,refs,10,101000000000,r10.png,0.600000024,0.25,41,0,cosine,0.600000024,0.125,0.0625,1,,0,,,,,,,\n"
+                "qs,1,0,q1.jpg,2,1,other,0,0,,0.00999999978,0.00999999978,0,0,cosine,0.600000024,0.125,0.0625,1,,0,,,,,,,\n"
+                "qs,3,0,q3.png,,,,,,,,,,,,,,,,,,,,,,,,\"database busy, try again\"\n")
       << extractor.Output();
   // Read back as `vpr eval --answers` does: one record per query, its matches in rank order.
   const std::vector<AnswerRecord> back = ReadAnswersCsv(csv);

@@ -68,6 +68,9 @@ for robot in robot_a robot_b; do
     > "$work/$robot.log" 2>&1 || { echo "$robot: exit $?"; cat "$work/$robot.log"; exit 1; }
   grep -q "$robot map requests: answered $n (enrolled $n, known places not enrolled 0), rejected 0, unconfirmed 0, failed 0" \
     "$work/$robot.log" || { echo "$robot: summary"; cat "$work/$robot.log"; exit 1; }
+  # The answers CSV says the same per frame: column 20 (enrolled) is 1 on each query's first line.
+  enrolled=$(awk -F, 'NR > 1 && ($5 == 1 || $5 == "") && $20 == 1' "$work/$robot.csv" | wc -l)
+  [ "$enrolled" -eq $n ] || { echo "$robot: $enrolled of $n frames enrolled in its answers CSV"; cat "$work/$robot.csv"; exit 1; }
 done
 size=$(timeout 30 "$vpr" status --domain "$domain" --timeout-ms 5000 | sed -n 's/.*database_size \([0-9]*\),.*/\1/p' | head -1)
 [ "$size" -eq $((2 * n)) ] || { echo "database_size $size, expected $((2 * n))"; exit 1; }

@@ -10,16 +10,16 @@ namespace vpr {
 namespace {
 
 // decision_value .. error of an answered query, no sequence (after score, cosine, inliers, known_place, decided_on)
-const std::string kRow2 = ",0.5,0.1,0,0,0,,,,,,,\n";
+const std::string kRow2 = ",0.5,0.1,0,0,,0,,,,,,,\n";
 
 TEST(AnswersCsv, ReadsAHandWrittenFile) {
   vpr::testing::TempDir dir;
   const std::string path = dir.Write(
       "a.csv", AnswersCsvHeader() + "\n" +
-                   "day,0,1500000000000000001,left.jpg,1,17,night,2,99,n2.jpg,0.412345,0.4,3,1,cosine,0.412345,0.1,0.25,1,0,,,,,,,\n"
-                   "day,0,1500000000000000001,left.jpg,2,18,night,3,100,\"n,3.jpg\",0.3,0.3,0,1,cosine,0.412345,0.1,0.25,1,0,,,,,,,\n"
-                   "day,1,0,,,,,,,,,,,0,cosine,0,0.1,0,0,1,44,night,7,0.75,0.125,5,\n"
-                   "day,2,0,x.jpg,,,,,,,,,,,,,,,,,,,,,,,\"busy, \"\"retry\"\"\"\n");
+                   "day,0,1500000000000000001,left.jpg,1,17,night,2,99,n2.jpg,0.412345,0.4,3,1,cosine,0.412345,0.1,0.25,1,1,0,,,,,,,\n"
+                   "day,0,1500000000000000001,left.jpg,2,18,night,3,100,\"n,3.jpg\",0.3,0.3,0,1,cosine,0.412345,0.1,0.25,1,1,0,,,,,,,\n"
+                   "day,1,0,,,,,,,,,,,0,cosine,0,0.1,0,0,,1,44,night,7,0.75,0.125,5,\n"
+                   "day,2,0,x.jpg,,,,,,,,,,,,,,,,,,,,,,,,\"busy, \"\"retry\"\"\"\n");
   const std::vector<AnswerRecord> r = ReadAnswersCsv(path);
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r[0].source, "day");
@@ -37,6 +37,8 @@ TEST(AnswersCsv, ReadsAHandWrittenFile) {
   EXPECT_EQ(r[0].matches[0].inliers, 3u);
   EXPECT_EQ(r[0].threshold, 0.1);
   EXPECT_TRUE(r[0].reranked);
+  EXPECT_TRUE(r[0].map_request);  // its enrolled column is 1
+  EXPECT_TRUE(r[0].enrolled);
   EXPECT_EQ(r[0].matches[1].inliers, 0u);
   EXPECT_EQ(r[0].matches[1].frame_id, "n,3.jpg");
   EXPECT_TRUE(r[0].answered);
@@ -50,6 +52,7 @@ TEST(AnswersCsv, ReadsAHandWrittenFile) {
   EXPECT_TRUE(r[1].answered);
   EXPECT_FALSE(r[1].known_place);
   EXPECT_TRUE(r[1].sequence_valid);
+  EXPECT_FALSE(r[1].map_request);  // a query: the enrolled column is empty
   EXPECT_EQ(r[1].sequence_reference_id, 44u);
   EXPECT_EQ(r[1].sequence_reference_source, "night");
   EXPECT_EQ(r[1].sequence_reference_frame, 7);
@@ -76,6 +79,7 @@ TEST(AnswersCsv, WritesWhatItReads) {
   records[0].margin = 0.05f;
   records[0].threshold = 0.0852f;
   records[0].reranked = true;
+  records[0].map_request = true;  // a map request the matcher did not enrol (a known place)
   for (int i = 0; i < 3; ++i)
     records[0].matches.push_back({static_cast<uint64_t>(100 + i), "map", 10 + i, 1000 + i, "f" + std::to_string(i),
                                   static_cast<double>(0.3f - 0.1f * i), static_cast<double>(0.2f - 0.1f * i),
@@ -84,6 +88,8 @@ TEST(AnswersCsv, WritesWhatItReads) {
   records[1].frame = 5;
   records[1].answered = true;
   records[1].sequence_valid = true;
+  records[1].map_request = true;
+  records[1].enrolled = true;
   records[1].sequence_reference_id = 7;
   records[1].sequence_reference_source = "map";
   records[1].sequence_reference_frame = 3;
@@ -109,6 +115,8 @@ TEST(AnswersCsv, WritesWhatItReads) {
     EXPECT_EQ(static_cast<float>(back[i].decision_value), static_cast<float>(records[i].decision_value));
     EXPECT_EQ(static_cast<float>(back[i].threshold), static_cast<float>(records[i].threshold));
     EXPECT_EQ(back[i].reranked, records[i].reranked);
+    EXPECT_EQ(back[i].map_request, records[i].map_request);
+    EXPECT_EQ(back[i].enrolled, records[i].enrolled);
     EXPECT_EQ(back[i].sequence_valid, records[i].sequence_valid);
     EXPECT_EQ(back[i].sequence_reference_id, records[i].sequence_reference_id);
     EXPECT_EQ(back[i].sequence_length, records[i].sequence_length);
@@ -149,8 +157,15 @@ TEST(AnswersCsv, RefusesMalformedFilesNamingTheLine) {
                                "sequence_reference_frame,sequence_score,sequence_margin,sequence_length,error\n")
                 .find(":1: this answers file has no cosine and inliers columns"),
             std::string::npos);
+  EXPECT_NE(refused("decisions.csv",
+                    "source,frame,stamp_ns,frame_id,rank,reference_id,reference_source,reference_frame,"
+                    "reference_stamp_ns,reference_frame_id,score,cosine,inliers,known_place,decided_on,decision_value,"
+                    "threshold,margin,reranked,sequence_valid,sequence_reference_id,sequence_reference_source,"
+                    "sequence_reference_frame,sequence_score,sequence_margin,sequence_length,error\n")
+                .find(":1: this answers file has no enrolled column (written before --role map)"),
+            std::string::npos);
   EXPECT_NE(refused("header.csv", "source,frame\n").find(":1: expected the header"), std::string::npos);
-  EXPECT_EQ(refused("short.csv", head + "q,0,0\n"), dir.File("short.csv") + ":2: expected 27 fields, found 3");
+  EXPECT_EQ(refused("short.csv", head + "q,0,0\n"), dir.File("short.csv") + ":2: expected 28 fields, found 3");
   EXPECT_EQ(refused("frame.csv", head + "q,zero,0,,1,5,r,0,0,,0.5,0.5,0,1,cosine" + kRow2),
             dir.File("frame.csv") + ":2: frame 'zero' is not a number");
   EXPECT_EQ(refused("id.csv", head + "q,0,0,,1,-5,r,0,0,,0.5,0.5,0,1,cosine" + kRow2),
@@ -170,7 +185,7 @@ TEST(AnswersCsv, RefusesMalformedFilesNamingTheLine) {
   // The same rules on text in memory (the fuzz target's entry), naming the given path.
   EXPECT_EQ(ParseAnswersCsv(head + good, "mem").size(), 1u);
   EXPECT_VPR_ERROR(ParseAnswersCsv("", "mem"), "mem: empty (expected the header");
-  EXPECT_VPR_ERROR(ParseAnswersCsv(head + "q,0,0\n", "mem"), "mem:2: expected 27 fields, found 3");
+  EXPECT_VPR_ERROR(ParseAnswersCsv(head + "q,0,0\n", "mem"), "mem:2: expected 28 fields, found 3");
 }
 
 }  // namespace
