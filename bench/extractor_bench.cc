@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <condition_variable>
+#include <deque>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <thread>
 
 #include "bench_setup.h"
 #include "bench_stats.h"
@@ -66,7 +68,15 @@ class ArrivalCounter : public fdds::DataReaderListener {
     fdds::Topic* t = participant_.GetTopic(topics.enrolments, dds::ReaderType<vpr_msgs::msg::Descriptor>());
     reader_ = participant_.CreateReader(t, dds::ReliableReaderQos(dds::kEnrolmentReaderSamples), this);
   }
-  ~ArrivalCounter() override { reader_->set_listener(nullptr); }
+  ~ArrivalCounter() override {
+    reader_->set_listener(nullptr);
+    {
+      std::lock_guard<std::mutex> lock(answers_mutex_);
+      stopping_ = true;
+    }
+    answers_cv_.notify_all();
+    answerer_.join();
+  }
   void Reset() {
     std::lock_guard<std::mutex> lock(mutex_);
     count_ = 0;
@@ -87,7 +97,13 @@ class ArrivalCounter : public fdds::DataReaderListener {
       answer.kind(ping ? vpr_msgs::msg::ANSWER_DONE : map ? vpr_msgs::msg::ANSWER_MAPPED : vpr_msgs::msg::ANSWER_ENROLLED);
       if (!ping) answer.reference_id(d.sequence_number());
       answer.enrolled(map);
-      answer_writer_->write(&answer);
+      {
+        // Written on a thread of its own, as the matcher does: a reliable write may wait for
+        // acknowledgements, which this (the participant's receive) thread would then never process.
+        std::lock_guard<std::mutex> lock(answers_mutex_);
+        answers_.push_back(std::move(answer));
+      }
+      answers_cv_.notify_one();
       if (ping) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       if (count_++ == 0) first_ = Clock::now();
@@ -104,9 +120,27 @@ class ArrivalCounter : public fdds::DataReaderListener {
   }
 
  private:
+  void AnswerLoop() {
+    std::unique_lock<std::mutex> lock(answers_mutex_);
+    while (true) {
+      answers_cv_.wait(lock, [&] { return stopping_ || !answers_.empty(); });
+      if (answers_.empty()) return;  // stopping, nothing left
+      vpr_msgs::msg::Answer answer = std::move(answers_.front());
+      answers_.pop_front();
+      lock.unlock();
+      answer_writer_->write(&answer);
+      lock.lock();
+    }
+  }
+
   dds::Participant participant_;
   fdds::DataReader* reader_ = nullptr;
   fdds::DataWriter* answer_writer_ = nullptr;
+  std::mutex answers_mutex_;
+  std::condition_variable answers_cv_;
+  std::deque<vpr_msgs::msg::Answer> answers_;
+  bool stopping_ = false;
+  std::thread answerer_{&ArrivalCounter::AnswerLoop, this};
   std::mutex mutex_;
   size_t count_ = 0;
   Clock::time_point first_, last_;
