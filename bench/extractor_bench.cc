@@ -208,13 +208,17 @@ int Run(const ExtractorBenchSettings& settings) {
   TraverseOptions traverse;
   traverse.threads = workers;
   traverse.show_progress = false;
-  ArrivalCounter sink(settings.dds);
   double best_bare = 1e300;
   ServiceTiming best, best_map;
   best.construct_ms = best.run_ms = best_map.construct_ms = best_map.run_ms = 1e300;
   for (int r = 0; r < repeats; ++r) {
     // bare, reference, bare, map: each service run after a bare one, as the rows were first measured.
     for (const extractor::Role role : {extractor::Role::kMap, extractor::Role::kReference}) {
+      // A fresh fake matcher each run: one that had answered an earlier run's (gone) client stopped
+      // answering the next handshake after a few runs (not understood; vpr-matcher is not affected:
+      // integration tests run extractors one after another against one matcher). Made before the bare
+      // run, so that its discovery is over when the service starts.
+      ArrivalCounter sink(settings.dds);
       Stopwatch clock;
       EncodeImages(spec, spec.default_blob, images, encoder, traverse);
       best_bare = std::min(best_bare, clock.ElapsedMs());
