@@ -220,7 +220,10 @@ int Run(const ExtractorBenchSettings& settings) {
       // run, so that its discovery is over when the service starts.
       ArrivalCounter sink(settings.dds);
       Stopwatch clock;
-      EncodeImages(spec, spec.default_blob, images, encoder, traverse);
+      // The same work the service does per frame: the descriptor and the region signature that
+      // re-ranking needs (1.4-1.8 ms an image, docs/results.md), so the ratio is the service's own cost.
+      std::vector<RegionSignature> signatures;
+      EncodeImages(spec, spec.default_blob, images, encoder, traverse, nullptr, &signatures);
       best_bare = std::min(best_bare, clock.ElapsedMs());
       const ServiceTiming t = RunService(vocab_file, tmp + "/images", workers, settings.dds, sink, role);
       VPR_CHECK(t.received == images.size(), "the subscriber received ", t.received, " of ", images.size(),
