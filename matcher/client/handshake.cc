@@ -8,8 +8,10 @@
 namespace vpr::client {
 
 namespace {
-// Retry period of the pings: a ping answered before the matcher's writer matched us is lost.
-constexpr Millis kPingPeriod{100};
+// Retry period of the pings: a ping answered before the matcher's writer matched us is lost, and the
+// first one usually is (the two sides match at about the same time). Pings are small and stop with
+// the handshake: 25 ms (was 100 ms, which every extractor run paid once; vpr_bench_extractor).
+constexpr Millis kPingPeriod{25};
 }  // namespace
 
 void MatcherClient::NoteAnswerFrom(const vpr_msgs::msg::Answer& answer, const GuidPrefix& participant) {
