@@ -157,6 +157,9 @@ void DeliveryWindow::SendQueued() {
       message = entries_.at(id).message;
     }
     uint64_t sequence_number = 0;
+    // Asked before the send: the handshake may complete between a refused send and a later look,
+    // and a frame refused for want of a matcher must wait, not fail.
+    const bool was_ready = !client_.shards_ready().ready.empty();
     try {
       sequence_number = client_.SendDescriptor(std::move(message), Millis(0));
     } catch (const Error& e) {
@@ -164,7 +167,7 @@ void DeliveryWindow::SendQueued() {
       last_send_error_ = e.what();
       // No matcher ready: wait for the handshake (retried every turn). Ready, and still refused:
       // this request cannot be sent (a wire bound, a writer blocked for 10 s).
-      if (client_.shards_ready().ready.empty()) return;
+      if (!was_ready || client_.shards_ready().ready.empty()) return;
       Entry& entry = entries_.at(id);
       FrameOutcome o;
       o.frame = entry.info;
